@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.25)
+project(sylva VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SYLVA_BUILD_TESTS "Build the test suites" ON)
+option(SYLVA_WERROR "Treat warnings as errors" OFF)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(SylvaWarnings)
+
+# System libraries, all from Debian 12 packages (deploy/packages-build.txt).
+find_package(PkgConfig REQUIRED)
+find_package(glm REQUIRED)
+find_package(assimp REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+
+# Where the shipped assets live; the binaries fall back to it when no --assets is given.
+set(SYLVA_ASSETS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets" CACHE PATH "Default asset folder")
+
+add_subdirectory(renderer)
+add_subdirectory(tools/elementgen)
+add_subdirectory(server)
+
+if(SYLVA_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

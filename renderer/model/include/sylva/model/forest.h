@@ -1,0 +1,47 @@
+#pragma once
+// Planting a forest: N non-overlapping trees in a rectangle, each with its own seed,
+// species, yaw and scale drawn from the scene seed.
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "sylva/model/growth.h"
+
+namespace sylva::model {
+
+inline constexpr std::uint32_t kMaxTreesPerForest = 10000;
+
+struct SpeciesShare {
+    int species = 0;      // index into the SpeciesLibrary
+    float weight = 1.0f;  // relative share, > 0
+};
+
+struct ForestSpec {
+    std::uint64_t seed = 1;
+    std::uint32_t trees = 1;
+    float width_m = 40.0f;        // area along x, centred on the origin
+    float depth_m = 40.0f;        // area along z
+    float min_spacing_m = 3.0f;   // smallest trunk-to-trunk distance
+    std::vector<SpeciesShare> species;
+    float scale_min = 0.85f;      // per-tree uniform scale variety
+    float scale_max = 1.15f;
+};
+
+struct TreePlacement {
+    glm::vec3 position{0.0f};  // trunk base, metres (y = 0)
+    float yaw = 0.0f;          // radians about +Y
+    float scale = 1.0f;
+    int species = 0;
+    std::uint64_t seed = 0;    // the tree's own growth seed
+};
+
+// Poisson-disk planting: generates a maximal set of points at least min_spacing apart
+// (Bridson), then draws `trees` of them. Throws ModelError when the area cannot hold that
+// many trees at that spacing, naming the numbers. Order is stable for a given spec.
+std::vector<TreePlacement> plant_forest(const ForestSpec& spec);
+
+// M = translate(position) · rotateY(yaw) · scale(scale × trunk radius): tree space to world.
+glm::mat4 model_transform(const TreePlacement& placement, const Tree& tree);
+
+}  // namespace sylva::model

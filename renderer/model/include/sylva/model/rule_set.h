@@ -1,0 +1,89 @@
+#pragma once
+// Species rule sets (method §2): which element, leaf cloud or nothing attaches to each leaf
+// face, with what probability, stretch and k·60° rotation, within which depth and branch
+// order, and a tropism that biases the rotation choice. Data files in assets/species/,
+// format in docs/species-format.md.
+#include <climits>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "sylva/model/element_set.h"
+
+namespace sylva::model {
+
+// Hard limits, documented in the README. A species may ask for less, never for more.
+inline constexpr int kMaxElementsPerTree = 20000;
+inline constexpr int kMaxTreeDepth = 64;
+
+struct Range {
+    float min = 1.0f;
+    float max = 1.0f;
+};
+
+struct Choice {
+    enum class Kind : std::uint8_t { Element, Foliage, Nothing };
+    Kind kind = Kind::Nothing;
+    int element = -1;            // ElementSet index, for Kind::Element
+    float weight = 1.0f;
+    Range length;                // stretch along the growth axis (stretchable elements only)
+    std::uint8_t rotations = 0x3f;  // bit k set: k·60° allowed
+    int min_depth = 0;
+    int max_depth = INT_MAX;
+    int min_order = 0;
+    int max_order = INT_MAX;
+
+    bool allowed(int depth, int order) const {
+        return depth >= min_depth && depth <= max_depth && order >= min_order && order <= max_order;
+    }
+};
+
+struct FaceRule {
+    std::vector<Choice> choices;  // empty: nothing grows here
+};
+
+struct RuleSet {
+    std::string name;
+    std::string description;
+    int trunk_element = -1;   // the root element of every tree of this species
+    Range trunk_length;       // its stretch
+    Range trunk_radius_m;     // world size of the root face's circumradius, metres
+    int seal_element = -1;    // closes every leaf face where nothing more grows
+    int max_depth = 16;
+    int max_elements = 4000;
+    glm::vec3 tropism_direction{0.0f, 1.0f, 0.0f};
+    float tropism_strength = 0.0f;
+    float foliage_size = 1.0f;       // leaf-cloud size in root-face radii of the trunk
+    int foliage_min_order = 1;       // element anchors carry leaves from this branch order
+    float foliage_anchor_probability = 0.0f;
+    glm::vec3 bark_colour{0.35f, 0.27f, 0.2f};  // linear RGB
+    glm::vec3 leaf_colour{0.2f, 0.4f, 0.1f};    // linear RGB
+    // rules[element][leaf face]; an element without rules grows nothing.
+    std::vector<std::vector<FaceRule>> rules;
+
+    // Parses and validates one rule set against the element set. Throws AssetError naming
+    // `origin`, the JSON path of the offending field and what is allowed.
+    static RuleSet parse(std::string_view json_text, std::string_view origin,
+                         const ElementSet& elements);
+    static RuleSet load(const std::filesystem::path& file, const ElementSet& elements);
+};
+
+// Every `*.json` in a folder, sorted by species name.
+class SpeciesLibrary {
+public:
+    static SpeciesLibrary load(const std::filesystem::path& dir, const ElementSet& elements);
+    const std::vector<RuleSet>& species() const { return species_; }
+    int find(std::string_view name) const;  // -1 if absent
+    std::vector<std::string> names() const;
+    std::uint64_t content_hash() const { return content_hash_; }
+
+private:
+    std::vector<RuleSet> species_;
+    std::uint64_t content_hash_ = 0;
+};
+
+}  // namespace sylva::model
