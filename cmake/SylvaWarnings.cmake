@@ -6,7 +6,9 @@ function(sylva_target_defaults target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
     -Wno-sign-conversion)
   if(SYLVA_WERROR)
-    target_compile_options(${target} PRIVATE -Werror)
+    # GCC 12 reports a false -Wrestrict inside libstdc++'s std::string operator+ at -O3
+    # (GCC bug 105329); it stays a warning, everything else is an error.
+    target_compile_options(${target} PRIVATE -Werror -Wno-error=restrict)
   endif()
   if(ARG_MODEL)
     target_compile_options(${target} PRIVATE -ffp-contract=off)

@@ -366,14 +366,13 @@ ElementSet ElementSet::load(const std::filesystem::path& dir) {
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
     std::sort(order.begin(), order.end(),
               [&](std::size_t a, std::size_t b) { return elements[a].name < elements[b].name; });
-    ElementSet set;
-    for (std::size_t i = 0; i < order.size(); ++i) {
-        if (i > 0 && elements[order[i]].name == elements[order[i - 1]].name)
+    for (std::size_t i = 1; i < order.size(); ++i)
+        if (elements[order[i]].name == elements[order[i - 1]].name)
             throw AssetError(origins[order[i]] + ": element name '" + elements[order[i]].name +
                              "' is also used by " + origins[order[i - 1]] +
                              " [rule: unique-names]");
-        set.elements_.push_back(std::move(elements[order[i]]));
-    }
+    ElementSet set;
+    for (std::size_t i : order) set.elements_.push_back(std::move(elements[i]));
     set.content_hash_ = h;
     set.directory_ = dir;
     return set;

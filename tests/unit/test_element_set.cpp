@@ -1,0 +1,103 @@
+// The shipped element set: it loads, and has the structure method §1–§5 asks for.
+#include <map>
+#include <tuple>
+
+#include <gtest/gtest.h>
+
+#include "sylva/model/error.h"
+
+#include "sylva/model/geometry.h"
+#include "test_support.h"
+
+using namespace sylva;
+using sylva::test::default_elements;
+
+TEST(ElementSet, DefaultSetLoadsWithTheExpectedElements) {
+    const auto& set = default_elements();
+    ASSERT_EQ(set.size(), 4u);
+    EXPECT_GE(set.find("I"), 0);
+    EXPECT_GE(set.find("Y"), 0);
+    EXPECT_GE(set.find("Yl"), 0);
+    EXPECT_GE(set.find("tip"), 0);
+    EXPECT_EQ(set.find("nope"), -1);
+}
+
+TEST(ElementSet, SegmentForkAndTipHaveTheirShape) {
+    const auto& set = default_elements();
+    const auto& I = set[static_cast<std::size_t>(set.find("I"))];
+    const auto& Y = set[static_cast<std::size_t>(set.find("Y"))];
+    const auto& tip = set[static_cast<std::size_t>(set.find("tip"))];
+    EXPECT_EQ(I.leaf_faces.size(), 1u);
+    EXPECT_GE(I.joints.size(), 2u);
+    EXPECT_TRUE(I.stretchable);
+    EXPECT_GE(I.mesh.quads.size(), 18u);  // several rings of quads
+    EXPECT_EQ(Y.leaf_faces.size(), 2u);
+    EXPECT_GE(Y.joints.size(), 3u);
+    EXPECT_FALSE(Y.stretchable);
+    // The two leaf faces differ in size and angle.
+    EXPECT_GT(std::abs(Y.leaf_faces[0].radius - Y.leaf_faces[1].radius), 0.05f);
+    const float a0 = std::acos(glm::dot(Y.leaf_faces[0].normal, model::kGrowthAxis));
+    const float a1 = std::acos(glm::dot(Y.leaf_faces[1].normal, model::kGrowthAxis));
+    EXPECT_GT(std::abs(a0 - a1), glm::radians(10.0f));
+    EXPECT_TRUE(tip.leaf_faces.empty());
+    EXPECT_FALSE(tip.foliage_anchors.empty());
+}
+
+TEST(ElementSet, EveryElementHasQuadsTypesAndAFixedRootJoint) {
+    int hollow = 0, crotch = 0;
+    for (const auto& e : default_elements().elements()) {
+        EXPECT_EQ(e.mesh.quads.size(), e.mesh.polygon_types.size()) << e.name;
+        const auto& rj = e.joints[e.root_face.joint];
+        EXPECT_EQ(rj.parent, -1) << e.name;
+        EXPECT_EQ(rj.max_bend_deg, 0.0f) << e.name;
+        for (auto t : e.mesh.polygon_types) {
+            hollow += t == model::PolygonType::Hollow;
+            crotch += t == model::PolygonType::Crotch;
+        }
+        // Bark "up" runs along growth: v grows from the root face to the leaf faces.
+        for (std::size_t k = 0; k < e.leaf_faces.size(); ++k)
+            EXPECT_GT(e.mesh.uvs[e.leaf_faces[k].vertices[0]].y,
+                      e.mesh.uvs[e.root_face.vertices[0]].y) << e.name;
+    }
+    EXPECT_GT(hollow, 0);
+    EXPECT_GT(crotch, 0);
+}
+
+TEST(ElementSet, ForkHasARealCrotchNotTwoCylinders) {
+    // The crotch quads exist and the surface is one connected manifold: every edge inside
+    // the fork is shared by exactly two quads (positions welded, seams merged).
+    const auto& set = default_elements();
+    const auto& Y = set[static_cast<std::size_t>(set.find("Y"))];
+    std::map<std::pair<std::tuple<long, long, long>, std::tuple<long, long, long>>, int> edges;
+    auto key = [&](std::uint32_t v) {
+        const auto& p = Y.mesh.positions[v];
+        return std::make_tuple(std::lround(p.x * 1e4), std::lround(p.y * 1e4), std::lround(p.z * 1e4));
+    };
+    for (const auto& q : Y.mesh.quads)
+        for (int i = 0; i < 4; ++i) {
+            auto a = key(q[i]), b = key(q[(i + 1) % 4]);
+            if (b < a) std::swap(a, b);
+            ++edges[{a, b}];
+        }
+    int boundary = 0;
+    for (const auto& [edge, count] : edges) {
+        EXPECT_LE(count, 2);
+        boundary += count == 1;
+    }
+    EXPECT_EQ(boundary, 18);  // exactly the three open hexagons: root and two leaf faces
+}
+
+TEST(ElementSet, ContentHashIsStableAndSensitive) {
+    const auto again = model::ElementSet::load(test::assets_dir() / "elements");
+    EXPECT_EQ(again.content_hash(), default_elements().content_hash());
+    EXPECT_NE(again.content_hash(), 0u);
+}
+
+TEST(ElementSet, MissingFolderIsAClearError) {
+    try {
+        model::ElementSet::load("/nonexistent/elements");
+        FAIL();
+    } catch (const model::AssetError& e) {
+        EXPECT_NE(std::string(e.what()).find("does not exist"), std::string::npos);
+    }
+}

@@ -1,0 +1,120 @@
+// Species rule sets: the presets load; invalid ones are refused with the field and the rule.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "sylva/model/error.h"
+#include "test_support.h"
+
+using namespace sylva;
+using nlohmann::json;
+
+namespace {
+
+json minimal() {
+    return json::parse(R"({
+      "format": "sylva-species/1", "name": "t",
+      "trunk": {"element": "I", "length": [1, 1], "radius_m": [0.2, 0.2]},
+      "seal_element": "tip",
+      "limits": {"max_depth": 8, "max_elements": 100},
+      "rules": {"I": [{"choices": [{"kind": "element", "element": "I", "weight": 1}]}]}
+    })");
+}
+
+std::string error_of(const json& j) {
+    try {
+        model::RuleSet::parse(j.dump(), "t.json", test::default_elements());
+    } catch (const model::AssetError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+void expect_error(const json& j, std::initializer_list<std::string> parts) {
+    const std::string msg = error_of(j);
+    ASSERT_FALSE(msg.empty()) << j.dump();
+    for (const auto& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << "'" << p << "' missing in: " << msg;
+}
+
+}  // namespace
+
+TEST(RuleSet, PresetsLoad) {
+    const auto& lib = test::default_species();
+    EXPECT_GE(lib.species().size(), 3u);
+    EXPECT_GE(lib.find("oak"), 0);
+    EXPECT_GE(lib.find("spruce"), 0);
+    EXPECT_GE(lib.find("birch"), 0);
+}
+
+TEST(RuleSet, MinimalIsValid) { EXPECT_EQ(error_of(minimal()), ""); }
+
+TEST(RuleSet, MalformedJson) {
+    try {
+        model::RuleSet::parse("{\"format\": ", "bad.json", test::default_elements());
+        FAIL();
+    } catch (const model::AssetError& e) {
+        EXPECT_NE(std::string(e.what()).find("bad.json: invalid JSON"), std::string::npos);
+    }
+}
+
+TEST(RuleSet, UnknownElement) {
+    auto j = minimal();
+    j["rules"]["I"][0]["choices"][0]["element"] = "Z";
+    expect_error(j, {"t.json", "/rules/I/0/choices/0/element", "'Z'", "I, Y, Yl, tip"});
+}
+
+TEST(RuleSet, RulesNeedOneEntryPerLeafFace) {
+    auto j = minimal();
+    j["rules"]["Y"] = json::array({json{{"choices", json::array()}}});
+    expect_error(j, {"/rules/Y", "exactly 2"});
+}
+
+TEST(RuleSet, OnlyStraightSegmentsStretch) {
+    auto j = minimal();
+    j["rules"]["I"][0]["choices"][0] = {{"kind", "element"}, {"element", "Y"}, {"weight", 1}, {"length", {1.0, 1.5}}};
+    expect_error(j, {"/rules/I/0/choices/0/length", "'Y' cannot be stretched"});
+}
+
+TEST(RuleSet, WeightsAndRanges) {
+    auto neg = minimal();
+    neg["rules"]["I"][0]["choices"][0]["weight"] = -1;
+    expect_error(neg, {"/weight", "[0, 1000]", "-1"});
+    auto zero = minimal();
+    zero["rules"]["I"][0]["choices"][0]["weight"] = 0;
+    expect_error(zero, {"/rules/I/0/choices", "must not all be 0"});
+    auto range = minimal();
+    range["trunk"]["length"] = {1.5, 1.2};
+    expect_error(range, {"/trunk/length", "min <= max"});
+    auto rot = minimal();
+    rot["rules"]["I"][0]["choices"][0]["rotations"] = {0, 6};
+    expect_error(rot, {"/rotations/1", "[0, 5]"});
+}
+
+TEST(RuleSet, LimitsAreEnforced) {
+    auto j = minimal();
+    j["limits"]["max_elements"] = model::kMaxElementsPerTree + 1;
+    expect_error(j, {"/limits/max_elements", std::to_string(model::kMaxElementsPerTree)});
+    auto d = minimal();
+    d["limits"]["max_depth"] = 0;
+    expect_error(d, {"/limits/max_depth"});
+}
+
+TEST(RuleSet, SealMustBeAnEndPiece) {
+    auto j = minimal();
+    j["seal_element"] = "I";
+    expect_error(j, {"/seal_element", "without leaf faces"});
+}
+
+TEST(RuleSet, TyposAndWrongTypes) {
+    auto j = minimal();
+    j["tropsim"] = json::object();
+    expect_error(j, {"unknown field 'tropsim'"});
+    auto t = minimal();
+    t["limits"]["max_depth"] = "deep";
+    expect_error(t, {"/limits/max_depth", "must be an integer, got string"});
+    auto k = minimal();
+    k["rules"]["I"][0]["choices"][0]["kind"] = "flower";
+    expect_error(k, {"/kind", "\"flower\""});
+    auto f = minimal();
+    f["rules"]["I"][0]["choices"][0] = {{"kind", "foliage"}, {"weight", 1}, {"length", {1, 2}}};
+    expect_error(f, {"/length", "only applies to kind \"element\""});
+}
