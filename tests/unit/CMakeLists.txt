@@ -15,11 +15,11 @@ target_link_libraries(sylva_unit_tests PRIVATE sylva::model sylva_elementgen syl
 target_compile_definitions(sylva_unit_tests PRIVATE SYLVA_TEST_ASSETS="${SYLVA_ASSETS_DIR}")
 sylva_target_defaults(sylva_unit_tests)
 include(GoogleTest)
-gtest_discover_tests(sylva_unit_tests PROPERTIES LABELS "fast\\;unit" DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(sylva_unit_tests PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)
 
 # The committed element set must be exactly what the generator makes today.
 add_test(NAME elements_are_generated
   COMMAND ${CMAKE_COMMAND} -DGENERATOR=$<TARGET_FILE:sylva-elementgen>
           -DCOMMITTED=${SYLVA_ASSETS_DIR}/elements -DWORK=${CMAKE_CURRENT_BINARY_DIR}/elementgen-check
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_generated.cmake)
-set_tests_properties(elements_are_generated PROPERTIES LABELS "fast;unit")
+set_tests_properties(elements_are_generated PROPERTIES LABELS fast)

@@ -87,6 +87,18 @@ TEST(Growth, EveryJoinIsSealedForEverySpecies) {
     EXPECT_GT(stretched, 0) << "stretched segments must be among the checked joins";
 }
 
+TEST(Growth, StretchNeverPropagatesToChildren) {
+    // T · S⁻¹ of every element is a similarity: a parent's stretch moves its leaf face but
+    // does not stretch or skew what grows on it, so every face stays a regular hexagon.
+    for (const auto& name : default_species().names()) {
+        const auto tree = grow(name, 4);
+        for (const auto& inst : tree.instances) {
+            const glm::mat4 frame = inst.topology * model::growth_stretch(1.0f / inst.stretch);
+            EXPECT_GT(model::similarity_scale(frame, 1e-4f), 0.0f) << name;
+        }
+    }
+}
+
 TEST(Growth, NoLeafFaceIsLeftOpen) {
     const auto& set = default_elements();
     for (const auto& name : default_species().names()) {
@@ -113,6 +125,16 @@ TEST(Growth, SameSeedSameTree) {
             EXPECT_EQ(a.instances[i].topology, b.instances[i].topology);
         }
     }
+}
+
+TEST(Growth, TopologyHashesAreTheSameOnEveryMachine) {
+    // Recorded on x86-64 (Debian 12, g++ 12). Growth uses only our PRNG and plain IEEE
+    // arithmetic without contraction, so these hold on any machine. They change only when
+    // the shipped element set, a species file or the growth algorithm changes: then
+    // `sylva grow --species NAME --seed 1` prints the new value.
+    EXPECT_EQ(grow("oak", 1).topology_hash, 0xaf8972dcd79eff32ull);
+    EXPECT_EQ(grow("spruce", 1).topology_hash, 0xe287c0d824dd2cd8ull);
+    EXPECT_EQ(grow("birch", 1).topology_hash, 0x3b629e942eab0a32ull);
 }
 
 TEST(Growth, DifferentSeedsDifferentTrees) {

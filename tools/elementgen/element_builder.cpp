@@ -166,7 +166,7 @@ Frame level_frame(float y, float r) {
 // "I": a straight, slightly tapering hexagonal segment, 4 rows of quads, 3 joints.
 GeneratedElement make_segment() {
     constexpr float kLength = 3.0f;
-    constexpr float kTopRadius = 0.88f;
+    constexpr float kTopRadius = 0.92f;
     constexpr int kRows = 4;
     Builder b("I");
     const int j0 = b.joint("j0", -1, glm::mat4(1.0f), 0.0f);
@@ -193,7 +193,7 @@ GeneratedElement make_segment() {
     b.anchor({0.0f, 1.6f, -0.94f}, {0.0f, 0.3f, -1.0f}, j1, 0.6f);
     b.anchor({0.0f, 2.5f, 0.91f}, {0.0f, 0.3f, 1.0f}, j2, 0.6f);
     return {b.finish(),
-            "Straight hexagonal segment: 4 rings of quads, tapering to 0.88 of the root face; "
+            "Straight hexagonal segment: 4 rings of quads, tapering to 0.92 of the root face; "
             "stretchable along its axis."};
 }
 
@@ -336,12 +336,12 @@ std::vector<GeneratedElement> make_default_elements() {
     out.push_back(make_fork({"Y",
                              "Open fork with a real crotch: a main branch (22°, 0.80) and a "
                              "side branch (48°, 0.62).",
-                             {22.0f, 0.80f, 2.3f, 0.30f, false},
-                             {48.0f, 0.62f, 2.1f, 0.30f, true}}));
+                             {22.0f, 0.80f, 2.6f, 0.30f, false},
+                             {48.0f, 0.62f, 2.4f, 0.30f, true}}));
     out.push_back(make_fork({"Yl",
-                             "Leader fork: the stem goes on almost straight (6°, 0.86) and a "
+                             "Leader fork: the stem goes on almost straight (6°, 0.90) and a "
                              "thin side branch leaves at 64° (0.45).",
-                             {6.0f, 0.86f, 2.2f, 0.12f, false},
+                             {6.0f, 0.90f, 2.4f, 0.10f, false},
                              {64.0f, 0.45f, 1.7f, 0.45f, true}}));
     out.push_back(make_tip());
     return out;

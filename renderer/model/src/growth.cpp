@@ -108,7 +108,11 @@ Tree grow_tree(const ElementSet& elements, const RuleSet& rules, int species, st
         const Element& pe = elements[parent.element];
         const int depth = parent.depth + 1;
         const int order = parent.order + (pe.leaf_faces[f.face].side ? 1 : 0);
-        const glm::mat4 face_t = parent.topology * pe.building_transforms[f.face];
+        // The building transform of the parent as it stands, stretched by S_p along its
+        // axis: S_p·B_k·S_p⁻¹. With T_p = F_p·S_p this gives T_p·B_k·S_p⁻¹, so a parent's
+        // stretch moves its leaf face but never stretches (or skews) the child.
+        const glm::mat4 face_t =
+            parent.topology * pe.building_transforms[f.face] * growth_stretch(1.0f / parent.stretch);
 
         // Pick among the choices allowed at this depth and order.
         const Choice* chosen = nullptr;
@@ -155,8 +159,10 @@ Tree grow_tree(const ElementSet& elements, const RuleSet& rules, int species, st
                 if (!(chosen->rotations & (1u << k))) continue;
                 const float d = glm::dot(heading(ce, face_t * root_face_rotation(k)),
                                          rules.tropism_direction);
-                weights[static_cast<std::size_t>(k)] =
-                    1.0f + rules.tropism_strength * (1.0f + d) * (1.0f + d);
+                // A rotation heading θ off the tropism direction weighs
+                // 1 / (1 + 10·s·(1 − cos θ))²: s = 0 is uniform, large s nearly greedy.
+                const float x = 1.0f + 10.0f * rules.tropism_strength * (1.0f - d);
+                weights[static_cast<std::size_t>(k)] = 1.0f / (x * x);
                 total += weights[static_cast<std::size_t>(k)];
             }
             const float u = rng.uniform01() * total;
