@@ -14,6 +14,8 @@ option(SYLVA_WERROR "Treat warnings as errors" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(SylvaWarnings)
+include(SylvaEmbed)
+include(SylvaShaders)
 
 # System libraries, all from Debian 12 packages (deploy/packages-build.txt).
 find_package(PkgConfig REQUIRED)

@@ -1,1 +1,5 @@
 add_subdirectory(model)
+add_subdirectory(scene)
+add_subdirectory(vk)
+add_subdirectory(render)
+add_subdirectory(image)

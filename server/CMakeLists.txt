@@ -1,7 +1,7 @@
 # The `sylva` executable: subcommands over the plain functions of the libraries.
-add_library(sylva_app STATIC cli/assets.cpp cli/commands.cpp)
+add_library(sylva_app STATIC cli/assets.cpp cli/commands.cpp cli/render_command.cpp)
 target_include_directories(sylva_app PUBLIC cli)
-target_link_libraries(sylva_app PUBLIC sylva::model PRIVATE spdlog::spdlog)
+target_link_libraries(sylva_app PUBLIC sylva::model sylva::scene sylva::render sylva::image PRIVATE spdlog::spdlog)
 target_compile_definitions(sylva_app PRIVATE SYLVA_DEFAULT_ASSETS_DIR="${SYLVA_ASSETS_DIR}"
   PUBLIC SYLVA_VERSION="${PROJECT_VERSION}")
 sylva_target_defaults(sylva_app)

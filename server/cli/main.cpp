@@ -7,6 +7,8 @@
 
 #include "assets.h"
 #include "commands.h"
+#include "render_command.h"
+#include "sylva/scene/scene.h"
 #include "sylva/model/error.h"
 
 int main(int argc, char** argv) {
@@ -32,6 +34,12 @@ int main(int argc, char** argv) {
     add_tree_options(export_cmd);
     export_cmd->add_option("-o,--output", out_file, "output file")->capture_default_str();
     CLI::App* species_cmd = app.add_subcommand("species", "list the species");
+    sylva::app::RenderOptions render;
+    CLI::App* render_cmd = app.add_subcommand("render", "render a scene (JSON, schema/scene.schema.json) to PNG or EXR");
+    render_cmd->add_option("scene", render.scene, "scene file, or - for standard input")->required();
+    render_cmd->add_option("-o,--output", render.output, "output file (.png or .exr)")->capture_default_str();
+    render_cmd->add_option("--device", render.device, "Vulkan device: name substring or index (default $SYLVA_DEVICE, else a GPU, else lavapipe)");
+    render_cmd->add_flag("--validation", render.validation, "enable Vulkan validation layers; any warning fails");
 
     CLI11_PARSE(app, argc, argv);
     try {
@@ -39,6 +47,10 @@ int main(int argc, char** argv) {
         if (grow_cmd->parsed()) return sylva::app::cmd_grow(assets, grow, std::cout);
         if (export_cmd->parsed()) return sylva::app::cmd_export(assets, grow, out_file, std::cout);
         if (species_cmd->parsed()) return sylva::app::cmd_species(assets, std::cout);
+        if (render_cmd->parsed()) return sylva::app::cmd_render(assets, render, std::cout);
+    } catch (const sylva::scene::SceneError& e) {
+        for (const auto& i : e.issues()) std::fprintf(stderr, "sylva: scene %s: %s\n", i.field.c_str(), i.message.c_str());
+        return 2;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "sylva: %s\n", e.what());
         return 1;

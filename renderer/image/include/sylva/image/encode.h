@@ -1,0 +1,20 @@
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sylva/render/forest_renderer.h"
+
+namespace sylva::image {
+
+// Linear half RGBA → 8-bit sRGB RGBA: exposure, filmic tone curve, sRGB; row 0 at the top.
+std::vector<std::uint8_t> to_srgb8(const render::RenderedImage& img, float exposure);
+
+// PNG, 8-bit sRGB RGBA. Throws std::runtime_error with OpenImageIO's message.
+std::vector<unsigned char> encode_png(const render::RenderedImage& img, float exposure);
+
+// OpenEXR: R, G, B, A (half, linear), Z (float32, view distance in metres, +inf where
+// nothing was hit) and id (uint32: tree index + 1, 0 = no tree). Needs img.has_aux.
+std::vector<unsigned char> encode_exr(const render::RenderedImage& img);
+
+}  // namespace sylva::image

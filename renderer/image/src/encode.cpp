@@ -1,0 +1,77 @@
+#include "sylva/image/encode.h"
+
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imageio.h>
+
+#include <glm/gtc/packing.hpp>
+
+namespace sylva::image {
+
+namespace {
+
+// Filmic tone curve (Narkowicz's fit of ACES): keeps bright bark and sky from clipping.
+float tone(float x) { return x * (2.51f * x + 0.03f) / (x * (2.43f * x + 0.59f) + 0.14f); }
+
+std::uint8_t srgb8(float linear) {
+    const float c = std::clamp(tone(std::max(linear, 0.0f)), 0.0f, 1.0f);
+    const float s = c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
+    return static_cast<std::uint8_t>(std::lround(s * 255.0f));
+}
+
+std::vector<unsigned char> write(const char* name, const OIIO::ImageSpec& spec, const void* data) {
+    std::vector<unsigned char> bytes;
+    OIIO::Filesystem::IOVecOutput proxy(bytes);
+    auto out = OIIO::ImageOutput::create(name, &proxy);
+    if (!out) throw std::runtime_error(std::string("no OpenImageIO writer for ") + name + ": " + OIIO::geterror());
+    if (!out->open(name, spec)) throw std::runtime_error("cannot encode " + std::string(name) + ": " + out->geterror());
+    if (!out->write_image(OIIO::TypeDesc::UNKNOWN, data))
+        throw std::runtime_error("cannot encode " + std::string(name) + ": " + out->geterror());
+    if (!out->close()) throw std::runtime_error("cannot encode " + std::string(name) + ": " + out->geterror());
+    return bytes;
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> to_srgb8(const render::RenderedImage& img, float exposure) {
+    const std::size_t px = std::size_t(img.width) * img.height;
+    std::vector<std::uint8_t> out(px * 4);
+    for (std::size_t i = 0; i < px; ++i) {
+        for (int c = 0; c < 3; ++c) out[4 * i + c] = srgb8(glm::unpackHalf1x16(img.rgba_half[4 * i + c]) * exposure);
+        out[4 * i + 3] = 255;
+    }
+    return out;
+}
+
+std::vector<unsigned char> encode_png(const render::RenderedImage& img, float exposure) {
+    const auto rgba = to_srgb8(img, exposure);
+    OIIO::ImageSpec spec(static_cast<int>(img.width), static_cast<int>(img.height), 4, OIIO::TypeDesc::UINT8);
+    spec.attribute("png:compressionLevel", 6);
+    return write("frame.png", spec, rgba.data());
+}
+
+std::vector<unsigned char> encode_exr(const render::RenderedImage& img) {
+    if (!img.has_aux) throw std::invalid_argument("EXR output needs the depth and id channels (render with 1 sample)");
+    OIIO::ImageSpec spec(static_cast<int>(img.width), static_cast<int>(img.height), 6, OIIO::TypeDesc::HALF);
+    spec.channelnames = {"R", "G", "B", "A", "Z", "id"};
+    spec.channelformats = {OIIO::TypeDesc::HALF, OIIO::TypeDesc::HALF, OIIO::TypeDesc::HALF, OIIO::TypeDesc::HALF,
+                           OIIO::TypeDesc::FLOAT, OIIO::TypeDesc::UINT32};
+    spec.alpha_channel = 3;
+    spec.z_channel = 4;
+    spec.attribute("compression", "zip");
+    // Native per-channel layout: 4 halves, one float, one uint32 per pixel.
+    const std::size_t px = std::size_t(img.width) * img.height;
+    std::vector<unsigned char> data(px * 16);
+    for (std::size_t i = 0; i < px; ++i) {
+        unsigned char* d = data.data() + 16 * i;
+        std::memcpy(d, &img.rgba_half[4 * i], 8);
+        std::memcpy(d + 8, &img.depth[i], 4);
+        std::memcpy(d + 12, &img.id[i], 4);
+    }
+    return write("frame.exr", spec, data.data());
+}
+
+}  // namespace sylva::image

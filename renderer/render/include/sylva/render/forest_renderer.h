@@ -1,0 +1,83 @@
+#pragma once
+// ForestRenderer: owns the element meshes on the device, the pipelines (created and warmed
+// at construction), reusable targets and instance buffers, and draws one frame of
+// FrameInstances offscreen.
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "sylva/model/element_set.h"
+#include "sylva/model/frame_instances.h"
+#include "sylva/model/rule_set.h"
+#include "sylva/scene/forest_builder.h"
+#include "sylva/scene/scene.h"
+#include "sylva/vk/context.h"
+
+namespace sylva::render {
+
+// Largest frame: both sides ≤ 4096 (schema). At 4096² the targets and readback buffers take
+// about 0.6 GiB (1 sample) or 1 GiB (4× MSAA), within lavapipe's 2 GiB heap.
+inline constexpr std::uint32_t kMaxImageSide = 4096;
+// One storage buffer of instances must fit maxStorageBufferRange (128 MiB on lavapipe):
+// 64-byte records, so 2 097 152 element instances per frame.
+inline constexpr std::size_t kMaxInstancesPerFrame = (128u << 20) / sizeof(model::InstanceData);
+
+struct RenderedImage {
+    std::uint32_t width = 0;
+    std::uint32_t height = 0;
+    std::vector<std::uint16_t> rgba_half;  // linear RGBA, half floats, row 0 at the top
+    bool has_aux = false;                  // depth and id (only with 1 sample)
+    std::vector<float> depth;              // view distance, metres; +inf where nothing was hit
+    std::vector<std::uint32_t> id;         // tree index + 1; 0 for ground and sky
+};
+
+struct FrameStats {
+    std::string device;
+    std::string driver;
+    std::string batching;       // "instanced" or "per_element", after resolving auto
+    std::uint32_t draw_calls = 0;
+    std::uint64_t instances = 0;
+    std::uint64_t triangles = 0;
+    std::uint64_t mesh_bytes = 0;  // vertex + index buffers of the element meshes
+    double upload_ms = 0.0;
+    double gpu_ms = 0.0;        // submit to fence (record included)
+    double readback_ms = 0.0;
+};
+
+struct FrameParams {
+    scene::CameraMatrices camera;
+    scene::SceneSpec::Light light;
+    std::uint32_t width = 1280;
+    std::uint32_t height = 720;
+    std::uint32_t msaa = 1;
+    scene::Batching batching = scene::Batching::Auto;
+    float far_m = 2000.0f;
+};
+
+class ForestRenderer {
+public:
+    // Uploads the element meshes, creates and warms every pipeline. Throws VulkanError.
+    ForestRenderer(vk::Context& ctx, const model::ElementSet& elements, const model::SpeciesLibrary& species);
+    ~ForestRenderer();
+    ForestRenderer(const ForestRenderer&) = delete;
+    ForestRenderer& operator=(const ForestRenderer&) = delete;
+
+    // Draws one frame and reads it back. Throws VulkanError (device lost included) or
+    // std::invalid_argument for frames over the documented limits.
+    RenderedImage render(const model::FrameInstances& frame, const FrameParams& params, FrameStats& stats);
+
+    // What `auto` batching means on this device.
+    scene::Batching resolve(scene::Batching b) const;
+    vk::Context& context() { return ctx_; }
+
+private:
+    struct Impl;
+    vk::Context& ctx_;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace sylva::render

@@ -1,0 +1,544 @@
+#include "sylva/render/forest_renderer.h"
+
+#include <array>
+#include <chrono>
+#include <cstring>
+#include <stdexcept>
+
+#include "shaders.h"
+#include "sylva/vk/resources.h"
+
+namespace sylva::render {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
+constexpr VkFormat kColourFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
+constexpr VkFormat kDistanceFormat = VK_FORMAT_R32_SFLOAT;
+constexpr VkFormat kIdFormat = VK_FORMAT_R32_UINT;
+constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
+
+// std140 mirror of shaders/include/frame.glsl.
+struct FrameUniforms {
+    glm::mat4 view_proj;
+    glm::mat4 inv_view_proj;
+    glm::vec4 camera_pos;
+    glm::vec4 sun_dir;
+    glm::vec4 sun_colour;
+    glm::vec4 sky_colour;
+    glm::vec4 horizon_colour;
+    glm::vec4 ground;
+    glm::vec4 bark[16];
+};
+
+struct Vertex {
+    glm::vec3 position;
+    glm::vec3 normal;
+    glm::vec2 uv;
+};
+
+struct MeshRange {
+    std::uint32_t first_index = 0;
+    std::uint32_t index_count = 0;
+    std::int32_t vertex_offset = 0;
+};
+
+// Two render-target configurations: one sample with the depth and id outputs (what EXR
+// needs), or 4× MSAA colour only (resolved).
+struct Config {
+    std::uint32_t samples = 1;
+    bool aux() const { return samples == 1; }
+    bool operator<(const Config& o) const { return samples < o.samples; }
+};
+
+struct Pipelines {
+    vk::Unique<VkRenderPass> pass;
+    vk::Unique<VkPipeline> sky, ground, branch;
+};
+
+struct Targets {
+    std::uint32_t width = 0, height = 0;
+    Config config;
+    vk::Image colour, distance, id, depth, resolve;
+    vk::Unique<VkFramebuffer> framebuffer;
+    vk::Buffer colour_read, distance_read, id_read;
+};
+
+}  // namespace
+
+struct ForestRenderer::Impl {
+    vk::Context& ctx;
+    std::vector<MeshRange> meshes;
+    std::uint64_t mesh_bytes = 0;
+    vk::Buffer vertices, indices;
+    vk::Buffer uniforms;
+    vk::Buffer instances;  // host-visible, grown on demand
+    vk::Unique<VkDescriptorSetLayout> set_layout;
+    vk::Unique<VkPipelineLayout> layout;
+    vk::Unique<VkDescriptorPool> pool;
+    VkDescriptorSet set = VK_NULL_HANDLE;
+    std::map<Config, Pipelines> pipelines;
+    Targets targets;
+    std::array<glm::vec4, 16> bark{};
+
+    explicit Impl(vk::Context& c) : ctx(c) {}
+
+    vk::Unique<VkShaderModule> module(const unsigned char* code, std::size_t size) {
+        return vk::create_shader_module(ctx, reinterpret_cast<const std::uint32_t*>(code), size);
+    }
+
+    void upload_meshes(const model::ElementSet& elements) {
+        std::vector<Vertex> v;
+        std::vector<std::uint32_t> idx;
+        for (const auto& e : elements.elements()) {
+            MeshRange r;
+            r.first_index = static_cast<std::uint32_t>(idx.size());
+            r.vertex_offset = static_cast<std::int32_t>(v.size());
+            for (std::size_t i = 0; i < e.mesh.positions.size(); ++i)
+                v.push_back({e.mesh.positions[i], e.mesh.normals[i], e.mesh.uvs[i]});
+            for (const auto& q : e.mesh.quads) idx.insert(idx.end(), {q[0], q[1], q[2], q[0], q[2], q[3]});
+            r.index_count = static_cast<std::uint32_t>(idx.size()) - r.first_index;
+            meshes.push_back(r);
+        }
+        const VkDeviceSize vb = v.size() * sizeof(Vertex), ib = idx.size() * sizeof(std::uint32_t);
+        mesh_bytes = vb + ib;
+        vk::Buffer staging(ctx, vb + ib, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true);
+        std::memcpy(staging.mapped(), v.data(), vb);
+        std::memcpy(static_cast<char*>(staging.mapped()) + vb, idx.data(), ib);
+        vertices = vk::Buffer(ctx, vb, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, false);
+        indices = vk::Buffer(ctx, ib, VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, false);
+        ctx.submit_and_wait([&](VkCommandBuffer cmd) {
+            VkBufferCopy a{0, 0, vb}, b{vb, 0, ib};
+            vkCmdCopyBuffer(cmd, staging.get(), vertices.get(), 1, &a);
+            vkCmdCopyBuffer(cmd, staging.get(), indices.get(), 1, &b);
+        });
+    }
+
+    void create_layout() {
+        VkDescriptorSetLayoutBinding b[2]{};
+        b[0].binding = 0;
+        b[0].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+        b[0].descriptorCount = 1;
+        b[0].stageFlags = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+        b[1].binding = 1;
+        b[1].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+        b[1].descriptorCount = 1;
+        b[1].stageFlags = VK_SHADER_STAGE_VERTEX_BIT;
+        VkDescriptorSetLayoutCreateInfo li{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+        li.bindingCount = 2;
+        li.pBindings = b;
+        VkDescriptorSetLayout sl;
+        vk::check(vkCreateDescriptorSetLayout(ctx.device(), &li, nullptr, &sl), "vkCreateDescriptorSetLayout");
+        set_layout = {ctx.device(), sl, vkDestroyDescriptorSetLayout};
+        VkPipelineLayoutCreateInfo pi{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+        pi.setLayoutCount = 1;
+        pi.pSetLayouts = &sl;
+        VkPipelineLayout pl;
+        vk::check(vkCreatePipelineLayout(ctx.device(), &pi, nullptr, &pl), "vkCreatePipelineLayout");
+        layout = {ctx.device(), pl, vkDestroyPipelineLayout};
+        VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}, {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1}};
+        VkDescriptorPoolCreateInfo dp{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+        dp.maxSets = 1;
+        dp.poolSizeCount = 2;
+        dp.pPoolSizes = sizes;
+        VkDescriptorPool p;
+        vk::check(vkCreateDescriptorPool(ctx.device(), &dp, nullptr, &p), "vkCreateDescriptorPool");
+        pool = {ctx.device(), p, vkDestroyDescriptorPool};
+        VkDescriptorSetAllocateInfo ai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+        ai.descriptorPool = p;
+        ai.descriptorSetCount = 1;
+        ai.pSetLayouts = &sl;
+        vk::check(vkAllocateDescriptorSets(ctx.device(), &ai, &set), "vkAllocateDescriptorSets");
+        uniforms = vk::Buffer(ctx, sizeof(FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
+        ensure_instances(1024);
+    }
+
+    void ensure_instances(std::size_t count) {
+        const VkDeviceSize need = std::max<std::size_t>(count, 1) * sizeof(model::InstanceData);
+        if (instances.get() && instances.size() >= need) return;
+        VkDeviceSize cap = instances.get() ? instances.size() : 0;
+        while (cap < need) cap = std::max<VkDeviceSize>(cap * 2, 64 * 1024);
+        cap = std::min<VkDeviceSize>(cap, kMaxInstancesPerFrame * sizeof(model::InstanceData));
+        instances = vk::Buffer(ctx, cap, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+        VkDescriptorBufferInfo ub{uniforms.get(), 0, sizeof(FrameUniforms)};
+        VkDescriptorBufferInfo sb{instances.get(), 0, VK_WHOLE_SIZE};
+        VkWriteDescriptorSet w[2]{};
+        w[0].sType = w[1].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+        w[0].dstSet = w[1].dstSet = set;
+        w[0].dstBinding = 0;
+        w[0].descriptorCount = 1;
+        w[0].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+        w[0].pBufferInfo = &ub;
+        w[1].dstBinding = 1;
+        w[1].descriptorCount = 1;
+        w[1].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+        w[1].pBufferInfo = &sb;
+        vkUpdateDescriptorSets(ctx.device(), 2, w, 0, nullptr);
+    }
+
+    vk::Unique<VkRenderPass> make_pass(Config c) {
+        std::vector<VkAttachmentDescription> att;
+        std::vector<VkAttachmentReference> colour_refs;
+        const auto samples = static_cast<VkSampleCountFlagBits>(c.samples);
+        auto colour = [&](VkFormat f, bool store) {
+            VkAttachmentDescription a{};
+            a.format = f;
+            a.samples = samples;
+            a.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+            a.storeOp = store ? VK_ATTACHMENT_STORE_OP_STORE : VK_ATTACHMENT_STORE_OP_DONT_CARE;
+            a.stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+            a.stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+            a.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+            a.finalLayout = store ? VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL : VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+            colour_refs.push_back({static_cast<std::uint32_t>(att.size()), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL});
+            att.push_back(a);
+        };
+        colour(kColourFormat, c.aux());
+        if (c.aux()) {
+            colour(kDistanceFormat, true);
+            colour(kIdFormat, true);
+        }
+        VkAttachmentDescription d{};
+        d.format = kDepthFormat;
+        d.samples = samples;
+        d.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+        d.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+        d.stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+        d.stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+        d.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+        d.finalLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
+        VkAttachmentReference depth_ref{static_cast<std::uint32_t>(att.size()), VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL};
+        att.push_back(d);
+        VkAttachmentReference resolve_ref{};
+        if (!c.aux()) {
+            VkAttachmentDescription r{};
+            r.format = kColourFormat;
+            r.samples = VK_SAMPLE_COUNT_1_BIT;
+            r.loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+            r.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+            r.stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+            r.stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+            r.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+            r.finalLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+            resolve_ref = {static_cast<std::uint32_t>(att.size()), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
+            att.push_back(r);
+        }
+        VkSubpassDescription sp{};
+        sp.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
+        sp.colorAttachmentCount = static_cast<std::uint32_t>(colour_refs.size());
+        sp.pColorAttachments = colour_refs.data();
+        sp.pResolveAttachments = c.aux() ? nullptr : &resolve_ref;
+        sp.pDepthStencilAttachment = &depth_ref;
+        VkSubpassDependency deps[2]{};
+        deps[0].srcSubpass = VK_SUBPASS_EXTERNAL;
+        deps[0].dstSubpass = 0;
+        deps[0].srcStageMask = VK_PIPELINE_STAGE_TRANSFER_BIT;
+        deps[0].dstStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT;
+        deps[0].srcAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
+        deps[0].dstAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
+        deps[1].srcSubpass = 0;
+        deps[1].dstSubpass = VK_SUBPASS_EXTERNAL;
+        deps[1].srcStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
+        deps[1].dstStageMask = VK_PIPELINE_STAGE_TRANSFER_BIT;
+        deps[1].srcAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
+        deps[1].dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
+        VkRenderPassCreateInfo ri{VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO};
+        ri.attachmentCount = static_cast<std::uint32_t>(att.size());
+        ri.pAttachments = att.data();
+        ri.subpassCount = 1;
+        ri.pSubpasses = &sp;
+        ri.dependencyCount = 2;
+        ri.pDependencies = deps;
+        VkRenderPass rp;
+        vk::check(vkCreateRenderPass(ctx.device(), &ri, nullptr, &rp), "vkCreateRenderPass");
+        return {ctx.device(), rp, vkDestroyRenderPass};
+    }
+
+    vk::Unique<VkPipeline> make_pipeline(VkRenderPass pass, Config c, const unsigned char* vs, std::size_t vs_size,
+                                         const unsigned char* fs, std::size_t fs_size, bool mesh, bool depth_test) {
+        auto vm = module(vs, vs_size), fm = module(fs, fs_size);
+        VkPipelineShaderStageCreateInfo stages[2]{};
+        stages[0].sType = stages[1].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+        stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
+        stages[0].module = vm.get();
+        stages[0].pName = "main";
+        stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
+        stages[1].module = fm.get();
+        stages[1].pName = "main";
+        VkVertexInputBindingDescription binding{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX};
+        VkVertexInputAttributeDescription attrs[3] = {
+            {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
+            {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)},
+            {2, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)}};
+        VkPipelineVertexInputStateCreateInfo vi{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+        if (mesh) {
+            vi.vertexBindingDescriptionCount = 1;
+            vi.pVertexBindingDescriptions = &binding;
+            vi.vertexAttributeDescriptionCount = 3;
+            vi.pVertexAttributeDescriptions = attrs;
+        }
+        VkPipelineInputAssemblyStateCreateInfo ia{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
+        ia.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+        VkPipelineViewportStateCreateInfo vp{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
+        vp.viewportCount = 1;
+        vp.scissorCount = 1;
+        VkPipelineRasterizationStateCreateInfo rs{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
+        rs.polygonMode = VK_POLYGON_MODE_FILL;
+        // Element quads are wound counter-clockwise seen from outside; the projection flips
+        // y for Vulkan, which keeps that winding counter-clockwise on screen.
+        rs.cullMode = mesh ? VK_CULL_MODE_BACK_BIT : VK_CULL_MODE_NONE;
+        rs.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+        rs.lineWidth = 1.0f;
+        VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
+        ms.rasterizationSamples = static_cast<VkSampleCountFlagBits>(c.samples);
+        VkPipelineDepthStencilStateCreateInfo ds{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
+        ds.depthTestEnable = depth_test;
+        ds.depthWriteEnable = depth_test;
+        ds.depthCompareOp = VK_COMPARE_OP_LESS;
+        VkPipelineColorBlendAttachmentState blend[3]{};
+        // Identical states (independentBlend is optional); single-channel targets ignore
+        // the extra components.
+        for (auto& b : blend) b.colorWriteMask = 0xf;
+        VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
+        cb.attachmentCount = c.aux() ? 3u : 1u;
+        cb.pAttachments = blend;
+        VkDynamicState dyn[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+        VkPipelineDynamicStateCreateInfo dy{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
+        dy.dynamicStateCount = 2;
+        dy.pDynamicStates = dyn;
+        VkGraphicsPipelineCreateInfo gi{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
+        gi.stageCount = 2;
+        gi.pStages = stages;
+        gi.pVertexInputState = &vi;
+        gi.pInputAssemblyState = &ia;
+        gi.pViewportState = &vp;
+        gi.pRasterizationState = &rs;
+        gi.pMultisampleState = &ms;
+        gi.pDepthStencilState = &ds;
+        gi.pColorBlendState = &cb;
+        gi.pDynamicState = &dy;
+        gi.layout = layout.get();
+        gi.renderPass = pass;
+        VkPipeline p;
+        vk::check(vkCreateGraphicsPipelines(ctx.device(), VK_NULL_HANDLE, 1, &gi, nullptr, &p), "vkCreateGraphicsPipelines");
+        return {ctx.device(), p, vkDestroyPipeline};
+    }
+
+    Pipelines& pipelines_for(Config c) {
+        auto it = pipelines.find(c);
+        if (it != pipelines.end()) return it->second;
+        Pipelines p;
+        p.pass = make_pass(c);
+        const bool a = c.aux();
+        p.sky = make_pipeline(p.pass.get(), c, kSkyVert, kSkyVert_size, a ? kSkyFragAux : kSkyFrag,
+                              a ? kSkyFragAux_size : kSkyFrag_size, false, false);
+        p.ground = make_pipeline(p.pass.get(), c, kGroundVert, kGroundVert_size, a ? kGroundFragAux : kGroundFrag,
+                                 a ? kGroundFragAux_size : kGroundFrag_size, false, true);
+        p.branch = make_pipeline(p.pass.get(), c, kBranchVert, kBranchVert_size, a ? kBranchFragAux : kBranchFrag,
+                                 a ? kBranchFragAux_size : kBranchFrag_size, true, true);
+        return pipelines.emplace(c, std::move(p)).first->second;
+    }
+
+    void ensure_targets(std::uint32_t w, std::uint32_t h, Config c, VkRenderPass pass) {
+        if (targets.framebuffer && targets.width == w && targets.height == h && targets.config.samples == c.samples) return;
+        targets = Targets{};
+        targets.width = w;
+        targets.height = h;
+        targets.config = c;
+        const auto s = static_cast<VkSampleCountFlagBits>(c.samples);
+        const VkImageUsageFlags attach = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
+        std::vector<VkImageView> views;
+        targets.colour = vk::Image(ctx, {kColourFormat, w, h, attach | (c.aux() ? VkImageUsageFlags(VK_IMAGE_USAGE_TRANSFER_SRC_BIT) : VkImageUsageFlags(0)), s});
+        views.push_back(targets.colour.view());
+        if (c.aux()) {
+            targets.distance = vk::Image(ctx, {kDistanceFormat, w, h, attach | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, s});
+            targets.id = vk::Image(ctx, {kIdFormat, w, h, attach | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, s});
+            views.push_back(targets.distance.view());
+            views.push_back(targets.id.view());
+        }
+        targets.depth = vk::Image(ctx, {kDepthFormat, w, h, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, s, VK_IMAGE_ASPECT_DEPTH_BIT});
+        views.push_back(targets.depth.view());
+        if (!c.aux()) {
+            targets.resolve = vk::Image(ctx, {kColourFormat, w, h, attach | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, VK_SAMPLE_COUNT_1_BIT});
+            views.push_back(targets.resolve.view());
+        }
+        VkFramebufferCreateInfo fi{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
+        fi.renderPass = pass;
+        fi.attachmentCount = static_cast<std::uint32_t>(views.size());
+        fi.pAttachments = views.data();
+        fi.width = w;
+        fi.height = h;
+        fi.layers = 1;
+        VkFramebuffer fb;
+        vk::check(vkCreateFramebuffer(ctx.device(), &fi, nullptr, &fb), "vkCreateFramebuffer");
+        targets.framebuffer = {ctx.device(), fb, vkDestroyFramebuffer};
+        const VkDeviceSize px = VkDeviceSize(w) * h;
+        targets.colour_read = vk::Buffer(ctx, px * 8, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+        if (c.aux()) {
+            targets.distance_read = vk::Buffer(ctx, px * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+            targets.id_read = vk::Buffer(ctx, px * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+        }
+    }
+
+    void write_uniforms(const FrameParams& p) {
+        FrameUniforms u{};
+        u.view_proj = p.camera.proj * p.camera.view;
+        u.inv_view_proj = glm::inverse(u.view_proj);
+        u.camera_pos = glm::vec4(p.camera.position, 1.0f);
+        u.sun_dir = glm::vec4(p.light.sun_direction, p.light.sun_intensity);
+        u.sun_colour = glm::vec4(p.light.sun_colour, 0.0f);
+        u.sky_colour = glm::vec4(p.light.sky_colour, p.light.ambient);
+        u.horizon_colour = glm::vec4(p.light.horizon_colour, p.light.haze);
+        u.ground = glm::vec4(p.light.ground_colour, p.far_m * 0.9f);
+        for (std::size_t i = 0; i < 16; ++i) u.bark[i] = bark[i];
+        std::memcpy(uniforms.mapped(), &u, sizeof u);
+    }
+};
+
+ForestRenderer::ForestRenderer(vk::Context& ctx, const model::ElementSet& elements, const model::SpeciesLibrary& species)
+    : ctx_(ctx), impl_(std::make_unique<Impl>(ctx)) {
+    impl_->upload_meshes(elements);
+    impl_->create_layout();
+    for (std::size_t i = 0; i < species.species().size() && i < 16; ++i)
+        impl_->bark[i] = glm::vec4(species.species()[i].bark_colour, 1.0f);
+    // Create and warm both configurations: lavapipe compiles shaders on first use, which
+    // must not land on a request.
+    model::FrameInstances none;
+    FrameParams p;
+    p.width = p.height = 32;
+    p.camera.proj = glm::mat4(1.0f);
+    p.light.sun_direction = glm::vec3(0, 1, 0);
+    FrameStats s;
+    for (std::uint32_t samples : {4u, 1u}) {
+        p.msaa = samples;
+        render(none, p, s);
+    }
+}
+
+ForestRenderer::~ForestRenderer() = default;
+
+scene::Batching ForestRenderer::resolve(scene::Batching b) const {
+    if (b != scene::Batching::Auto) return b;
+    // lavapipe ran one draw per instance about 3× faster than one instanced draw for
+    // meshes a few dozen pixels large (docs: lavapipe facts); GPUs prefer instancing.
+    return ctx_.info().is_cpu ? scene::Batching::PerElement : scene::Batching::Instanced;
+}
+
+RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const FrameParams& p, FrameStats& stats) {
+    Impl& m = *impl_;
+    if (p.width == 0 || p.height == 0 || p.width > kMaxImageSide || p.height > kMaxImageSide)
+        throw std::invalid_argument("image size must be 1 to " + std::to_string(kMaxImageSide) + " pixels a side");
+    if (p.msaa != 1 && p.msaa != 4) throw std::invalid_argument("msaa must be 1 or 4");
+    const auto& inst = frame.instances();
+    if (inst.size() > kMaxInstancesPerFrame)
+        throw std::invalid_argument("the frame has " + std::to_string(inst.size()) + " element instances, more than the " +
+                                    std::to_string(kMaxInstancesPerFrame) + " one frame can hold");
+    const Config config{p.msaa};
+    Pipelines& pipes = m.pipelines_for(config);
+    m.ensure_targets(p.width, p.height, config, pipes.pass.get());
+
+    auto t0 = Clock::now();
+    m.ensure_instances(inst.size());
+    if (!inst.empty()) std::memcpy(m.instances.mapped(), inst.data(), inst.size() * sizeof(model::InstanceData));
+    m.write_uniforms(p);
+    stats.upload_ms = ms_since(t0);
+
+    const scene::Batching batching = resolve(p.batching);
+    stats.device = ctx_.info().name;
+    stats.driver = ctx_.info().driver;
+    stats.batching = batching == scene::Batching::Instanced ? "instanced" : "per_element";
+    stats.instances = inst.size();
+    stats.mesh_bytes = m.mesh_bytes;
+    stats.draw_calls = 2;  // sky, ground
+    stats.triangles = 1 + 2;
+    const auto& ranges = frame.ranges();
+    for (std::size_t e = 0; e < ranges.size() && e < m.meshes.size(); ++e) {
+        if (!ranges[e].count) continue;
+        stats.draw_calls += batching == scene::Batching::Instanced ? 1u : ranges[e].count;
+        stats.triangles += std::uint64_t(m.meshes[e].index_count / 3) * ranges[e].count;
+    }
+
+    Targets& t = m.targets;
+    t0 = Clock::now();
+    ctx_.submit_and_wait([&](VkCommandBuffer cmd) {
+        VkClearValue clears[5]{};
+        std::uint32_t n = 0;
+        clears[n++].color = {{0.0f, 0.0f, 0.0f, 1.0f}};
+        if (config.aux()) {
+            clears[n++].color.float32[0] = std::numeric_limits<float>::infinity();
+            clears[n++].color.uint32[0] = 0;
+        }
+        clears[n++].depthStencil = {1.0f, 0};
+        if (!config.aux()) clears[n++].color = {{0.0f, 0.0f, 0.0f, 1.0f}};
+        VkRenderPassBeginInfo bi{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
+        bi.renderPass = pipes.pass.get();
+        bi.framebuffer = t.framebuffer.get();
+        bi.renderArea = {{0, 0}, {p.width, p.height}};
+        bi.clearValueCount = n;
+        bi.pClearValues = clears;
+        vkCmdBeginRenderPass(cmd, &bi, VK_SUBPASS_CONTENTS_INLINE);
+        VkViewport vp{0.0f, 0.0f, float(p.width), float(p.height), 0.0f, 1.0f};
+        VkRect2D sc{{0, 0}, {p.width, p.height}};
+        vkCmdSetViewport(cmd, 0, 1, &vp);
+        vkCmdSetScissor(cmd, 0, 1, &sc);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.layout.get(), 0, 1, &m.set, 0, nullptr);
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipes.sky.get());
+        vkCmdDraw(cmd, 3, 1, 0, 0);
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipes.ground.get());
+        vkCmdDraw(cmd, 6, 1, 0, 0);
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipes.branch.get());
+        VkDeviceSize zero = 0;
+        VkBuffer vb = m.vertices.get();
+        vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
+        vkCmdBindIndexBuffer(cmd, m.indices.get(), 0, VK_INDEX_TYPE_UINT32);
+        for (std::size_t e = 0; e < ranges.size() && e < m.meshes.size(); ++e) {
+            const auto& r = ranges[e];
+            const auto& mesh = m.meshes[e];
+            if (!r.count) continue;
+            if (batching == scene::Batching::Instanced) {
+                vkCmdDrawIndexed(cmd, mesh.index_count, r.count, mesh.first_index, mesh.vertex_offset, r.first);
+            } else {
+                for (std::uint32_t i = 0; i < r.count; ++i)
+                    vkCmdDrawIndexed(cmd, mesh.index_count, 1, mesh.first_index, mesh.vertex_offset, r.first + i);
+            }
+        }
+        vkCmdEndRenderPass(cmd);
+        VkBufferImageCopy region{};
+        region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        region.imageExtent = {p.width, p.height, 1};
+        vkCmdCopyImageToBuffer(cmd, config.aux() ? t.colour.get() : t.resolve.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                               t.colour_read.get(), 1, &region);
+        if (config.aux()) {
+            vkCmdCopyImageToBuffer(cmd, t.distance.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, t.distance_read.get(), 1, &region);
+            vkCmdCopyImageToBuffer(cmd, t.id.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, t.id_read.get(), 1, &region);
+        }
+        VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+        mb.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+        mb.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+        vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
+    });
+    stats.gpu_ms = ms_since(t0);
+
+    t0 = Clock::now();
+    RenderedImage img;
+    img.width = p.width;
+    img.height = p.height;
+    const std::size_t px = std::size_t(p.width) * p.height;
+    img.rgba_half.resize(px * 4);
+    std::memcpy(img.rgba_half.data(), t.colour_read.mapped(), px * 8);
+    img.has_aux = config.aux();
+    if (img.has_aux) {
+        img.depth.resize(px);
+        img.id.resize(px);
+        std::memcpy(img.depth.data(), t.distance_read.mapped(), px * 4);
+        std::memcpy(img.id.data(), t.id_read.mapped(), px * 4);
+    }
+    stats.readback_ms = ms_since(t0);
+    return img;
+}
+
+}  // namespace sylva::render

@@ -1,0 +1,17 @@
+#pragma once
+// SPIR-V embedded at build time (renderer/render/CMakeLists.txt).
+#include <cstddef>
+
+#define SYLVA_SHADER(name)                    \
+    extern const unsigned char name[];        \
+    extern const std::size_t name##_size;
+SYLVA_SHADER(kBranchVert)
+SYLVA_SHADER(kBranchFragAux)
+SYLVA_SHADER(kBranchFrag)
+SYLVA_SHADER(kGroundVert)
+SYLVA_SHADER(kGroundFragAux)
+SYLVA_SHADER(kGroundFrag)
+SYLVA_SHADER(kSkyVert)
+SYLVA_SHADER(kSkyFragAux)
+SYLVA_SHADER(kSkyFrag)
+#undef SYLVA_SHADER

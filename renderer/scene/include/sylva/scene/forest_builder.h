@@ -1,0 +1,38 @@
+#pragma once
+// From a SceneSpec to a grown forest and a camera: planting, growing every tree, framing.
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "sylva/model/forest.h"
+#include "sylva/model/growth.h"
+#include "sylva/model/rule_set.h"
+#include "sylva/scene/scene.h"
+
+namespace sylva::scene {
+
+struct Forest {
+    std::vector<model::TreePlacement> placements;
+    std::vector<model::Tree> trees;
+    std::size_t elements = 0;
+};
+
+// Refuses unknown species (field /forest/species/i/name) and areas too small for the trees
+// (field /forest/trees) with SceneError.
+Forest build_forest(const SceneSpec& spec, const model::ElementSet& elements,
+                    const model::SpeciesLibrary& species);
+
+struct CameraMatrices {
+    glm::mat4 view{1.0f};
+    glm::mat4 proj{1.0f};  // Vulkan clip space: y down, depth 0..1
+    glm::vec3 position{0.0f};
+    glm::vec3 target{0.0f};
+};
+
+// The scene's camera, or the automatic framing of the given world bounds: looking at the
+// bounds' centre (at 40 % of their height) from the south-west, 15° above the horizon, far
+// enough that the footprint's half diagonal fits the horizontal field of view and 3/4 of
+// the height fits the vertical one, plus 30 % of the half diagonal.
+CameraMatrices resolve_camera(const SceneSpec& spec, const glm::vec3& bounds_min, const glm::vec3& bounds_max);
+
+}  // namespace sylva::scene

@@ -1,0 +1,91 @@
+#pragma once
+// SceneSpec: a validated scene request (schema/scene.schema.json) with its defaults applied.
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/glm.hpp>
+#include <nlohmann/json.hpp>
+
+#include "sylva/scene/json_schema.h"
+
+namespace sylva::scene {
+
+// Limits that the schema cannot express alone, documented in the README.
+inline constexpr std::size_t kMaxJsonDepth = 32;
+
+enum class OutputFormat : std::uint8_t { Unset, Png, Exr };
+enum class Batching : std::uint8_t { Instanced, PerElement, Auto };
+
+struct SpeciesShare {
+    std::string name;
+    float weight = 1.0f;
+};
+
+struct SceneSpec {
+    std::uint32_t seed = 1;
+    struct Forest {
+        std::uint32_t trees = 12;
+        float spacing_m = 5.0f;
+        bool has_area = false;
+        float width_m = 0.0f;
+        float depth_m = 0.0f;
+        std::vector<SpeciesShare> species;
+    } forest;
+    struct Camera {
+        bool automatic = true;  // no position/target given: frame the forest
+        glm::vec3 position{0.0f};
+        glm::vec3 target{0.0f};
+        glm::vec3 up{0.0f, 1.0f, 0.0f};
+        float fov_deg = 45.0f;
+        float near_m = 0.1f;
+        float far_m = 2000.0f;
+    } camera;
+    struct Light {
+        glm::vec3 sun_direction{0.0f, 1.0f, 0.0f};  // normalised, toward the sun
+        glm::vec3 sun_colour{1.0f};
+        float sun_intensity = 3.0f;
+        glm::vec3 sky_colour{0.3f, 0.5f, 0.9f};
+        glm::vec3 horizon_colour{0.7f, 0.8f, 0.9f};
+        float ambient = 0.5f;
+        glm::vec3 ground_colour{0.1f, 0.2f, 0.05f};
+        float haze = 0.004f;
+    } light;
+    struct Image {
+        std::uint32_t width = 1280;
+        std::uint32_t height = 720;
+        std::uint32_t msaa = 1;
+        float exposure = 1.0f;
+    } image;
+    OutputFormat format = OutputFormat::Unset;
+    Batching batching = Batching::Auto;
+
+    // The request in canonical form (defaults applied, keys sorted): equal scenes give
+    // equal text. Used for caching and ETags.
+    std::string canonical;
+};
+
+// A refused scene: every issue names its field (a JSON pointer) and what is allowed.
+class SceneError : public std::runtime_error {
+public:
+    explicit SceneError(std::vector<SchemaIssue> issues);
+    SceneError(const std::string& field, const std::string& message)
+        : SceneError(std::vector<SchemaIssue>{{field, message}}) {}
+    const std::vector<SchemaIssue>& issues() const { return issues_; }
+
+private:
+    std::vector<SchemaIssue> issues_;
+};
+
+// The embedded schema file.
+const JsonSchema& scene_schema();
+std::string_view scene_schema_text();
+
+// Parses JSON text (refusing malformed JSON, depth over kMaxJsonDepth, NaN/Infinity) and
+// validates it. Throws SceneError.
+SceneSpec parse_scene(std::string_view json_text);
+SceneSpec parse_scene_json(const nlohmann::json& doc);
+
+}  // namespace sylva::scene

@@ -1,0 +1,74 @@
+#include "sylva/scene/forest_builder.h"
+
+#include <cmath>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "sylva/model/error.h"
+
+namespace sylva::scene {
+
+Forest build_forest(const SceneSpec& spec, const model::ElementSet& elements, const model::SpeciesLibrary& species) {
+    model::ForestSpec fs;
+    fs.seed = spec.seed;
+    fs.trees = spec.forest.trees;
+    fs.width_m = spec.forest.width_m;
+    fs.depth_m = spec.forest.depth_m;
+    fs.min_spacing_m = spec.forest.spacing_m;
+    for (std::size_t i = 0; i < spec.forest.species.size(); ++i) {
+        const int s = species.find(spec.forest.species[i].name);
+        if (s < 0) {
+            std::string list;
+            for (const auto& n : species.names()) list += (list.empty() ? "" : ", ") + n;
+            throw SceneError("/forest/species/" + std::to_string(i) + "/name",
+                             "unknown species '" + spec.forest.species[i].name + "' (known: " + list + ")");
+        }
+        fs.species.push_back({s, spec.forest.species[i].weight});
+    }
+    Forest f;
+    try {
+        f.placements = model::plant_forest(fs);
+    } catch (const model::ModelError& e) {
+        throw SceneError("/forest/trees", e.what());
+    }
+    f.trees.reserve(f.placements.size());
+    for (const auto& p : f.placements) {
+        f.trees.push_back(model::grow_tree(elements, species.species()[static_cast<std::size_t>(p.species)], p.species, p.seed));
+        f.elements += f.trees.back().instances.size();
+    }
+    return f;
+}
+
+CameraMatrices resolve_camera(const SceneSpec& spec, const glm::vec3& lo, const glm::vec3& hi) {
+    CameraMatrices c;
+    const float aspect = static_cast<float>(spec.image.width) / static_cast<float>(spec.image.height);
+    const float fov = glm::radians(spec.camera.fov_deg);
+    if (spec.camera.automatic) {
+        const glm::vec3 centre = 0.5f * (lo + hi);
+        const glm::vec3 target(centre.x, lo.y + 0.4f * (hi.y - lo.y), centre.z);
+        // Fit the footprint's half diagonal into the horizontal field of view and the
+        // height into the vertical one.
+        const float footprint = std::max(1.0f, 0.5f * glm::length(glm::vec2(hi.x - lo.x, hi.z - lo.z)));
+        const float hfov = 2.0f * std::atan(std::tan(0.5f * fov) * aspect);
+        const float dist = std::max(footprint / std::tan(0.5f * hfov), 0.75f * (hi.y - lo.y) / std::tan(0.5f * fov));
+        const float elevation = glm::radians(15.0f);
+        const glm::vec3 dir = glm::normalize(glm::vec3(-std::cos(elevation) * 0.70710678f, std::sin(elevation),
+                                                       -std::cos(elevation) * 0.70710678f));
+        c.target = target;
+        c.position = target + dir * (dist + footprint * 0.3f);
+    } else {
+        c.position = spec.camera.position;
+        c.target = spec.camera.target;
+    }
+    c.view = glm::lookAt(c.position, c.target, glm::normalize(spec.camera.up));
+    c.proj = glm::perspective(fov, aspect, spec.camera.near_m, spec.camera.far_m);
+    c.proj[1][1] *= -1.0f;  // Vulkan's y points down; glm's depth is [-1, 1] unless told
+    // Map OpenGL depth [-1, 1] to Vulkan [0, 1].
+    glm::mat4 fix(1.0f);
+    fix[2][2] = 0.5f;
+    fix[3][2] = 0.5f;
+    c.proj = fix * c.proj;
+    return c;
+}
+
+}  // namespace sylva::scene

@@ -1,0 +1,147 @@
+#include "sylva/scene/scene.h"
+
+#include <cmath>
+
+extern const unsigned char kSceneSchemaText[];
+
+namespace sylva::scene {
+
+using nlohmann::json;
+
+namespace {
+
+std::string join(const std::vector<SchemaIssue>& issues) {
+    std::string s;
+    for (const auto& i : issues) s += (s.empty() ? "" : "; ") + i.field + ": " + i.message;
+    return s;
+}
+
+glm::vec3 vec3(const json& j) {
+    return {j[0].get<float>(), j[1].get<float>(), j[2].get<float>()};
+}
+
+std::size_t depth_of(const json& j) {
+    std::size_t d = 0;
+    if (j.is_structured())
+        for (const auto& v : j) d = std::max(d, depth_of(v));
+    return d + (j.is_structured() ? 1 : 0);
+}
+
+}  // namespace
+
+SceneError::SceneError(std::vector<SchemaIssue> issues)
+    : std::runtime_error(join(issues)), issues_(std::move(issues)) {}
+
+std::string_view scene_schema_text() { return reinterpret_cast<const char*>(kSceneSchemaText); }
+
+const JsonSchema& scene_schema() {
+    static const JsonSchema schema(json::parse(scene_schema_text()));
+    return schema;
+}
+
+SceneSpec parse_scene(std::string_view text) {
+    // The parser's own recursion is bounded by a callback that refuses deep nesting before
+    // it is built.
+    std::size_t depth = 0;
+    bool too_deep = false;
+    json doc;
+    try {
+        doc = json::parse(
+            text.begin(), text.end(),
+            [&](int d, json::parse_event_t ev, json&) {
+                if (ev == json::parse_event_t::object_start || ev == json::parse_event_t::array_start) {
+                    depth = static_cast<std::size_t>(d) + 1;
+                    if (depth > kMaxJsonDepth) too_deep = true;
+                }
+                return !too_deep;
+            },
+            true, false);
+    } catch (const json::parse_error& e) {
+        if (too_deep)
+            throw SceneError({{"/", "JSON nesting deeper than " + std::to_string(kMaxJsonDepth) + " levels"}});
+        throw SceneError({{"/", "malformed JSON at byte " + std::to_string(e.byte) + ": " +
+                                    std::string(e.what()).substr(std::string(e.what()).find(':') + 2)}});
+    }
+    if (too_deep)
+        throw SceneError({{"/", "JSON nesting deeper than " + std::to_string(kMaxJsonDepth) + " levels"}});
+    return parse_scene_json(doc);
+}
+
+SceneSpec parse_scene_json(const json& input) {
+    if (depth_of(input) > kMaxJsonDepth)
+        throw SceneError({{"/", "JSON nesting deeper than " + std::to_string(kMaxJsonDepth) + " levels"}});
+    auto issues = scene_schema().validate(input);
+    if (!issues.empty()) throw SceneError(std::move(issues));
+    const json j = scene_schema().with_defaults(input);
+
+    SceneSpec s;
+    s.seed = j["seed"].get<std::uint32_t>();
+    const auto& f = j["forest"];
+    s.forest.trees = f["trees"].get<std::uint32_t>();
+    s.forest.spacing_m = f["spacing"].get<float>();
+    if (f.contains("area")) {
+        s.forest.has_area = true;
+        s.forest.width_m = f["area"]["width"].get<float>();
+        s.forest.depth_m = f["area"]["depth"].get<float>();
+    } else {
+        const float side = 1.6f * s.forest.spacing_m * std::sqrt(static_cast<float>(s.forest.trees));
+        s.forest.width_m = side;
+        s.forest.depth_m = side;
+    }
+    for (const auto& sp : f["species"]) s.forest.species.push_back({sp["name"], sp["weight"].get<float>()});
+
+    const auto& c = j["camera"];
+    const bool has_pos = c.contains("position"), has_target = c.contains("target");
+    if (has_pos != has_target)
+        issues.push_back({has_pos ? "/camera/target" : "/camera/position",
+                          "camera position and target go together: give both or neither"});
+    s.camera.automatic = !has_pos;
+    if (has_pos) s.camera.position = vec3(c["position"]);
+    if (has_target) s.camera.target = vec3(c["target"]);
+    s.camera.up = vec3(c["up"]);
+    s.camera.fov_deg = c["fov_deg"].get<float>();
+    s.camera.near_m = c["near"].get<float>();
+    s.camera.far_m = c["far"].get<float>();
+    if (!(s.camera.far_m > s.camera.near_m))
+        issues.push_back({"/camera/far", "must be greater than near (" + std::to_string(s.camera.near_m) + ")"});
+    if (glm::length(s.camera.up) < 1e-6f) issues.push_back({"/camera/up", "must not be the zero vector"});
+    if (has_pos && has_target) {
+        const glm::vec3 d = s.camera.target - s.camera.position;
+        if (glm::length(d) < 1e-4f)
+            issues.push_back({"/camera/target", "must differ from the camera position"});
+        else if (glm::length(glm::cross(glm::normalize(d), glm::normalize(s.camera.up))) < 1e-4f)
+            issues.push_back({"/camera/up", "must not be parallel to the view direction"});
+    }
+
+    const auto& l = j["light"];
+    const glm::vec3 sun = vec3(l["sun_direction"]);
+    if (glm::length(sun) < 1e-6f) issues.push_back({"/light/sun_direction", "must not be the zero vector"});
+    else s.light.sun_direction = glm::normalize(sun);
+    s.light.sun_colour = vec3(l["sun_colour"]);
+    s.light.sun_intensity = l["sun_intensity"].get<float>();
+    s.light.sky_colour = vec3(l["sky_colour"]);
+    s.light.horizon_colour = vec3(l["horizon_colour"]);
+    s.light.ambient = l["ambient"].get<float>();
+    s.light.ground_colour = vec3(l["ground_colour"]);
+    s.light.haze = l["haze"].get<float>();
+
+    const auto& im = j["image"];
+    s.image.width = im["width"].get<std::uint32_t>();
+    s.image.height = im["height"].get<std::uint32_t>();
+    s.image.msaa = im["msaa"].get<std::uint32_t>();
+    s.image.exposure = im["exposure"].get<float>();
+
+    const auto& o = j["output"];
+    if (o.contains("format")) s.format = o["format"] == "exr" ? OutputFormat::Exr : OutputFormat::Png;
+    if (s.format == OutputFormat::Exr && s.image.msaa != 1)
+        issues.push_back({"/image/msaa", "must be 1 for exr output (its depth and tree-id channels need one sample per pixel)"});
+
+    const std::string b = j["quality"]["batching"];
+    s.batching = b == "instanced" ? Batching::Instanced : b == "per_element" ? Batching::PerElement : Batching::Auto;
+
+    if (!issues.empty()) throw SceneError(std::move(issues));
+    s.canonical = j.dump();
+    return s;
+}
+
+}  // namespace sylva::scene

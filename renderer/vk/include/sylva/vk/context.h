@@ -1,0 +1,89 @@
+#pragma once
+// The headless Vulkan context: instance, one physical device, one device with a graphics
+// queue, a command pool. No window, no swapchain. Owns their lifetime; everything created
+// from it must be destroyed before it.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <vulkan/vulkan.h>
+
+#include "sylva/vk/error.h"
+
+namespace sylva::vk {
+
+struct DeviceInfo {
+    std::string name;
+    std::string driver;     // driver name and version as the driver reports them
+    std::string type;       // "cpu", "discrete-gpu", ...
+    std::uint32_t api_version = 0;
+    bool is_cpu = false;
+    bool tessellation = false;
+    bool pipeline_statistics = false;
+    bool multi_draw_indirect = false;
+    VkPhysicalDeviceLimits limits{};
+    std::uint64_t heap_bytes = 0;  // largest device-local heap
+};
+
+struct ContextOptions {
+    // Name substring or index of the device; empty: $SYLVA_DEVICE, else prefer a GPU and
+    // fall back to a CPU device (lavapipe).
+    std::string device;
+    // Enables VK_LAYER_KHRONOS_validation; messages of severity warning or error are
+    // collected (validation_problems()).
+    bool validation = false;
+};
+
+class Context {
+public:
+    // Throws VulkanError, or std::runtime_error("no Vulkan device ...") naming what exists.
+    static std::unique_ptr<Context> create(const ContextOptions& options);
+    // Names of the devices the loader sees, "index: name (type)".
+    static std::vector<std::string> list_devices();
+    ~Context();
+    Context(const Context&) = delete;
+    Context& operator=(const Context&) = delete;
+
+    VkInstance instance() const { return instance_; }
+    VkPhysicalDevice physical() const { return physical_; }
+    VkDevice device() const { return device_; }
+    VkQueue queue() const { return queue_; }
+    std::uint32_t queue_family() const { return queue_family_; }
+    VkCommandPool command_pool() const { return pool_; }
+    const DeviceInfo& info() const { return info_; }
+
+    // A memory type index with these properties among `type_bits`; throws if none.
+    std::uint32_t memory_type(std::uint32_t type_bits, VkMemoryPropertyFlags props) const;
+
+    // Records with `record` into a fresh primary command buffer, submits it and waits.
+    void submit_and_wait(const std::function<void(VkCommandBuffer)>& record);
+
+    // Validation messages of severity warning or error since the last clear.
+    std::vector<std::string> validation_problems() const;
+    void clear_validation_problems();
+    bool validation_enabled() const { return messenger_ != VK_NULL_HANDLE; }
+
+private:
+    Context() = default;
+    static VKAPI_ATTR VkBool32 VKAPI_CALL on_message(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
+                                                     VkDebugUtilsMessageTypeFlagsEXT types,
+                                                     const VkDebugUtilsMessengerCallbackDataEXT* data,
+                                                     void* user);
+    VkInstance instance_ = VK_NULL_HANDLE;
+    VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
+    VkPhysicalDevice physical_ = VK_NULL_HANDLE;
+    VkDevice device_ = VK_NULL_HANDLE;
+    VkQueue queue_ = VK_NULL_HANDLE;
+    std::uint32_t queue_family_ = 0;
+    VkCommandPool pool_ = VK_NULL_HANDLE;
+    VkFence fence_ = VK_NULL_HANDLE;
+    DeviceInfo info_;
+    VkPhysicalDeviceMemoryProperties memory_{};
+    mutable std::mutex messages_mutex_;
+    std::vector<std::string> problems_;
+};
+
+}  // namespace sylva::vk

@@ -1,0 +1,122 @@
+#include "sylva/vk/resources.h"
+
+namespace sylva::vk {
+
+namespace {
+VkDeviceMemory allocate(const Context& ctx, const VkMemoryRequirements& req, VkMemoryPropertyFlags props,
+                        const char* what) {
+    VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+    ai.allocationSize = req.size;
+    ai.memoryTypeIndex = ctx.memory_type(req.memoryTypeBits, props);
+    VkDeviceMemory mem = VK_NULL_HANDLE;
+    check(vkAllocateMemory(ctx.device(), &ai, nullptr, &mem), what);
+    return mem;
+}
+}  // namespace
+
+Buffer::Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, bool host_visible)
+    : device_(ctx.device()), size_(size) {
+    VkBufferCreateInfo bi{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+    bi.size = size;
+    bi.usage = usage;
+    bi.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+    check(vkCreateBuffer(device_, &bi, nullptr, &buffer_), "vkCreateBuffer");
+    try {
+        VkMemoryRequirements req;
+        vkGetBufferMemoryRequirements(device_, buffer_, &req);
+        const VkMemoryPropertyFlags props = host_visible
+                                                ? VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT
+                                                : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT;
+        memory_ = allocate(ctx, req, props, "vkAllocateMemory (buffer)");
+        check(vkBindBufferMemory(device_, buffer_, memory_, 0), "vkBindBufferMemory");
+        if (host_visible) check(vkMapMemory(device_, memory_, 0, VK_WHOLE_SIZE, 0, &mapped_), "vkMapMemory");
+    } catch (...) {
+        release();
+        throw;
+    }
+}
+
+Buffer::~Buffer() { release(); }
+
+Buffer& Buffer::operator=(Buffer&& o) noexcept {
+    if (this != &o) {
+        release();
+        device_ = o.device_;
+        buffer_ = std::exchange(o.buffer_, VK_NULL_HANDLE);
+        memory_ = std::exchange(o.memory_, VK_NULL_HANDLE);
+        size_ = std::exchange(o.size_, 0);
+        mapped_ = std::exchange(o.mapped_, nullptr);
+    }
+    return *this;
+}
+
+void Buffer::release() {
+    if (buffer_) vkDestroyBuffer(device_, buffer_, nullptr);
+    if (memory_) vkFreeMemory(device_, memory_, nullptr);
+    buffer_ = VK_NULL_HANDLE;
+    memory_ = VK_NULL_HANDLE;
+    mapped_ = nullptr;
+}
+
+Image::Image(const Context& ctx, const ImageDesc& desc) : device_(ctx.device()), desc_(desc) {
+    VkImageCreateInfo ii{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
+    ii.imageType = VK_IMAGE_TYPE_2D;
+    ii.format = desc.format;
+    ii.extent = {desc.width, desc.height, 1};
+    ii.mipLevels = 1;
+    ii.arrayLayers = 1;
+    ii.samples = desc.samples;
+    ii.tiling = VK_IMAGE_TILING_OPTIMAL;
+    ii.usage = desc.usage;
+    ii.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+    check(vkCreateImage(device_, &ii, nullptr, &image_), "vkCreateImage");
+    try {
+        VkMemoryRequirements req;
+        vkGetImageMemoryRequirements(device_, image_, &req);
+        memory_ = allocate(ctx, req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, "vkAllocateMemory (image)");
+        check(vkBindImageMemory(device_, image_, memory_, 0), "vkBindImageMemory");
+        VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+        vi.image = image_;
+        vi.viewType = VK_IMAGE_VIEW_TYPE_2D;
+        vi.format = desc.format;
+        vi.subresourceRange = {desc.aspect, 0, 1, 0, 1};
+        check(vkCreateImageView(device_, &vi, nullptr, &view_), "vkCreateImageView");
+    } catch (...) {
+        release();
+        throw;
+    }
+}
+
+Image::~Image() { release(); }
+
+Image& Image::operator=(Image&& o) noexcept {
+    if (this != &o) {
+        release();
+        device_ = o.device_;
+        image_ = std::exchange(o.image_, VK_NULL_HANDLE);
+        memory_ = std::exchange(o.memory_, VK_NULL_HANDLE);
+        view_ = std::exchange(o.view_, VK_NULL_HANDLE);
+        desc_ = o.desc_;
+    }
+    return *this;
+}
+
+void Image::release() {
+    if (view_) vkDestroyImageView(device_, view_, nullptr);
+    if (image_) vkDestroyImage(device_, image_, nullptr);
+    if (memory_) vkFreeMemory(device_, memory_, nullptr);
+    view_ = VK_NULL_HANDLE;
+    image_ = VK_NULL_HANDLE;
+    memory_ = VK_NULL_HANDLE;
+}
+
+Unique<VkShaderModule> create_shader_module(const Context& ctx, const std::uint32_t* code, std::size_t bytes) {
+    VkShaderModuleCreateInfo ci{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+    ci.codeSize = bytes;
+    ci.pCode = code;
+    VkShaderModule m = VK_NULL_HANDLE;
+    check(vkCreateShaderModule(ctx.device(), &ci, nullptr, &m), "vkCreateShaderModule");
+    return {ctx.device(), m, vkDestroyShaderModule};
+}
+
+}  // namespace sylva::vk

@@ -1,0 +1,37 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// Grass and soil: albedo varied by value noise on world xz, lit like the branches.
+#include "include/frame.glsl"
+#include "include/lighting.glsl"
+
+layout(location = 0) in vec3 v_world;
+
+layout(location = 0) out vec4 out_colour;
+#ifdef SYLVA_AUX
+layout(location = 1) out float out_depth;
+layout(location = 2) out uint out_id;
+#endif
+
+float value_noise(vec2 p) {
+    vec2 i = floor(p), f = fract(p);
+    vec2 u = f * f * (3.0 - 2.0 * f);
+    uint x = uint(int(i.x) + 65536), y = uint(int(i.y) + 65536);
+    float a = hash01(x * 73856093u ^ y * 19349663u);
+    float b = hash01((x + 1u) * 73856093u ^ y * 19349663u);
+    float c = hash01(x * 73856093u ^ (y + 1u) * 19349663u);
+    float d = hash01((x + 1u) * 73856093u ^ (y + 1u) * 19349663u);
+    return mix(mix(a, b, u.x), mix(c, d, u.x), u.y);
+}
+
+void main() {
+    vec2 p = v_world.xz;
+    float n = 0.55 * value_noise(p * 0.35) + 0.3 * value_noise(p * 1.7) + 0.15 * value_noise(p * 7.0);
+    vec3 soil = vec3(0.16, 0.12, 0.07);
+    vec3 albedo = mix(frame.ground.rgb * 0.75, mix(frame.ground.rgb * 1.25, soil, 0.35), n);
+    vec3 c = shade(albedo, vec3(0.0, 1.0, 0.0), 1.0);
+    out_colour = vec4(apply_haze(c, v_world), 1.0);
+#ifdef SYLVA_AUX
+    out_depth = length(v_world - frame.camera_pos.xyz);
+    out_id = 0u;
+#endif
+}

@@ -1,0 +1,12 @@
+// Per-frame constants, shared by every pipeline (renderer/render/src/frame_uniforms.h).
+layout(set = 0, binding = 0, std140) uniform Frame {
+    mat4 view_proj;
+    mat4 inv_view_proj;
+    vec4 camera_pos;      // xyz
+    vec4 sun_dir;         // xyz toward the sun (normalised), w intensity
+    vec4 sun_colour;      // rgb
+    vec4 sky_colour;      // rgb zenith, w ambient strength
+    vec4 horizon_colour;  // rgb, w haze density per metre
+    vec4 ground;          // rgb albedo, w half size of the ground quad
+    vec4 bark[16];        // per species: rgb bark base colour
+} frame;

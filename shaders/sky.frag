@@ -1,0 +1,22 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+#include "include/frame.glsl"
+#include "include/lighting.glsl"
+
+layout(location = 0) in vec2 v_ndc;
+
+layout(location = 0) out vec4 out_colour;
+#ifdef SYLVA_AUX
+layout(location = 1) out float out_depth;
+layout(location = 2) out uint out_id;
+#endif
+
+void main() {
+    vec4 far_point = frame.inv_view_proj * vec4(v_ndc, 1.0, 1.0);
+    vec3 dir = normalize(far_point.xyz / far_point.w - frame.camera_pos.xyz);
+    out_colour = vec4(sky_radiance(dir), 1.0);
+#ifdef SYLVA_AUX
+    out_depth = uintBitsToFloat(0x7f800000u);  // +infinity: nothing there
+    out_id = 0u;
+#endif
+}
