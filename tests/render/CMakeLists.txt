@@ -1,0 +1,26 @@
+# Render tests: lavapipe (or the device in $SYLVA_DEVICE), Vulkan validation layers on; any
+# validation warning or error fails the test. Label "render".
+add_executable(sylva_render_tests render_support.cpp test_render.cpp test_exr.cpp test_batching.cpp)
+target_link_libraries(sylva_render_tests PRIVATE sylva::render sylva::image sylva::scene GTest::gtest_main)
+pkg_check_modules(OIIO_TEST REQUIRED IMPORTED_TARGET OpenImageIO)
+target_link_libraries(sylva_render_tests PRIVATE PkgConfig::OIIO_TEST)
+target_compile_definitions(sylva_render_tests PRIVATE SYLVA_TEST_ASSETS="${SYLVA_ASSETS_DIR}"
+  SYLVA_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden" SYLVA_RENDER_OUT="${CMAKE_CURRENT_BINARY_DIR}/out")
+sylva_target_defaults(sylva_render_tests)
+include(GoogleTest)
+gtest_discover_tests(sylva_render_tests PROPERTIES LABELS render DISCOVERY_TIMEOUT 60)
+
+# No Vulkan driver at all: a clear error, not a crash.
+add_test(NAME cli_without_vulkan_device
+  COMMAND $<TARGET_FILE:sylva> render ${SYLVA_ASSETS_DIR}/scenes/default.json -o ${CMAKE_CURRENT_BINARY_DIR}/none.png)
+set_tests_properties(cli_without_vulkan_device PROPERTIES LABELS render
+  ENVIRONMENT "VK_ICD_FILENAMES=/nonexistent/icd.json;VK_DRIVER_FILES=/nonexistent/icd.json"
+  PASS_REGULAR_EXPRESSION "no Vulkan device")
+add_test(NAME cli_unknown_device
+  COMMAND $<TARGET_FILE:sylva> render ${SYLVA_ASSETS_DIR}/scenes/default.json --device no-such-gpu -o ${CMAKE_CURRENT_BINARY_DIR}/none.png)
+set_tests_properties(cli_unknown_device PROPERTIES LABELS render
+  PASS_REGULAR_EXPRESSION "no Vulkan device matches 'no-such-gpu' \\(devices: 0: ")
+add_test(NAME cli_renders_every_example_scene
+  COMMAND ${CMAKE_COMMAND} -DSYLVA=$<TARGET_FILE:sylva> -DSCENES=${SYLVA_ASSETS_DIR}/scenes
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/examples -P ${CMAKE_CURRENT_SOURCE_DIR}/render_examples.cmake)
+set_tests_properties(cli_renders_every_example_scene PROPERTIES LABELS render)

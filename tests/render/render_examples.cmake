@@ -1,0 +1,16 @@
+# Renders every scene in SCENES with validation on (exit code 3 on any validation message).
+file(MAKE_DIRECTORY ${OUT})
+file(GLOB scenes ${SCENES}/*.json)
+foreach(s IN LISTS scenes)
+  get_filename_component(name ${s} NAME_WE)
+  file(READ ${s} text)
+  set(ext png)
+  if(text MATCHES "\"exr\"")
+    set(ext exr)
+  endif()
+  execute_process(COMMAND ${SYLVA} render ${s} -o ${OUT}/${name}.${ext} --validation RESULT_VARIABLE rc
+                  OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "sylva render ${s} failed (${rc}):\n${out}\n${err}")
+  endif()
+endforeach()

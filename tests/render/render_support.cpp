@@ -1,0 +1,83 @@
+#include "render_support.h"
+
+#include <filesystem>
+
+#include <OpenImageIO/imageio.h>
+
+#include "sylva/image/encode.h"
+
+namespace sylva::test {
+
+RenderEnv& env() {
+    static RenderEnv* e = [] {
+        auto* r = new RenderEnv{model::ElementSet::load(std::filesystem::path(SYLVA_TEST_ASSETS) / "elements"), {}, {}, {}};
+        r->species = model::SpeciesLibrary::load(std::filesystem::path(SYLVA_TEST_ASSETS) / "species", r->elements);
+        r->ctx = vk::Context::create({"", true});
+        r->renderer = std::make_unique<render::ForestRenderer>(*r->ctx, r->elements, r->species);
+        return r;
+    }();
+    return *e;
+}
+
+void expect_no_validation_problems() {
+    const auto problems = env().ctx->validation_problems();
+    EXPECT_TRUE(problems.empty()) << problems.size() << " validation messages, first: " << (problems.empty() ? "" : problems[0]);
+    env().ctx->clear_validation_problems();
+}
+
+render::SceneResult render_json(const std::string& scene_json) {
+    const auto spec = scene::parse_scene(scene_json);
+    return render::render_scene(*env().renderer, env().elements, env().species, spec);
+}
+
+Rgba8 to_rgba8(const render::RenderedImage& img, float exposure) {
+    return {img.width, img.height, image::to_srgb8(img, exposure)};
+}
+
+bool golden_device() { return env().ctx->info().name.find("llvmpipe") != std::string::npos; }
+
+namespace {
+void write_png(const std::filesystem::path& p, const Rgba8& img) {
+    auto out = OIIO::ImageOutput::create(p.string());
+    ASSERT_TRUE(out);
+    OIIO::ImageSpec spec(int(img.width), int(img.height), 4, OIIO::TypeDesc::UINT8);
+    ASSERT_TRUE(out->open(p.string(), spec));
+    ASSERT_TRUE(out->write_image(OIIO::TypeDesc::UINT8, img.pixels.data()));
+    out->close();
+}
+}  // namespace
+
+void expect_matches_golden(const std::string& name, const Rgba8& actual, int threshold, double allowed_bad_fraction) {
+    const std::filesystem::path out_dir = SYLVA_RENDER_OUT;
+    std::filesystem::create_directories(out_dir);
+    write_png(out_dir / (name + ".actual.png"), actual);
+    const std::filesystem::path golden = std::filesystem::path(SYLVA_GOLDEN_DIR) / (name + ".png");
+    auto in = OIIO::ImageInput::open(golden.string());
+    ASSERT_TRUE(in) << "no golden image " << golden << "; look at " << (out_dir / (name + ".actual.png"))
+                    << " and approve it with tests/render/approve.sh";
+    const auto& spec = in->spec();
+    ASSERT_EQ(std::uint32_t(spec.width), actual.width);
+    ASSERT_EQ(std::uint32_t(spec.height), actual.height);
+    std::vector<std::uint8_t> g(std::size_t(spec.width) * spec.height * 4);
+    ASSERT_TRUE(in->read_image(0, 0, 0, 4, OIIO::TypeDesc::UINT8, g.data()));
+    in->close();
+    Rgba8 diff{actual.width, actual.height, std::vector<std::uint8_t>(g.size(), 255)};
+    std::size_t bad = 0;
+    int worst = 0;
+    for (std::size_t i = 0; i < g.size() / 4; ++i) {
+        int d = 0;
+        for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(int(g[4 * i + c]) - int(actual.pixels[4 * i + c])));
+        worst = std::max(worst, d);
+        const bool is_bad = d > threshold;
+        bad += is_bad;
+        diff.pixels[4 * i + 0] = is_bad ? 255 : std::uint8_t(std::min(255, d * 8));
+        diff.pixels[4 * i + 1] = is_bad ? 0 : std::uint8_t(std::min(255, d * 8));
+        diff.pixels[4 * i + 2] = is_bad ? 0 : std::uint8_t(std::min(255, d * 8));
+    }
+    const double fraction = double(bad) / double(g.size() / 4);
+    if (fraction > allowed_bad_fraction) write_png(out_dir / (name + ".diff.png"), diff);
+    EXPECT_LE(fraction, allowed_bad_fraction) << name << ": " << bad << " pixels differ by more than " << threshold
+                                              << " (worst " << worst << "); see " << (out_dir / (name + ".diff.png"));
+}
+
+}  // namespace sylva::test

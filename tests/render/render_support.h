@@ -1,0 +1,52 @@
+#pragma once
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "sylva/model/element_set.h"
+#include "sylva/model/rule_set.h"
+#include "sylva/render/render_scene.h"
+#include "sylva/scene/scene.h"
+#include "sylva/vk/context.h"
+
+namespace sylva::test {
+
+// One Vulkan context (validation layers on) and one renderer for the whole suite.
+struct RenderEnv {
+    model::ElementSet elements;
+    model::SpeciesLibrary species;
+    std::unique_ptr<vk::Context> ctx;
+    std::unique_ptr<render::ForestRenderer> renderer;
+};
+RenderEnv& env();
+
+// Fails the current test on any validation warning or error since the last call.
+void expect_no_validation_problems();
+
+render::SceneResult render_json(const std::string& scene_json);
+
+struct Rgba8 {
+    std::uint32_t width = 0, height = 0;
+    std::vector<std::uint8_t> pixels;
+    const std::uint8_t* at(std::uint32_t x, std::uint32_t y) const { return &pixels[4 * (std::size_t(y) * width + x)]; }
+};
+Rgba8 to_rgba8(const render::RenderedImage& img, float exposure = 1.0f);
+
+// Golden-image check: a pixel is bad when a channel differs by more than `threshold`;
+// at most `allowed_bad_fraction` of the pixels may be bad. Always writes the actual image
+// to out/NAME.actual.png; on failure also out/NAME.diff.png. tests/render/approve.sh
+// copies the actual images over the goldens.
+void expect_matches_golden(const std::string& name, const Rgba8& actual, int threshold = 10,
+                           double allowed_bad_fraction = 0.002);
+
+// True when the device is lavapipe, for which the goldens were made.
+bool golden_device();
+
+class RenderTest : public ::testing::Test {
+protected:
+    void SetUp() override { env().ctx->clear_validation_problems(); }
+    void TearDown() override { expect_no_validation_problems(); }
+};
+
+}  // namespace sylva::test

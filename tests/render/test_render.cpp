@@ -1,0 +1,118 @@
+// What the renderer draws: golden images, and content checks that catch a black, empty or
+// wrong frame.
+#include <cmath>
+#include <set>
+
+#include "render_support.h"
+#include "sylva/image/encode.h"
+
+using namespace sylva;
+using test::RenderTest;
+
+namespace {
+const char* kSmall = R"({"seed": 1, "forest": {"trees": 12}, "image": {"width": 320, "height": 180}})";
+
+bool is_sky(const render::RenderedImage& img, std::size_t i) { return img.id[i] == 0 && std::isinf(img.depth[i]); }
+}  // namespace
+
+TEST_F(RenderTest, DefaultForestMatchesGolden) {
+    if (!test::golden_device()) GTEST_SKIP() << "goldens are made on lavapipe";
+    const auto r = test::render_json(kSmall);
+    test::expect_matches_golden("forest-320x180", test::to_rgba8(r.image));
+}
+
+TEST_F(RenderTest, MsaaForestMatchesGolden) {
+    if (!test::golden_device()) GTEST_SKIP() << "goldens are made on lavapipe";
+    const auto r = test::render_json(
+        R"({"seed": 4, "forest": {"trees": 30, "species": [{"name": "spruce"}, {"name": "birch"}]},
+            "image": {"width": 320, "height": 180, "msaa": 4}})");
+    EXPECT_FALSE(r.image.has_aux);
+    test::expect_matches_golden("forest-msaa-320x180", test::to_rgba8(r.image));
+}
+
+TEST_F(RenderTest, FrameShowsTreesSkyAndGround) {
+    const auto r = test::render_json(kSmall);
+    const auto& img = r.image;
+    ASSERT_TRUE(img.has_aux);
+    const auto rgb = test::to_rgba8(img);
+    const std::uint32_t w = img.width, h = img.height;
+    // Trees where the camera looks: the middle third of the frame holds tree pixels, and
+    // every tree pixel carries a valid tree id.
+    std::size_t tree_px = 0, centre_tree_px = 0;
+    std::set<std::uint32_t> ids;
+    for (std::uint32_t y = 0; y < h; ++y)
+        for (std::uint32_t x = 0; x < w; ++x) {
+            const std::size_t i = std::size_t(y) * w + x;
+            if (img.id[i] == 0) continue;
+            ++tree_px;
+            ids.insert(img.id[i]);
+            EXPECT_LE(img.id[i], 12u);
+            if (x > w / 3 && x < 2 * w / 3 && y > h / 4 && y < 3 * h / 4) ++centre_tree_px;
+        }
+    EXPECT_GT(tree_px, w * h / 100) << "trees cover under 1 % of the frame";
+    EXPECT_GT(centre_tree_px, 0u);
+    EXPECT_GE(ids.size(), 8u) << "most of the 12 trees are visible";
+    // Sky at the top: blue over red, nothing hit. Ground at the bottom: finite depth,
+    // green over blue.
+    for (std::uint32_t x = 0; x < w; x += 16) {
+        const std::size_t top = x;
+        EXPECT_TRUE(is_sky(img, top)) << x;
+        EXPECT_GT(rgb.at(x, 0)[2], rgb.at(x, 0)[0]) << x;
+        const std::size_t bottom = std::size_t(h - 1) * w + x;
+        EXPECT_FALSE(std::isinf(img.depth[bottom])) << x;
+        EXPECT_GT(rgb.at(x, h - 1)[1], rgb.at(x, h - 1)[2]) << x;
+    }
+    // Not black, not flat: real contrast between the darkest and brightest pixels.
+    int lo = 255, hi = 0;
+    for (std::size_t i = 0; i < rgb.pixels.size(); i += 4) {
+        const int l = (rgb.pixels[i] + rgb.pixels[i + 1] + rgb.pixels[i + 2]) / 3;
+        lo = std::min(lo, l);
+        hi = std::max(hi, l);
+    }
+    EXPECT_GT(hi - lo, 100);
+    EXPECT_GT(hi, 120);
+}
+
+TEST_F(RenderTest, TreePixelsLookLikeBark) {
+    // Tree pixels differ from the ground around them: darker or lighter, not green.
+    const auto r = test::render_json(R"({"seed": 2, "forest": {"trees": 6, "species": [{"name": "oak"}]}, "image": {"width": 320, "height": 180}})");
+    const auto rgb = test::to_rgba8(r.image);
+    double tree_g = 0, tree_r = 0;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < r.image.id.size(); ++i)
+        if (r.image.id[i]) {
+            tree_r += rgb.pixels[4 * i];
+            tree_g += rgb.pixels[4 * i + 1];
+            ++n;
+        }
+    ASSERT_GT(n, 100u);
+    EXPECT_GE(tree_r / double(n), tree_g / double(n)) << "oak bark is brown, not green";
+}
+
+TEST_F(RenderTest, DifferentSeedsGiveDifferentImages) {
+    const auto a = test::render_json(R"({"seed": 1, "image": {"width": 160, "height": 90}})");
+    const auto b = test::render_json(R"({"seed": 2, "image": {"width": 160, "height": 90}})");
+    EXPECT_NE(a.image.id, b.image.id);
+    EXPECT_NE(a.image.rgba_half, b.image.rgba_half);
+}
+
+TEST_F(RenderTest, SameRequestGivesIdenticalBytes) {
+    const auto a = test::render_json(kSmall);
+    const auto b = test::render_json(kSmall);
+    EXPECT_EQ(image::encode_png(a.image, 1.0f), image::encode_png(b.image, 1.0f));
+    EXPECT_EQ(image::encode_exr(a.image), image::encode_exr(b.image));
+}
+
+TEST_F(RenderTest, ReportsTheDeviceWithEveryFrame) {
+    const auto r = test::render_json(kSmall);
+    EXPECT_EQ(r.stats.device, test::env().ctx->info().name);
+    EXPECT_FALSE(r.stats.driver.empty());
+    EXPECT_EQ(r.trees, 12u);
+}
+
+TEST_F(RenderTest, ImagesOfAnySizeWithinTheLimit) {
+    const auto r = test::render_json(R"({"forest": {"trees": 2}, "image": {"width": 17, "height": 311}})");
+    EXPECT_EQ(r.image.width, 17u);
+    EXPECT_EQ(r.image.height, 311u);
+    EXPECT_EQ(r.image.rgba_half.size(), 17u * 311u * 4u);
+}
