@@ -9,6 +9,7 @@
 #include "commands.h"
 #include "render_command.h"
 #include "sylva/scene/scene.h"
+#include "sylva/scene/schema_docs.h"
 #include "sylva/model/error.h"
 
 int main(int argc, char** argv) {
@@ -41,7 +42,16 @@ int main(int argc, char** argv) {
     render_cmd->add_option("--device", render.device, "Vulkan device: name substring or index (default $SYLVA_DEVICE, else a GPU, else lavapipe)");
     render_cmd->add_flag("--validation", render.validation, "enable Vulkan validation layers; any warning fails");
 
+    bool schema_markdown = false;
+    CLI::App* schema_cmd = app.add_subcommand("schema", "print the scene schema (JSON Schema), or its reference as Markdown");
+    schema_cmd->add_flag("--markdown", schema_markdown, "the generated reference (docs/scene.md)");
+
     CLI11_PARSE(app, argc, argv);
+    if (schema_cmd->parsed()) {
+        if (schema_markdown) std::cout << sylva::scene::schema_markdown(sylva::scene::scene_schema());
+        else std::cout << sylva::scene::scene_schema_text();
+        return 0;
+    }
     try {
         const auto assets = sylva::app::load_assets(sylva::app::resolve_assets_dir(assets_flag));
         if (grow_cmd->parsed()) return sylva::app::cmd_grow(assets, grow, std::cout);

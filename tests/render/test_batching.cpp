@@ -47,5 +47,5 @@ TEST_F(RenderTest, BatchingDoesNotChangeThePicture) {
 
 TEST_F(RenderTest, AutoBatchingFollowsTheDevice) {
     const auto r = test::render_json(R"({"forest": {"trees": 2}, "image": {"width": 64, "height": 64}})");
-    EXPECT_EQ(r.stats.batching, test::env().ctx->info().is_cpu ? "per_element" : "instanced");
+    EXPECT_EQ(r.stats.batching, "instanced");
 }

@@ -9,8 +9,9 @@ add_executable(sylva_unit_tests
   test_forest.cpp
   test_export.cpp
   test_cli.cpp
+  test_scene.cpp
 )
-target_link_libraries(sylva_unit_tests PRIVATE sylva::model sylva_elementgen sylva_app
+target_link_libraries(sylva_unit_tests PRIVATE sylva::model sylva::scene sylva_elementgen sylva_app
   assimp::assimp nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(sylva_unit_tests PRIVATE SYLVA_TEST_ASSETS="${SYLVA_ASSETS_DIR}")
 sylva_target_defaults(sylva_unit_tests)
@@ -23,3 +24,9 @@ add_test(NAME elements_are_generated
           -DCOMMITTED=${SYLVA_ASSETS_DIR}/elements -DWORK=${CMAKE_CURRENT_BINARY_DIR}/elementgen-check
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_generated.cmake)
 set_tests_properties(elements_are_generated PROPERTIES LABELS fast)
+
+# docs/scene.md is generated from the schema file and must be current.
+add_test(NAME scene_docs_are_current
+  COMMAND ${CMAKE_COMMAND} -DSYLVA=$<TARGET_FILE:sylva> -DDOC=${PROJECT_SOURCE_DIR}/docs/scene.md
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/scene.md -P ${CMAKE_CURRENT_SOURCE_DIR}/check_scene_docs.cmake)
+set_tests_properties(scene_docs_are_current PROPERTIES LABELS fast)

@@ -423,9 +423,10 @@ ForestRenderer::~ForestRenderer() = default;
 
 scene::Batching ForestRenderer::resolve(scene::Batching b) const {
     if (b != scene::Batching::Auto) return b;
-    // lavapipe ran one draw per instance about 3× faster than one instanced draw for
-    // meshes a few dozen pixels large (docs: lavapipe facts); GPUs prefer instancing.
-    return ctx_.info().is_cpu ? scene::Batching::PerElement : scene::Batching::Instanced;
+    // Measured on lavapipe with Sylva's element meshes (1280×720, 1 sample): a 40-tree grove
+    // drew in 257 ms instanced against 271 ms one draw per element, a 60-spruce close-up in
+    // 315–322 ms against 330–367 ms; GPUs favour instancing too. The benchmark refines this.
+    return scene::Batching::Instanced;
 }
 
 RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const FrameParams& p, FrameStats& stats) {

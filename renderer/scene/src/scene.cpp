@@ -59,8 +59,12 @@ SceneSpec parse_scene(std::string_view text) {
     } catch (const json::parse_error& e) {
         if (too_deep)
             throw SceneError({{"/", "JSON nesting deeper than " + std::to_string(kMaxJsonDepth) + " levels"}});
-        throw SceneError({{"/", "malformed JSON at byte " + std::to_string(e.byte) + ": " +
-                                    std::string(e.what()).substr(std::string(e.what()).find(':') + 2)}});
+        throw SceneError("/", "malformed JSON at byte " + std::to_string(e.byte) + ": " +
+                                  std::string(e.what()).substr(std::string(e.what()).find(':') + 2));
+    } catch (const json::exception& e) {
+        // out_of_range: a number beyond double (1e400) and the like.
+        const std::string what = e.what();
+        throw SceneError("/", "invalid JSON: " + what.substr(what.find(']') + 2));
     }
     if (too_deep)
         throw SceneError({{"/", "JSON nesting deeper than " + std::to_string(kMaxJsonDepth) + " levels"}});

@@ -1,0 +1,161 @@
+// The scene schema and its validator: defaults, every kind of bad value, cross-field rules.
+#include <functional>
+
+#include <gtest/gtest.h>
+
+#include "sylva/scene/forest_builder.h"
+#include "sylva/scene/scene.h"
+#include "test_support.h"
+
+using namespace sylva;
+using scene::parse_scene;
+
+namespace {
+
+// The issues for a scene, or empty when it is valid.
+std::vector<scene::SchemaIssue> issues_of(const std::string& text) {
+    try {
+        parse_scene(text);
+    } catch (const scene::SceneError& e) {
+        return e.issues();
+    }
+    return {};
+}
+
+void expect_refused(const std::string& text, const std::string& field, const std::string& message_part) {
+    const auto issues = issues_of(text);
+    ASSERT_FALSE(issues.empty()) << text << " was accepted";
+    bool found = false;
+    std::string all;
+    for (const auto& i : issues) {
+        all += i.field + ": " + i.message + "\n";
+        found = found || (i.field == field && i.message.find(message_part) != std::string::npos);
+    }
+    EXPECT_TRUE(found) << "expected " << field << " / '" << message_part << "' for " << text << ", got:\n" << all;
+}
+
+}  // namespace
+
+TEST(Scene, EmptySceneTakesTheDefaults) {
+    const auto s = parse_scene("{}");
+    EXPECT_EQ(s.seed, 1u);
+    EXPECT_EQ(s.forest.trees, 12u);
+    EXPECT_EQ(s.image.width, 1280u);
+    EXPECT_EQ(s.image.height, 720u);
+    EXPECT_EQ(s.image.msaa, 1u);
+    EXPECT_EQ(s.forest.species.size(), 3u);
+    EXPECT_TRUE(s.camera.automatic);
+    EXPECT_EQ(s.batching, scene::Batching::Auto);
+    EXPECT_EQ(s.format, scene::OutputFormat::Unset);
+    EXPECT_NEAR(glm::length(s.light.sun_direction), 1.0f, 1e-5f);
+    EXPECT_GT(s.forest.width_m, 0.0f);
+}
+
+TEST(Scene, CanonicalFormIsTheSameForEqualScenes) {
+    EXPECT_EQ(parse_scene("{}").canonical, parse_scene(R"({"seed": 1, "image": {"width": 1280}})").canonical);
+    EXPECT_NE(parse_scene("{}").canonical, parse_scene(R"({"seed": 2})").canonical);
+}
+
+TEST(Scene, NumbersOutOfRangeNameFieldAndRange) {
+    expect_refused(R"({"image": {"width": 10000}})", "/image/width", "must be in [16, 4096], got 10000");
+    expect_refused(R"({"image": {"width": 0}})", "/image/width", "[16, 4096]");
+    expect_refused(R"({"image": {"height": -5}})", "/image/height", "got -5");
+    expect_refused(R"({"forest": {"trees": 0}})", "/forest/trees", "[1, 10000]");
+    expect_refused(R"({"forest": {"trees": 10001}})", "/forest/trees", "[1, 10000]");
+    expect_refused(R"({"camera": {"fov_deg": 170}})", "/camera/fov_deg", "[5, 120]");
+    expect_refused(R"({"seed": -1})", "/seed", "[0, 4294967295]");
+    expect_refused(R"({"seed": 1e400})", "/", "number overflow");
+}
+
+TEST(Scene, WrongTypesAndUnknownFields) {
+    expect_refused(R"({"seed": "abc"})", "/seed", "must be an integer, got \"abc\"");
+    expect_refused(R"({"seed": 1.5})", "/seed", "must be an integer");
+    expect_refused(R"({"imagee": {}})", "/imagee", "is not a known field");
+    expect_refused(R"({"image": {"widht": 5}})", "/image/widht", "allowed here:");
+    expect_refused(R"({"camera": {"position": [1, 2]}})", "/camera/position", "exactly 3 items, got 2");
+    expect_refused(R"({"camera": {"position": [1, "x", 3], "target": [0, 0, 0]}})", "/camera/position/1", "must be a number");
+    expect_refused(R"([1, 2])", "/", "must be an object");
+}
+
+TEST(Scene, EnumsAndPatterns) {
+    expect_refused(R"({"image": {"msaa": 2}})", "/image/msaa", "must be one of 1, 4, got 2");
+    expect_refused(R"({"quality": {"batching": "fast"}})", "/quality/batching", "\"instanced\", \"per_element\", \"auto\"");
+    expect_refused(R"({"output": {"format": "gif"}})", "/output/format", "one of");
+    expect_refused(R"({"forest": {"species": [{"name": "../../etc/passwd"}]}})", "/forest/species/0/name", "must match");
+    expect_refused(R"({"forest": {"species": []}})", "/forest/species", "1 to 16 items");
+    expect_refused(R"({"forest": {"species": [{"weight": 1}]}})", "/forest/species/0/name", "is required");
+}
+
+TEST(Scene, CrossFieldRules) {
+    expect_refused(R"({"camera": {"position": [0, 2, -10]}})", "/camera/target", "give both or neither");
+    expect_refused(R"({"camera": {"near": 10, "far": 5}})", "/camera/far", "greater than near");
+    expect_refused(R"({"camera": {"position": [0, 2, 0], "target": [0, 2, 0]}})", "/camera/target", "differ");
+    expect_refused(R"({"camera": {"position": [0, 0, 0], "target": [0, 5, 0]}})", "/camera/up", "parallel");
+    expect_refused(R"({"light": {"sun_direction": [0, 0, 0]}})", "/light/sun_direction", "zero");
+    expect_refused(R"({"image": {"msaa": 4}, "output": {"format": "exr"}})", "/image/msaa", "exr");
+}
+
+TEST(Scene, MalformedJson) {
+    expect_refused(R"({"seed": )", "/", "malformed JSON at byte");
+    expect_refused(R"({"seed": NaN})", "/", "malformed JSON");
+    expect_refused(R"({"seed": Infinity})", "/", "malformed JSON");
+    expect_refused("", "/", "malformed JSON");
+    std::string deep(40, '[');
+    deep += std::string(40, ']');
+    expect_refused(R"({"x": )" + deep + "}", "/", "nesting deeper than 32");
+}
+
+TEST(Scene, EveryFieldOfTheSchemaIsDocumented) {
+    // The docs and the OpenAPI description come from the schema: a field without a
+    // description would be a hole in both.
+    const auto& schema = scene::scene_schema();
+    std::function<void(const nlohmann::json&, const std::string&)> walk = [&](const nlohmann::json& raw, const std::string& path) {
+        const auto& n = schema.resolve(raw);
+        if (n.contains("properties"))
+            for (const auto& [k, v] : n["properties"].items()) {
+                EXPECT_TRUE(v.contains("description") || schema.resolve(v).contains("description")) << path + "/" + k;
+                walk(v, path + "/" + k);
+            }
+        if (n.contains("items")) walk(n["items"], path + "/<i>");
+    };
+    walk(schema.raw(), "");
+}
+
+TEST(Scene, SchemaKeywordsTheValidatorDoesNotKnowAreRefused) {
+    EXPECT_THROW(scene::JsonSchema(nlohmann::json::parse(R"({"type": "object", "oneOf": []})")), std::invalid_argument);
+    EXPECT_THROW(scene::JsonSchema(nlohmann::json::parse(R"({"type": "object", "additionalProperties": true})")), std::invalid_argument);
+}
+
+TEST(Scene, UnknownSpeciesAndCrowdedAreasNameTheirField) {
+    const auto& el = test::default_elements();
+    const auto& sp = test::default_species();
+    try {
+        scene::build_forest(parse_scene(R"({"forest": {"species": [{"name": "oak"}, {"name": "palm"}]}})"), el, sp);
+        FAIL();
+    } catch (const scene::SceneError& e) {
+        EXPECT_EQ(e.issues()[0].field, "/forest/species/1/name");
+        EXPECT_NE(e.issues()[0].message.find("unknown species 'palm' (known: birch, oak, spruce)"), std::string::npos);
+    }
+    try {
+        scene::build_forest(parse_scene(R"({"forest": {"trees": 500, "spacing": 5, "area": {"width": 20, "depth": 20}}})"), el, sp);
+        FAIL();
+    } catch (const scene::SceneError& e) {
+        EXPECT_EQ(e.issues()[0].field, "/forest/trees");
+        EXPECT_NE(e.issues()[0].message.find("cannot plant 500 trees"), std::string::npos);
+    }
+}
+
+TEST(Scene, AutomaticCameraLooksAtTheForest) {
+    const auto s = parse_scene("{}");
+    const auto c = scene::resolve_camera(s, glm::vec3(-20, 0, -20), glm::vec3(20, 15, 20));
+    EXPECT_LT(c.position.x, 0.0f);
+    EXPECT_LT(c.position.z, 0.0f);
+    EXPECT_GT(c.position.y, 0.0f);
+    EXPECT_NEAR(c.target.x, 0.0f, 1e-4f);
+    // The forest's centre projects to the middle of the frame.
+    const glm::vec4 p = c.proj * c.view * glm::vec4(c.target, 1.0f);
+    EXPECT_NEAR(p.x / p.w, 0.0f, 1e-4f);
+    EXPECT_NEAR(p.y / p.w, 0.0f, 1e-4f);
+    EXPECT_GT(p.z / p.w, 0.0f);
+    EXPECT_LT(p.z / p.w, 1.0f);
+}
