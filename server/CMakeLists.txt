@@ -1,7 +1,27 @@
+# sylva_api: the service's plain functions (negotiation, ETags, errors, metrics, OpenAPI,
+# the render queue) — no HTTP library in here, unit-tested directly.
+add_library(sylva_api STATIC api/src/errors.cpp api/src/negotiate.cpp api/src/etag.cpp api/src/util.cpp
+  api/src/metrics.cpp api/src/render_service.cpp api/src/openapi.cpp)
+add_library(sylva::api ALIAS sylva_api)
+target_include_directories(sylva_api PUBLIC api/include)
+target_link_libraries(sylva_api PUBLIC sylva::render sylva::scene PRIVATE nlohmann_json::nlohmann_json PkgConfig::XXHASH)
+sylva_target_defaults(sylva_api)
+
+# sylva_http: cpp-httplib wiring. Debian's cpp-httplib is a compiled library whose
+# pkg-config flags define CPPHTTPLIB_*_SUPPORT macros that change its class layouts, so it is
+# always linked through its pkg-config target.
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+add_library(sylva_http STATIC http/http_server.cpp)
+target_include_directories(sylva_http PUBLIC http)
+target_link_libraries(sylva_http PUBLIC sylva::api PkgConfig::HTTPLIB PRIVATE sylva::image spdlog::spdlog nlohmann_json::nlohmann_json)
+target_compile_definitions(sylva_http PRIVATE SYLVA_VERSION="${PROJECT_VERSION}")
+sylva_target_defaults(sylva_http)
+
 # The `sylva` executable: subcommands over the plain functions of the libraries.
-add_library(sylva_app STATIC cli/assets.cpp cli/commands.cpp cli/render_command.cpp)
+add_library(sylva_app STATIC cli/assets.cpp cli/commands.cpp cli/render_command.cpp cli/serve_command.cpp)
 target_include_directories(sylva_app PUBLIC cli)
-target_link_libraries(sylva_app PUBLIC sylva::model sylva::scene sylva::render sylva::image PRIVATE spdlog::spdlog)
+target_link_libraries(sylva_app PUBLIC sylva::model sylva::scene sylva::render sylva::image sylva_http
+  PRIVATE spdlog::spdlog)
 target_compile_definitions(sylva_app PRIVATE SYLVA_DEFAULT_ASSETS_DIR="${SYLVA_ASSETS_DIR}"
   PUBLIC SYLVA_VERSION="${PROJECT_VERSION}")
 sylva_target_defaults(sylva_app)

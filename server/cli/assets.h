@@ -13,6 +13,8 @@ std::filesystem::path resolve_assets_dir(const std::string& flag);
 struct Assets {
     model::ElementSet elements;
     model::SpeciesLibrary species;
+    // The asset set's identity (element files and species files together).
+    std::uint64_t hash() const;
 };
 
 // Loads elements/ and species/ from the folder; throws model::AssetError.

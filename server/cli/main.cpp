@@ -8,6 +8,7 @@
 #include "assets.h"
 #include "commands.h"
 #include "render_command.h"
+#include "serve_command.h"
 #include "sylva/scene/scene.h"
 #include "sylva/scene/schema_docs.h"
 #include "sylva/model/error.h"
@@ -42,11 +43,28 @@ int main(int argc, char** argv) {
     render_cmd->add_option("--device", render.device, "Vulkan device: name substring or index (default $SYLVA_DEVICE, else a GPU, else lavapipe)");
     render_cmd->add_flag("--validation", render.validation, "enable Vulkan validation layers; any warning fails");
 
+    sylva::http::ServerConfig serve;
+    CLI::App* serve_cmd = app.add_subcommand("serve", "run the HTTP service");
+    serve_cmd->add_option("--host", serve.host, "address to bind ($SYLVA_HOST)")->capture_default_str();
+    serve_cmd->add_option("--port", serve.port, "port, 0 for any ($SYLVA_PORT)")->capture_default_str();
+    serve_cmd->add_option("--metrics-port", serve.metrics_port, "serve /metrics on this port instead ($SYLVA_METRICS_PORT)");
+    serve_cmd->add_option("--workers", serve.http_threads, "HTTP threads ($SYLVA_WORKERS)")->capture_default_str()->check(CLI::Range(1, 256));
+    serve_cmd->add_option("--queue", serve.queue, "render jobs that may wait ($SYLVA_QUEUE)")->capture_default_str()->check(CLI::Range(1, 1024));
+    serve_cmd->add_option("--max-body", serve.max_body, "largest request body, bytes ($SYLVA_MAX_BODY)")->capture_default_str()->check(CLI::Range(256, 16 << 20));
+    serve_cmd->add_option("--request-timeout", serve.request_timeout_s, "seconds a render may wait and run ($SYLVA_REQUEST_TIMEOUT)")->capture_default_str()->check(CLI::Range(1, 3600));
+    serve_cmd->add_option("--device", serve.device, "Vulkan device: name substring or index ($SYLVA_DEVICE)");
+    CLI::App* health_cmd = app.add_subcommand("health", "probe a running service's /healthz (exit 0 when healthy)");
+    std::string health_host = "127.0.0.1";
+    int health_port = 8080;
+    health_cmd->add_option("--host", health_host)->capture_default_str();
+    health_cmd->add_option("--port", health_port)->capture_default_str();
+
     bool schema_markdown = false;
     CLI::App* schema_cmd = app.add_subcommand("schema", "print the scene schema (JSON Schema), or its reference as Markdown");
     schema_cmd->add_flag("--markdown", schema_markdown, "the generated reference (docs/scene.md)");
 
     CLI11_PARSE(app, argc, argv);
+    if (health_cmd->parsed()) return sylva::app::cmd_health(health_host, health_port);
     if (schema_cmd->parsed()) {
         if (schema_markdown) std::cout << sylva::scene::schema_markdown(sylva::scene::scene_schema());
         else std::cout << sylva::scene::scene_schema_text();
@@ -58,6 +76,13 @@ int main(int argc, char** argv) {
         if (export_cmd->parsed()) return sylva::app::cmd_export(assets, grow, out_file, std::cout);
         if (species_cmd->parsed()) return sylva::app::cmd_species(assets, std::cout);
         if (render_cmd->parsed()) return sylva::app::cmd_render(assets, render, std::cout);
+        if (serve_cmd->parsed()) {
+            std::vector<std::string> given;
+            for (const char* f : {"--host", "--port", "--metrics-port", "--workers", "--queue", "--max-body", "--request-timeout"})
+                if (serve_cmd->count(f)) given.push_back(f);
+            sylva::app::apply_environment(serve, given);
+            return sylva::app::cmd_serve(assets, serve);
+        }
     } catch (const sylva::scene::SceneError& e) {
         for (const auto& i : e.issues()) std::fprintf(stderr, "sylva: scene %s: %s\n", i.field.c_str(), i.message.c_str());
         return 2;

@@ -10,8 +10,9 @@ add_executable(sylva_unit_tests
   test_export.cpp
   test_cli.cpp
   test_scene.cpp
+  test_api.cpp
 )
-target_link_libraries(sylva_unit_tests PRIVATE sylva::model sylva::scene sylva_elementgen sylva_app
+target_link_libraries(sylva_unit_tests PRIVATE sylva::model sylva::scene sylva::api sylva_elementgen sylva_app
   assimp::assimp nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(sylva_unit_tests PRIVATE SYLVA_TEST_ASSETS="${SYLVA_ASSETS_DIR}")
 sylva_target_defaults(sylva_unit_tests)

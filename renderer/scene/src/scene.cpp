@@ -29,8 +29,8 @@ std::size_t depth_of(const json& j) {
 
 }  // namespace
 
-SceneError::SceneError(std::vector<SchemaIssue> issues)
-    : std::runtime_error(join(issues)), issues_(std::move(issues)) {}
+SceneError::SceneError(std::vector<SchemaIssue> issues, bool malformed)
+    : std::runtime_error(join(issues)), issues_(std::move(issues)), malformed_(malformed) {}
 
 std::string_view scene_schema_text() { return reinterpret_cast<const char*>(kSceneSchemaText); }
 
@@ -58,22 +58,21 @@ SceneSpec parse_scene(std::string_view text) {
             true, false);
     } catch (const json::parse_error& e) {
         if (too_deep)
-            throw SceneError({{"/", "JSON nesting deeper than " + std::to_string(kMaxJsonDepth) + " levels"}});
+            throw SceneError("/", "JSON nesting deeper than " + std::to_string(kMaxJsonDepth) + " levels", true);
         throw SceneError("/", "malformed JSON at byte " + std::to_string(e.byte) + ": " +
-                                  std::string(e.what()).substr(std::string(e.what()).find(':') + 2));
+                                  std::string(e.what()).substr(std::string(e.what()).find(':') + 2), true);
     } catch (const json::exception& e) {
         // out_of_range: a number beyond double (1e400) and the like.
         const std::string what = e.what();
-        throw SceneError("/", "invalid JSON: " + what.substr(what.find(']') + 2));
+        throw SceneError("/", "invalid JSON: " + what.substr(what.find(']') + 2), true);
     }
-    if (too_deep)
-        throw SceneError({{"/", "JSON nesting deeper than " + std::to_string(kMaxJsonDepth) + " levels"}});
+    if (too_deep) throw SceneError("/", "JSON nesting deeper than " + std::to_string(kMaxJsonDepth) + " levels", true);
     return parse_scene_json(doc);
 }
 
 SceneSpec parse_scene_json(const json& input) {
     if (depth_of(input) > kMaxJsonDepth)
-        throw SceneError({{"/", "JSON nesting deeper than " + std::to_string(kMaxJsonDepth) + " levels"}});
+        throw SceneError("/", "JSON nesting deeper than " + std::to_string(kMaxJsonDepth) + " levels", true);
     auto issues = scene_schema().validate(input);
     if (!issues.empty()) throw SceneError(std::move(issues));
     const json j = scene_schema().with_defaults(input);

@@ -70,13 +70,16 @@ struct SceneSpec {
 // A refused scene: every issue names its field (a JSON pointer) and what is allowed.
 class SceneError : public std::runtime_error {
 public:
-    explicit SceneError(std::vector<SchemaIssue> issues);
-    SceneError(const std::string& field, const std::string& message)
-        : SceneError(std::vector<SchemaIssue>{{field, message}}) {}
+    explicit SceneError(std::vector<SchemaIssue> issues, bool malformed = false);
+    SceneError(const std::string& field, const std::string& message, bool malformed = false)
+        : SceneError(std::vector<SchemaIssue>{{field, message}}, malformed) {}
     const std::vector<SchemaIssue>& issues() const { return issues_; }
+    // True when the text was not JSON at all (HTTP 400), false for an invalid scene (422).
+    bool malformed() const { return malformed_; }
 
 private:
     std::vector<SchemaIssue> issues_;
+    bool malformed_ = false;
 };
 
 // The embedded schema file.

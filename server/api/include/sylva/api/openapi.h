@@ -1,0 +1,18 @@
+#pragma once
+// The OpenAPI 3.1 description of every route. Its request schema for /v1/render is the
+// scene schema file itself (embedded as components/schemas/Scene).
+#include <string_view>
+
+#include <nlohmann/json.hpp>
+
+#include "sylva/scene/json_schema.h"
+
+namespace sylva::api {
+
+nlohmann::json openapi_document(const scene::JsonSchema& scene_schema, std::string_view version);
+
+// The Scene schema taken back out of an OpenAPI document (refs rewritten to #/$defs), so a
+// client can validate against exactly what the server publishes.
+nlohmann::json scene_schema_from_openapi(const nlohmann::json& document);
+
+}  // namespace sylva::api

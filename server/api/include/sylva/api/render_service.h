@@ -1,0 +1,87 @@
+#pragma once
+// One render worker owns the Vulkan device. HTTP threads submit validated scenes into a
+// bounded queue and wait for the frame; a full queue refuses at once, and a job whose
+// deadline passed while it waited is dropped, not rendered.
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <future>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "sylva/api/errors.h"
+#include "sylva/model/element_set.h"
+#include "sylva/model/rule_set.h"
+#include "sylva/render/render_scene.h"
+#include "sylva/scene/scene.h"
+
+namespace sylva::api {
+
+using Deadline = std::chrono::steady_clock::time_point;
+
+struct RenderOutcome {
+    std::optional<ApiError> error;  // set when no frame was made
+    render::SceneResult result;
+    double queue_ms = 0.0;          // waited before the worker took it
+};
+
+struct RenderServiceOptions {
+    std::string device;        // as vk::ContextOptions::device
+    std::size_t queue = 8;     // jobs waiting (the one being rendered not counted)
+    bool validation = false;
+};
+
+class RenderService {
+public:
+    // Starts the worker, which creates the Vulkan context and warms every pipeline before
+    // ready() turns true. The assets must outlive the service.
+    RenderService(const model::ElementSet& elements, const model::SpeciesLibrary& species, RenderServiceOptions options);
+    ~RenderService();  // finishes queued jobs, then stops the worker
+    RenderService(const RenderService&) = delete;
+    RenderService& operator=(const RenderService&) = delete;
+
+    // Waits until the worker is up (or failed); returns ready().
+    bool wait_until_started(std::chrono::milliseconds timeout);
+    bool ready() const { return started_ && !failed_ && !draining_ && !device_lost_; }
+    const std::string& start_error() const { return start_error_; }
+    std::string device() const;
+    std::string driver() const;
+    std::string device_type() const;
+
+    // nullopt when the queue is full (or the service drains or is not ready).
+    std::optional<std::future<RenderOutcome>> submit(scene::SceneSpec spec, Deadline deadline);
+    bool full() const;
+    std::size_t queue_depth() const;
+    std::size_t in_flight() const { return in_flight_; }
+    // Stop taking jobs; those queued still run.
+    void drain() { draining_ = true; }
+
+private:
+    struct Job {
+        scene::SceneSpec spec;
+        Deadline deadline;
+        std::chrono::steady_clock::time_point queued;
+        std::promise<RenderOutcome> promise;
+    };
+    void run();
+
+    const model::ElementSet& elements_;
+    const model::SpeciesLibrary& species_;
+    RenderServiceOptions options_;
+    mutable std::mutex mutex_;
+    std::condition_variable cv_;
+    std::condition_variable started_cv_;
+    std::deque<Job> queue_;
+    bool stop_ = false;
+    std::atomic<bool> started_{false}, failed_{false}, draining_{false}, device_lost_{false};
+    std::atomic<std::size_t> in_flight_{0};
+    std::string start_error_;
+    std::string device_, driver_, type_;
+    std::thread worker_;
+};
+
+}  // namespace sylva::api

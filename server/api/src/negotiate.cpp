@@ -1,0 +1,92 @@
+#include "sylva/api/negotiate.h"
+
+#include <cstdlib>
+#include <vector>
+
+namespace sylva::api {
+
+const char* content_type(Representation r) {
+    switch (r) {
+        case Representation::Png: return "image/png";
+        case Representation::Exr: return "image/x-exr";
+        case Representation::Json: return "application/json";
+    }
+    return "application/octet-stream";
+}
+
+namespace {
+
+std::string_view trim(std::string_view s) {
+    while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+    while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+    return s;
+}
+
+struct Range {
+    std::string type;  // lower case, e.g. "image/png", "image/*", "*/*"
+    double q = 1.0;
+};
+
+std::vector<Range> parse_accept(std::string_view accept) {
+    std::vector<Range> out;
+    while (!accept.empty()) {
+        const auto comma = accept.find(',');
+        std::string_view item = trim(accept.substr(0, comma));
+        accept = comma == std::string_view::npos ? std::string_view() : accept.substr(comma + 1);
+        if (item.empty()) continue;
+        Range r;
+        const auto semi = item.find(';');
+        std::string_view type = trim(item.substr(0, semi));
+        for (char c : type) r.type += static_cast<char>(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c);
+        std::string_view params = semi == std::string_view::npos ? std::string_view() : item.substr(semi + 1);
+        while (!params.empty()) {
+            const auto s2 = params.find(';');
+            std::string_view p = trim(params.substr(0, s2));
+            params = s2 == std::string_view::npos ? std::string_view() : params.substr(s2 + 1);
+            if (p.size() > 2 && (p[0] == 'q' || p[0] == 'Q') && p[1] == '=') r.q = std::strtod(std::string(p.substr(2)).c_str(), nullptr);
+        }
+        out.push_back(r);
+    }
+    return out;
+}
+
+// The q the client gives `type` (the most specific matching range wins).
+double quality(const std::vector<Range>& ranges, std::string_view type) {
+    int best_specificity = -1;
+    double q = 0.0;
+    const std::string_view major = type.substr(0, type.find('/'));
+    for (const auto& r : ranges) {
+        int spec = -1;
+        if (r.type == type) spec = 2;
+        else if (r.type.size() == major.size() + 2 && r.type.compare(0, major.size(), major) == 0 && r.type.ends_with("/*")) spec = 1;
+        else if (r.type == "*/*") spec = 0;
+        if (spec > best_specificity) {
+            best_specificity = spec;
+            q = r.q;
+        }
+    }
+    return q;
+}
+
+}  // namespace
+
+std::optional<Representation> negotiate(scene::OutputFormat explicit_format, std::string_view accept) {
+    if (explicit_format == scene::OutputFormat::Png) return Representation::Png;
+    if (explicit_format == scene::OutputFormat::Exr) return Representation::Exr;
+    if (trim(accept).empty()) return Representation::Png;
+    const auto ranges = parse_accept(accept);
+    // In order of preference when the client is indifferent: PNG, then EXR, then JSON.
+    const Representation order[] = {Representation::Png, Representation::Exr, Representation::Json};
+    std::optional<Representation> best;
+    double best_q = 0.0;
+    for (auto r : order) {
+        const double q = quality(ranges, content_type(r));
+        if (q > best_q) {
+            best_q = q;
+            best = r;
+        }
+    }
+    return best;
+}
+
+}  // namespace sylva::api

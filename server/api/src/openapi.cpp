@@ -1,0 +1,126 @@
+#include "sylva/api/openapi.h"
+
+#include <string>
+
+namespace sylva::api {
+
+using nlohmann::json;
+
+namespace {
+
+constexpr const char* kEmbedded = "#/components/schemas/Scene/$defs/";
+constexpr const char* kLocal = "#/$defs/";
+
+void rewrite_refs(json& j, const std::string& from, const std::string& to) {
+    if (j.is_object()) {
+        for (auto& [k, v] : j.items()) {
+            if (k == "$ref" && v.is_string() && v.get<std::string>().rfind(from, 0) == 0)
+                v = to + v.get<std::string>().substr(from.size());
+            else
+                rewrite_refs(v, from, to);
+        }
+    } else if (j.is_array()) {
+        for (auto& v : j) rewrite_refs(v, from, to);
+    }
+}
+
+json error_response(const char* description) {
+    return {{"description", description},
+            {"content", {{"application/json", {{"schema", {{"$ref", "#/components/schemas/Error"}}}}}}}};
+}
+
+}  // namespace
+
+json openapi_document(const scene::JsonSchema& scene_schema, std::string_view version) {
+    json scene = scene_schema.raw();
+    scene.erase("$schema");
+    scene.erase("$id");
+    rewrite_refs(scene, kLocal, kEmbedded);
+
+    const json text_ok = {{"description", "OK"}, {"content", {{"text/plain", {{"schema", {{"type", "string"}}}}}}}};
+    json doc = {
+        {"openapi", "3.1.0"},
+        {"info", {{"title", "Sylva"}, {"version", std::string(version)},
+                  {"description", "Procedural, animated forests rendered headless with Vulkan."}}},
+        {"paths",
+         {{"/v1/render",
+           {{"post",
+             {{"summary", "Render a scene to an image"},
+              {"operationId", "render"},
+              {"security", json::array({json::object(), {{"bearer", json::array()}}})},
+              {"parameters",
+               json::array({{{"name", "Accept"}, {"in", "header"}, {"schema", {{"type", "string"}}},
+                             {"description", "image/png, image/x-exr or application/json, when output.format is absent"}},
+                            {{"name", "If-None-Match"}, {"in", "header"}, {"schema", {{"type", "string"}}}},
+                            {{"name", "X-Request-ID"}, {"in", "header"}, {"schema", {{"type", "string"}}}}})},
+              {"requestBody",
+               {{"required", true},
+                {"content", {{"application/json", {{"schema", {{"$ref", "#/components/schemas/Scene"}}}}}}}}},
+              {"responses",
+               {{"200",
+                 {{"description", "The frame. Server-Timing holds parse, grow, pose, render, readback, encode; "
+                                  "X-Sylva-Frame-Ms and X-Sylva-FPS the frame time."},
+                  {"content",
+                   {{"image/png", {{"schema", {{"type", "string"}, {"contentMediaType", "image/png"}}}}},
+                    {"image/x-exr", {{"schema", {{"type", "string"}, {"contentMediaType", "image/x-exr"}}}}},
+                    {"application/json", {{"schema", {{"$ref", "#/components/schemas/RenderResult"}}}}}}}}},
+                {"304", {{"description", "Not modified (If-None-Match matched the ETag)"}}},
+                {"400", error_response("Malformed JSON")},
+                {"401", error_response("Missing or wrong bearer token")},
+                {"406", error_response("No acceptable representation")},
+                {"411", error_response("Chunked or length-less body")},
+                {"413", error_response("Body over the size limit")},
+                {"415", error_response("Content-Type is not application/json")},
+                {"422", error_response("Valid JSON, invalid scene: the field and what is allowed")},
+                {"503", error_response("Queue full, deadline passed, or not ready; see Retry-After")}}}}}}},
+          {"/healthz", {{"get", {{"summary", "Liveness"}, {"operationId", "healthz"}, {"responses", {{"200", text_ok}}}}}}},
+          {"/readyz",
+           {{"get",
+             {{"summary", "Readiness: device up, pipelines warm, not draining"},
+              {"operationId", "readyz"},
+              {"responses", {{"200", text_ok}, {"503", error_response("Not ready")}}}}}}},
+          {"/metrics",
+           {{"get",
+             {{"summary", "Prometheus metrics"},
+              {"operationId", "metrics"},
+              {"responses", {{"200", {{"description", "Prometheus text format"}, {"content", {{"text/plain", {{"schema", {{"type", "string"}}}}}}}}}}}}}}},
+          {"/openapi.json",
+           {{"get",
+             {{"summary", "This document"},
+              {"operationId", "openapi"},
+              {"responses", {{"200", {{"description", "OpenAPI 3.1"}, {"content", {{"application/json", {{"schema", {{"type", "object"}}}}}}}}}}}}}}},
+          {"/",
+           {{"get",
+             {{"summary", "Index page"},
+              {"operationId", "index"},
+              {"responses", {{"200", {{"description", "HTML"}, {"content", {{"text/html", {{"schema", {{"type", "string"}}}}}}}}}}}}}}}}},
+        {"components",
+         {{"schemas",
+           {{"Scene", scene},
+            {"Error",
+             {{"type", "object"},
+              {"required", {"error"}},
+              {"properties",
+               {{"error",
+                 {{"type", "object"},
+                  {"required", {"code", "message", "field"}},
+                  {"properties",
+                   {{"code", {{"type", "string"}}},
+                    {"message", {{"type", "string"}}},
+                    {"field", {{"type", {"string", "null"}}, {"description", "JSON pointer of the offending field"}}}}}}}}}}},
+            {"RenderResult",
+             {{"type", "object"},
+              {"properties",
+               {{"image", {{"type", "object"}, {"properties", {{"content_type", {{"type", "string"}}}, {"base64", {{"type", "string"}}}}}}},
+                {"metrics", {{"type", "object"}}}}}}}}},
+          {"securitySchemes", {{"bearer", {{"type", "http"}, {"scheme", "bearer"}}}}}}}};
+    return doc;
+}
+
+json scene_schema_from_openapi(const json& document) {
+    json scene = document.at("components").at("schemas").at("Scene");
+    rewrite_refs(scene, kEmbedded, kLocal);
+    return scene;
+}
+
+}  // namespace sylva::api

@@ -1,0 +1,79 @@
+#include "serve_command.h"
+
+#include <algorithm>
+#include <atomic>
+#include <csignal>
+#include <cstdlib>
+#include <stdexcept>
+#include <thread>
+
+#include <httplib.h>
+#include <spdlog/spdlog.h>
+
+namespace sylva::app {
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop = true; }
+
+long env_number(const char* name, long lo, long hi, long fallback) {
+    const char* v = std::getenv(name);
+    if (!v || !*v) return fallback;
+    char* end = nullptr;
+    const long n = std::strtol(v, &end, 10);
+    if (*end != '\0' || n < lo || n > hi)
+        throw std::invalid_argument(std::string(name) + " must be an integer in [" + std::to_string(lo) + ", " +
+                                    std::to_string(hi) + "], got '" + v + "'");
+    return n;
+}
+
+}  // namespace
+
+void apply_environment(http::ServerConfig& c, const std::vector<std::string>& given) {
+    auto unset = [&](const char* flag) { return std::find(given.begin(), given.end(), flag) == given.end(); };
+    if (unset("--host"))
+        if (const char* v = std::getenv("SYLVA_HOST"); v && *v) c.host = v;
+    if (unset("--port")) c.port = static_cast<int>(env_number("SYLVA_PORT", 0, 65535, c.port));
+    if (unset("--metrics-port")) c.metrics_port = static_cast<int>(env_number("SYLVA_METRICS_PORT", -1, 65535, c.metrics_port));
+    if (unset("--workers")) c.http_threads = static_cast<int>(env_number("SYLVA_WORKERS", 1, 256, c.http_threads));
+    if (unset("--queue")) c.queue = static_cast<std::size_t>(env_number("SYLVA_QUEUE", 1, 1024, static_cast<long>(c.queue)));
+    if (unset("--max-body")) c.max_body = static_cast<std::size_t>(env_number("SYLVA_MAX_BODY", 256, 16 << 20, static_cast<long>(c.max_body)));
+    if (unset("--request-timeout")) c.request_timeout_s = static_cast<int>(env_number("SYLVA_REQUEST_TIMEOUT", 1, 3600, c.request_timeout_s));
+    if (const char* v = std::getenv("SYLVA_API_TOKEN"); v && *v) c.api_token = v;
+}
+
+int cmd_serve(const Assets& assets, const http::ServerConfig& config) {
+    http::HttpServer server(assets.elements, assets.species, assets.hash(), config);
+    const int port = server.bind();
+    spdlog::info("sylva {} listening on http://{}:{}{}", SYLVA_VERSION, config.host, port,
+                 server.metrics_port() >= 0 ? " (metrics on port " + std::to_string(server.metrics_port()) + ")" : "");
+    if (!server.service().wait_until_started(std::chrono::minutes(2))) {
+        spdlog::error("render worker failed to start: {}", server.service().start_error());
+        return 1;
+    }
+    spdlog::info("render worker ready on {} ({}), queue {}, {} HTTP threads", server.service().device(),
+                 server.service().driver(), config.queue, config.http_threads);
+    std::signal(SIGTERM, on_signal);
+    std::signal(SIGINT, on_signal);
+    std::thread watcher([&] {
+        while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        spdlog::info("signal received: draining (no new renders, finishing in-flight ones)");
+        server.stop();
+    });
+    server.listen();
+    g_stop = true;
+    watcher.join();
+    spdlog::info("stopped");
+    return 0;
+}
+
+int cmd_health(const std::string& host, int port) {
+    httplib::Client client(host, port);
+    client.set_connection_timeout(2, 0);
+    client.set_read_timeout(2, 0);
+    const auto res = client.Get("/healthz");
+    return res && res->status == 200 ? 0 : 1;
+}
+
+}  // namespace sylva::app

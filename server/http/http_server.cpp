@@ -1,0 +1,315 @@
+#include "http_server.h"
+
+#include <chrono>
+#include <cstdio>
+
+#include <httplib.h>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "sylva/api/errors.h"
+#include "sylva/api/etag.h"
+#include "sylva/api/negotiate.h"
+#include "sylva/api/openapi.h"
+#include "sylva/api/util.h"
+#include "sylva/image/encode.h"
+#include "sylva/scene/scene.h"
+
+namespace sylva::http {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using httplib::Request;
+using httplib::Response;
+
+// Per-request bookkeeping. cpp-httplib runs the pre-routing handler, the route handler and
+// the logger of one request on the same pool thread.
+thread_local Clock::time_point t_start;
+
+std::string hex64(std::uint64_t v) {
+    char b[20];
+    std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(v));
+    return b;
+}
+
+void send_error(Response& res, const api::ApiError& e) {
+    res.status = e.status;
+    res.set_content(api::error_body(e), "application/json");
+}
+
+double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+
+std::string fmt_ms(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.2f", v);
+    return b;
+}
+
+bool json_content_type(const std::string& ct) {
+    const auto semi = ct.find(';');
+    std::string base = ct.substr(0, semi);
+    while (!base.empty() && base.back() == ' ') base.pop_back();
+    for (auto& c : base) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return base == "application/json";
+}
+
+const char* kIndexHtml = R"(<!doctype html>
+<html lang="en"><head><meta charset="utf-8"><title>Sylva</title></head>
+<body style="font-family: sans-serif; max-width: 42em; margin: 2em auto">
+<h1>Sylva</h1>
+<p>Procedural, animated forests rendered headless with Vulkan.</p>
+<p>POST a scene to <code>/v1/render</code>, for example:</p>
+<pre>curl -s -X POST -H 'Content-Type: application/json' -d '{"forest": {"trees": 20}}' http://HOST/v1/render -o forest.png</pre>
+<ul>
+<li><a href="/openapi.json">/openapi.json</a>: every route and the scene schema</li>
+<li><a href="/metrics">/metrics</a>: Prometheus metrics</li>
+<li><a href="/healthz">/healthz</a>, <a href="/readyz">/readyz</a>: probes</li>
+</ul></body></html>
+)";
+
+}  // namespace
+
+HttpServer::HttpServer(const model::ElementSet& elements, const model::SpeciesLibrary& species, std::uint64_t assets_hash,
+                       ServerConfig config)
+    : elements_(elements), species_(species), assets_hash_(assets_hash), config_(std::move(config)) {
+    service_ = std::make_unique<api::RenderService>(elements_, species_,
+                                                    api::RenderServiceOptions{config_.device, config_.queue, config_.validation});
+    server_ = std::make_unique<httplib::Server>();
+    routes();
+}
+
+HttpServer::~HttpServer() {
+    stop();
+}
+
+void HttpServer::routes() {
+    httplib::Server& s = *server_;
+    const int threads = std::max(1, config_.http_threads);
+    s.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<std::size_t>(threads)); };
+    // Debian's library fixes its compile-time defaults; everything that matters is set here.
+    s.set_payload_max_length(config_.max_body);
+    s.set_read_timeout(config_.read_timeout_s, 0);
+    s.set_write_timeout(config_.write_timeout_s, 0);
+    s.set_keep_alive_max_count(static_cast<std::size_t>(std::max(1, config_.keep_alive_max)));
+    s.set_keep_alive_timeout(config_.keep_alive_timeout_s);
+
+    const std::string version = SYLVA_VERSION;
+    const std::string assets = hex64(assets_hash_);
+
+    s.set_pre_routing_handler([this, version, assets](const Request& req, Response& res) {
+        t_start = Clock::now();
+        res.set_header("X-Request-ID", api::request_id(req.get_header_value("X-Request-ID")));
+        res.set_header("X-Sylva-Version", version);
+        res.set_header("X-Sylva-Assets", assets);
+        if (req.path.rfind("/v1/", 0) == 0 && !config_.api_token.empty()) {
+            const std::string auth = req.get_header_value("Authorization");
+            if (!api::constant_time_equal(api::bearer_token(auth), config_.api_token)) {
+                res.set_header("WWW-Authenticate", "Bearer");
+                send_error(res, {401, "unauthorized", "a valid bearer token is required for /v1/*", ""});
+                return httplib::Server::HandlerResponse::Handled;
+            }
+        }
+        if (req.method == "POST" && req.path == "/v1/render") {
+            // Refuse before the body is read.
+            const std::string te = req.get_header_value("Transfer-Encoding");
+            if (!te.empty()) {
+                send_error(res, {411, "length_required", "chunked request bodies are not accepted: send Content-Length", ""});
+                return httplib::Server::HandlerResponse::Handled;
+            }
+            if (!req.has_header("Content-Length")) {
+                send_error(res, {411, "length_required", "Content-Length is required", ""});
+                return httplib::Server::HandlerResponse::Handled;
+            }
+            const std::string cl = req.get_header_value("Content-Length");
+            const unsigned long long length = std::strtoull(cl.c_str(), nullptr, 10);
+            if (length > config_.max_body) {
+                send_error(res, {413, "payload_too_large",
+                                 "the body has " + cl + " bytes, more than the limit of " + std::to_string(config_.max_body), ""});
+                return httplib::Server::HandlerResponse::Handled;
+            }
+            if (!json_content_type(req.get_header_value("Content-Type"))) {
+                send_error(res, {415, "unsupported_media_type",
+                                 "Content-Type must be application/json, got '" + req.get_header_value("Content-Type") + "'", ""});
+                return httplib::Server::HandlerResponse::Handled;
+            }
+            if (!service_->ready()) {
+                res.set_header("Retry-After", "5");
+                send_error(res, {503, "not_ready", "the render worker is not ready", ""});
+                return httplib::Server::HandlerResponse::Handled;
+            }
+            if (service_->full()) {
+                res.set_header("Retry-After", "1");
+                send_error(res, {503, "queue_full", "the render queue is full (" + std::to_string(config_.queue) + " jobs)", ""});
+                return httplib::Server::HandlerResponse::Handled;
+            }
+        }
+        return httplib::Server::HandlerResponse::Unhandled;
+    });
+
+    s.Post("/v1/render", [this, version, assets](const Request& req, Response& res) {
+        const auto t0 = Clock::now();
+        const auto deadline = t_start + std::chrono::seconds(config_.request_timeout_s);
+        scene::SceneSpec spec;
+        try {
+            spec = scene::parse_scene(req.body);
+        } catch (const scene::SceneError& e) {
+            const auto& i = e.issues().front();
+            send_error(res, {e.malformed() ? 400 : 422, e.malformed() ? "malformed_json" : "invalid_scene", i.message, i.field});
+            return;
+        }
+        res.set_header("Vary", "Accept");
+        const auto rep = api::negotiate(spec.format, req.get_header_value("Accept"));
+        if (!rep) {
+            send_error(res, {406, "not_acceptable",
+                             "Accept allows none of image/png, image/x-exr, application/json: '" + req.get_header_value("Accept") + "'", ""});
+            return;
+        }
+        if (*rep == api::Representation::Exr && spec.image.msaa != 1) {
+            send_error(res, {422, "invalid_scene", "must be 1 for exr output (its depth and tree-id channels need one sample per pixel)", "/image/msaa"});
+            return;
+        }
+        const std::string etag = api::make_etag(spec.canonical, *rep, service_->device(), version, assets_hash_);
+        res.set_header("ETag", etag);
+        if (api::if_none_match(req.get_header_value("If-None-Match"), etag)) {
+            res.status = 304;
+            return;
+        }
+        const auto t_parsed = Clock::now();
+        auto future = service_->submit(spec, deadline);
+        if (!future) {
+            res.set_header("Retry-After", "1");
+            send_error(res, {503, service_->ready() ? "queue_full" : "not_ready",
+                             service_->ready() ? "the render queue is full" : "the render worker is not ready", ""});
+            return;
+        }
+        api::RenderOutcome out = future->get();
+        if (out.error) {
+            if (out.error->status == 503) res.set_header("Retry-After", "1");
+            send_error(res, *out.error);
+            return;
+        }
+        const auto& r = out.result;
+        const auto t_enc = Clock::now();
+        std::vector<unsigned char> bytes;
+        try {
+            bytes = *rep == api::Representation::Exr ? image::encode_exr(r.image) : image::encode_png(r.image, spec.image.exposure);
+        } catch (const std::exception& e) {
+            send_error(res, {500, "encode_failed", e.what(), ""});
+            return;
+        }
+        const double encode_ms = ms(t_enc, Clock::now());
+        const double frame_ms = r.stats.upload_ms + r.stats.gpu_ms;
+        metrics_.frame(r.stats.gpu_ms / 1000.0);
+        const std::string timing = "parse;dur=" + fmt_ms(ms(t0, t_parsed)) + ", queue;dur=" + fmt_ms(out.queue_ms) +
+                                   ", grow;dur=" + fmt_ms(r.timings.grow_ms) + ", pose;dur=" + fmt_ms(r.timings.pose_ms) +
+                                   ", upload;dur=" + fmt_ms(r.stats.upload_ms) + ", render;dur=" + fmt_ms(r.stats.gpu_ms) +
+                                   ", readback;dur=" + fmt_ms(r.stats.readback_ms) + ", encode;dur=" + fmt_ms(encode_ms);
+        res.set_header("Server-Timing", timing);
+        res.set_header("X-Sylva-Frame-Ms", fmt_ms(frame_ms));
+        res.set_header("X-Sylva-FPS", fmt_ms(frame_ms > 0 ? 1000.0 / frame_ms : 0.0));
+        res.set_header("X-Sylva-Device", r.stats.device);
+        res.set_header("X-Sylva-Draw-Calls", std::to_string(r.stats.draw_calls));
+        res.set_header("X-Sylva-Triangles", std::to_string(r.stats.triangles));
+        if (*rep == api::Representation::Json) {
+            nlohmann::json j = {
+                {"image", {{"content_type", "image/png"}, {"width", r.image.width}, {"height", r.image.height},
+                           {"base64", api::base64_encode({reinterpret_cast<const char*>(bytes.data()), bytes.size()})}}},
+                {"metrics",
+                 {{"device", r.stats.device}, {"driver", r.stats.driver}, {"batching", r.stats.batching},
+                  {"trees", r.trees}, {"elements", r.elements}, {"instances", r.stats.instances},
+                  {"draw_calls", r.stats.draw_calls}, {"triangles", r.stats.triangles},
+                  {"frame_ms", frame_ms}, {"fps", frame_ms > 0 ? 1000.0 / frame_ms : 0.0},
+                  {"timings_ms", {{"parse", ms(t0, t_parsed)}, {"queue", out.queue_ms}, {"grow", r.timings.grow_ms},
+                                  {"pose", r.timings.pose_ms}, {"upload", r.stats.upload_ms}, {"render", r.stats.gpu_ms},
+                                  {"readback", r.stats.readback_ms}, {"encode", encode_ms}}}}},
+                {"version", version},
+                {"assets", assets}};
+            res.set_content(j.dump(), "application/json");
+        } else {
+            res.set_content(std::string(reinterpret_cast<const char*>(bytes.data()), bytes.size()), api::content_type(*rep));
+        }
+    });
+
+    s.Get("/healthz", [](const Request&, Response& res) { res.set_content("ok\n", "text/plain"); });
+    s.Get("/readyz", [this](const Request&, Response& res) {
+        if (service_->ready() && !draining_) {
+            res.set_content("ready\n", "text/plain");
+        } else {
+            std::string why = draining_ ? "draining" : !service_->start_error().empty() ? service_->start_error() : "starting";
+            send_error(res, {503, "not_ready", why, ""});
+        }
+    });
+    auto metrics_handler = [this](const Request&, Response& res) {
+        res.set_content(metrics_.prometheus({service_->queue_depth(), service_->in_flight(), service_->ready() && !draining_}),
+                        "text/plain; version=0.0.4");
+    };
+    if (config_.metrics_port < 0) s.Get("/metrics", metrics_handler);
+    s.Get("/openapi.json", [version](const Request&, Response& res) {
+        static const std::string doc = api::openapi_document(scene::scene_schema(), version).dump(1);
+        res.set_content(doc, "application/json");
+    });
+    s.Get("/", [](const Request&, Response& res) { res.set_content(kIndexHtml, "text/html; charset=utf-8"); });
+
+    s.set_error_handler([](const Request& req, Response& res) {
+        if (!res.body.empty()) return;
+        const int st = res.status;
+        const std::string code = st == 404 ? "not_found" : st == 413 ? "payload_too_large" : st == 400 ? "bad_request" : "error";
+        const std::string msg = st == 404 ? "no route " + req.method + " " + req.path : "HTTP " + std::to_string(st);
+        send_error(res, {st, code, msg, ""});
+    });
+    s.set_exception_handler([](const Request&, Response& res, std::exception_ptr ep) {
+        std::string what = "unexpected error";
+        try {
+            if (ep) std::rethrow_exception(ep);
+        } catch (const std::exception& e) {
+            what = e.what();
+        } catch (...) {
+        }
+        send_error(res, {500, "internal", what, ""});
+    });
+    s.set_logger([this](const Request& req, const Response& res) {
+        const double secs = std::chrono::duration<double>(Clock::now() - t_start).count();
+        const std::string route = api::route_label(req.method, req.path);
+        metrics_.request(route, res.status, secs);
+        spdlog::info("request id={} method={} path={} route=\"{}\" status={} ms={:.2f}", res.get_header_value("X-Request-ID"),
+                     req.method, req.path, route, res.status, secs * 1000.0);
+    });
+
+    if (config_.metrics_port >= 0) {
+        metrics_server_ = std::make_unique<httplib::Server>();
+        metrics_server_->Get("/metrics", metrics_handler);
+    }
+}
+
+int HttpServer::bind() {
+    int port = config_.port;
+    if (port == 0) {
+        port = server_->bind_to_any_port(config_.host);
+    } else if (!server_->bind_to_port(config_.host, port)) {
+        port = -1;
+    }
+    if (port < 0) throw std::runtime_error("cannot listen on " + config_.host + ":" + std::to_string(config_.port));
+    if (metrics_server_) {
+        bound_metrics_port_ = config_.metrics_port == 0 ? metrics_server_->bind_to_any_port(config_.host)
+                                                        : (metrics_server_->bind_to_port(config_.host, config_.metrics_port) ? config_.metrics_port : -1);
+        if (bound_metrics_port_ < 0) throw std::runtime_error("cannot listen on metrics port " + std::to_string(config_.metrics_port));
+    }
+    return port;
+}
+
+void HttpServer::listen() {
+    std::thread metrics;
+    if (metrics_server_) metrics = std::thread([this] { metrics_server_->listen_after_bind(); });
+    server_->listen_after_bind();
+    if (metrics.joinable()) metrics.join();
+}
+
+void HttpServer::stop() {
+    draining_ = true;
+    if (service_) service_->drain();
+    if (server_ && server_->is_running()) server_->stop();
+    if (metrics_server_ && metrics_server_->is_running()) metrics_server_->stop();
+}
+
+}  // namespace sylva::http

@@ -1,0 +1,170 @@
+// The service end to end: renders, representations, ETags, metrics, probes.
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imageio.h>
+#include <nlohmann/json.hpp>
+
+#include "server_support.h"
+#include "sylva/api/util.h"
+
+using namespace sylva;
+
+namespace {
+
+struct Decoded {
+    int width = 0, height = 0, channels = 0;
+    std::vector<std::string> names;
+    std::vector<float> pixels;
+};
+
+Decoded decode(const std::string& bytes, const char* name) {
+    Decoded d;
+    OIIO::Filesystem::IOMemReader mem(bytes.data(), bytes.size());
+    auto in = OIIO::ImageInput::open(name, nullptr, &mem);
+    if (!in) return d;
+    d.width = in->spec().width;
+    d.height = in->spec().height;
+    d.channels = in->spec().nchannels;
+    d.names = in->spec().channelnames;
+    d.pixels.resize(std::size_t(d.width) * d.height * d.channels);
+    in->read_image(0, 0, 0, d.channels, OIIO::TypeDesc::FLOAT, d.pixels.data());
+    return d;
+}
+
+const char* kScene = R"({"seed": 3, "forest": {"trees": 15}, "image": {"width": 320, "height": 200}})";
+
+}  // namespace
+
+TEST(Http, RenderAnswersAPngOfTheRequestedSizeShowingTrees) {
+    auto c = test::shared_server().client();
+    auto res = test::post_scene(c, kScene);
+    ASSERT_TRUE(res);
+    ASSERT_EQ(res->status, 200) << res->body;
+    EXPECT_EQ(res->get_header_value("Content-Type"), "image/png");
+    const auto img = decode(res->body, "frame.png");
+    ASSERT_EQ(img.width, 320);
+    ASSERT_EQ(img.height, 200);
+    // Trees: many distinct colours and dark bark pixels below the horizon, not a flat frame.
+    std::set<std::uint32_t> colours;
+    for (std::size_t i = 0; i < img.pixels.size(); i += 4)
+        colours.insert((std::uint32_t(img.pixels[i] * 255) << 16) | (std::uint32_t(img.pixels[i + 1] * 255) << 8) |
+                       std::uint32_t(img.pixels[i + 2] * 255));
+    EXPECT_GT(colours.size(), 500u);
+    // Headers: timing, frame time, version, assets, ETag, Vary.
+    EXPECT_NE(res->get_header_value("Server-Timing").find("render;dur="), std::string::npos);
+    for (const char* phase : {"parse", "grow", "pose", "render", "readback", "encode"})
+        EXPECT_NE(res->get_header_value("Server-Timing").find(std::string(phase) + ";dur="), std::string::npos) << phase;
+    EXPECT_GT(std::stod(res->get_header_value("X-Sylva-Frame-Ms")), 0.0);
+    EXPECT_GT(std::stod(res->get_header_value("X-Sylva-FPS")), 0.0);
+    EXPECT_EQ(res->get_header_value("X-Sylva-Version"), SYLVA_VERSION);
+    EXPECT_EQ(res->get_header_value("X-Sylva-Assets").size(), 16u);
+    EXPECT_EQ(res->get_header_value("Vary"), "Accept");
+    EXPECT_EQ(res->get_header_value("ETag").front(), '"');
+}
+
+TEST(Http, ExrByFormatOrByAccept) {
+    auto c = test::shared_server().client();
+    auto by_field = test::post_scene(c, R"({"forest": {"trees": 10}, "image": {"width": 128, "height": 96}, "output": {"format": "exr"}})");
+    ASSERT_TRUE(by_field);
+    ASSERT_EQ(by_field->status, 200) << by_field->body;
+    EXPECT_EQ(by_field->get_header_value("Content-Type"), "image/x-exr");
+    const auto img = decode(by_field->body, "frame.exr");
+    EXPECT_EQ(img.width, 128);
+    EXPECT_EQ(img.channels, 6);
+    EXPECT_NE(std::find(img.names.begin(), img.names.end(), "id"), img.names.end());
+    EXPECT_NE(std::find(img.names.begin(), img.names.end(), "Z"), img.names.end());
+    auto by_accept = test::post_scene(c, R"({"forest": {"trees": 10}, "image": {"width": 128, "height": 96}})", {{"Accept", "image/x-exr"}});
+    ASSERT_EQ(by_accept->status, 200);
+    EXPECT_EQ(by_accept->get_header_value("Content-Type"), "image/x-exr");
+    EXPECT_EQ(by_accept->body, by_field->body);
+}
+
+TEST(Http, JsonRepresentationCarriesMetricsAndTheImage) {
+    auto c = test::shared_server().client();
+    auto res = test::post_scene(c, kScene, {{"Accept", "application/json"}});
+    ASSERT_EQ(res->status, 200) << res->body;
+    const auto j = nlohmann::json::parse(res->body);
+    EXPECT_EQ(j["metrics"]["trees"], 15);
+    EXPECT_GT(j["metrics"]["triangles"].get<long>(), 1000);
+    EXPECT_GT(j["metrics"]["fps"].get<double>(), 0.0);
+    EXPECT_FALSE(j["metrics"]["device"].get<std::string>().empty());
+    auto png = test::post_scene(c, kScene);
+    EXPECT_EQ(j["image"]["base64"], api::base64_encode(png->body));
+}
+
+TEST(Http, EtagIsStableAndIfNoneMatchGives304) {
+    auto c = test::shared_server().client();
+    auto a = test::post_scene(c, kScene);
+    auto b = test::post_scene(c, kScene);
+    ASSERT_EQ(a->status, 200);
+    EXPECT_EQ(a->get_header_value("ETag"), b->get_header_value("ETag"));
+    EXPECT_EQ(a->body, b->body) << "same request, same device: same bytes";
+    auto exr = test::post_scene(c, kScene, {{"Accept", "image/x-exr"}});
+    EXPECT_NE(exr->get_header_value("ETag"), a->get_header_value("ETag")) << "one ETag per representation";
+    auto other = test::post_scene(c, R"({"seed": 4, "forest": {"trees": 15}, "image": {"width": 320, "height": 200}})");
+    EXPECT_NE(other->get_header_value("ETag"), a->get_header_value("ETag"));
+    auto cached = test::post_scene(c, kScene, {{"If-None-Match", a->get_header_value("ETag")}});
+    EXPECT_EQ(cached->status, 304);
+    EXPECT_TRUE(cached->body.empty());
+    EXPECT_EQ(cached->get_header_value("ETag"), a->get_header_value("ETag"));
+    auto stale = test::post_scene(c, kScene, {{"If-None-Match", "\"0000\""}});
+    EXPECT_EQ(stale->status, 200);
+}
+
+TEST(Http, ProbesAndIndex) {
+    auto c = test::shared_server().client();
+    EXPECT_EQ(c.Get("/healthz")->status, 200);
+    EXPECT_EQ(c.Get("/readyz")->status, 200);
+    auto index = c.Get("/");
+    EXPECT_EQ(index->status, 200);
+    EXPECT_NE(index->body.find("/v1/render"), std::string::npos);
+}
+
+TEST(Http, MetricsParseAsPrometheusAndCountersMove) {
+    auto c = test::shared_server().client();
+    auto scrape = [&] {
+        auto m = c.Get("/metrics");
+        EXPECT_EQ(m->status, 200);
+        return m->body;
+    };
+    const std::regex sample(R"(^[a-zA-Z_:][a-zA-Z0-9_:]*(\{([a-zA-Z_][a-zA-Z0-9_]*="([^"\\]|\\.)*",?)*\})? -?([0-9.]+([eE][-+]?[0-9]+)?|\+Inf|NaN)$)");
+    auto counter = [](const std::string& text, const std::string& series) {
+        const auto p = text.find(series + " ");
+        return p == std::string::npos ? 0.0 : std::stod(text.substr(p + series.size() + 1));
+    };
+    const std::string before = scrape();
+    test::post_scene(c, kScene);
+    const std::string after = scrape();
+    std::istringstream lines(after);
+    std::string line;
+    int samples = 0;
+    while (std::getline(lines, line)) {
+        if (line.empty() || line[0] == '#') {
+            if (!line.empty()) {
+                EXPECT_TRUE(line.rfind("# HELP ", 0) == 0 || line.rfind("# TYPE ", 0) == 0) << line;
+            }
+            continue;
+        }
+        EXPECT_TRUE(std::regex_match(line, sample)) << line;
+        ++samples;
+    }
+    EXPECT_GT(samples, 20);
+    const std::string series = "sylva_http_requests_total{route=\"POST /v1/render\",status=\"200\"}";
+    EXPECT_EQ(counter(after, series), counter(before, series) + 1);
+    EXPECT_GT(counter(after, "sylva_frame_seconds_count"), counter(before, "sylva_frame_seconds_count"));
+    for (const char* g : {"sylva_render_queue_depth", "sylva_renders_in_flight", "sylva_ready", "sylva_device_info{"})
+        EXPECT_NE(after.find(g), std::string::npos) << g;
+}
+
+TEST(Http, RequestIdIsEchoedOrGenerated) {
+    auto c = test::shared_server().client();
+    auto mine = c.Get("/healthz", {{"X-Request-ID", "abc-123_x.y"}});
+    EXPECT_EQ(mine->get_header_value("X-Request-ID"), "abc-123_x.y");
+    auto unsafe = c.Get("/healthz", {{"X-Request-ID", "bad id with spaces"}});
+    const std::string id = unsafe->get_header_value("X-Request-ID");
+    EXPECT_EQ(id.size(), 16u);
+    EXPECT_NE(id, "bad id with spaces");
+}

@@ -1,0 +1,177 @@
+// Every error status with its JSON body; limits enforced before the body is read; the
+// queue-full 503; the bearer token.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <future>
+
+#include <nlohmann/json.hpp>
+
+#include "server_support.h"
+
+using namespace sylva;
+
+namespace {
+
+void expect_error(const httplib::Result& res, int status, const std::string& code, const std::string& field = "") {
+    ASSERT_TRUE(res) << "no response";
+    EXPECT_EQ(res->status, status) << res->body;
+    EXPECT_EQ(res->get_header_value("Content-Type"), "application/json");
+    const auto j = nlohmann::json::parse(res->body);
+    EXPECT_EQ(j["error"]["code"], code) << res->body;
+    EXPECT_FALSE(j["error"]["message"].get<std::string>().empty());
+    if (!field.empty()) {
+        EXPECT_EQ(j["error"]["field"], field) << res->body;
+    }
+}
+
+// Raw HTTP over a socket, for requests a well-behaved client would not send.
+std::string raw_request(int port, const std::string& text, int timeout_ms = 5000) {
+    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons(static_cast<std::uint16_t>(port));
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+        ::close(fd);
+        return "";
+    }
+    timeval tv{timeout_ms / 1000, (timeout_ms % 1000) * 1000};
+    ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+    ::send(fd, text.data(), text.size(), 0);
+    std::string out;
+    char buf[4096];
+    for (;;) {
+        const auto n = ::recv(fd, buf, sizeof buf, 0);
+        if (n <= 0) break;
+        out.append(buf, static_cast<std::size_t>(n));
+        if (out.find("\r\n\r\n") != std::string::npos && out.find("}\n") != std::string::npos) break;
+    }
+    ::close(fd);
+    return out;
+}
+
+}  // namespace
+
+TEST(HttpErrors, MalformedJsonIs400) {
+    auto c = test::shared_server().client();
+    expect_error(test::post_scene(c, R"({"forest": )"), 400, "malformed_json", "/");
+    expect_error(test::post_scene(c, R"({"seed": NaN})"), 400, "malformed_json");
+    expect_error(test::post_scene(c, std::string(100, '[') + std::string(100, ']')), 400, "malformed_json");
+}
+
+TEST(HttpErrors, InvalidScenesAre422NamingFieldAndRange) {
+    auto c = test::shared_server().client();
+    auto r = test::post_scene(c, R"({"image": {"width": 5000}})");
+    expect_error(r, 422, "invalid_scene", "/image/width");
+    EXPECT_NE(r->body.find("[16, 4096], got 5000"), std::string::npos);
+    expect_error(test::post_scene(c, R"({"imge": {}})"), 422, "invalid_scene", "/imge");
+    expect_error(test::post_scene(c, R"({"image": {"width": "wide"}})"), 422, "invalid_scene", "/image/width");
+    expect_error(test::post_scene(c, R"({"image": {"width": -1}})"), 422, "invalid_scene", "/image/width");
+    expect_error(test::post_scene(c, R"({"forest": {"species": [{"name": "palm"}]}})"), 422, "invalid_scene", "/forest/species/0/name");
+    expect_error(test::post_scene(c, R"({"forest": {"species": [{"name": "../../etc"}]}})"), 422, "invalid_scene", "/forest/species/0/name");
+    expect_error(test::post_scene(c, R"({"forest": {"trees": 900, "spacing": 10, "area": {"width": 20, "depth": 20}}})"), 422, "invalid_scene", "/forest/trees");
+    // And the server keeps serving.
+    EXPECT_EQ(test::post_scene(c, R"({"forest": {"trees": 2}, "image": {"width": 64, "height": 64}})")->status, 200);
+}
+
+TEST(HttpErrors, WrongContentTypeIs415) {
+    auto c = test::shared_server().client();
+    expect_error(c.Post("/v1/render", "{}", "text/plain"), 415, "unsupported_media_type");
+    EXPECT_EQ(c.Post("/v1/render", R"({"forest": {"trees": 1}, "image": {"width": 32, "height": 32}})", "application/json; charset=utf-8")->status, 200);
+}
+
+TEST(HttpErrors, NothingAcceptableIs406) {
+    auto c = test::shared_server().client();
+    expect_error(test::post_scene(c, "{}", {{"Accept", "image/gif"}}), 406, "not_acceptable");
+    expect_error(test::post_scene(c, "{}", {{"Accept", "image/png;q=0, */*;q=0"}}), 406, "not_acceptable");
+}
+
+TEST(HttpErrors, UnknownRouteIs404Json) {
+    auto c = test::shared_server().client();
+    expect_error(c.Get("/v1/nothing"), 404, "not_found");
+}
+
+TEST(HttpErrors, OversizeBodyIs413BeforeTheBodyIsRead) {
+    auto c = test::shared_server().client();
+    std::string big = R"({"seed": 1, "x": ")" + std::string(100 * 1024, 'a') + "\"}";
+    expect_error(test::post_scene(c, big), 413, "payload_too_large");
+    // Headers promising 50 MB, no body sent: answered at once, not after a read timeout.
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::string reply = raw_request(test::shared_server().port(),
+                                          "POST /v1/render HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                                          "Content-Length: 50000000\r\n\r\n");
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_NE(reply.find("HTTP/1.1 413"), std::string::npos) << reply;
+    EXPECT_LT(secs, 2.0);
+}
+
+TEST(HttpErrors, ChunkedBodiesAreRefused) {
+    const std::string reply = raw_request(test::shared_server().port(),
+                                          "POST /v1/render HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                                          "Transfer-Encoding: chunked\r\n\r\n2\r\n{}\r\n0\r\n\r\n");
+    EXPECT_NE(reply.find("HTTP/1.1 411"), std::string::npos) << reply;
+    EXPECT_NE(reply.find("chunked"), std::string::npos);
+    auto c = test::shared_server().client();
+    EXPECT_EQ(c.Get("/healthz")->status, 200);
+}
+
+TEST(HttpErrors, FullQueueIs503WithRetryAfter) {
+    http::ServerConfig config;
+    config.queue = 1;
+    config.http_threads = 8;
+    test::TestServer server(config);
+    const char* heavy = R"({"forest": {"trees": 150}, "image": {"width": 640, "height": 360}})";
+    std::vector<std::future<std::pair<int, std::string>>> replies;
+    for (int i = 0; i < 6; ++i)
+        replies.push_back(std::async(std::launch::async, [&] {
+            auto c = server.client();
+            auto r = test::post_scene(c, heavy);
+            return r ? std::make_pair(r->status, r->get_header_value("Retry-After")) : std::make_pair(-1, std::string());
+        }));
+    int ok = 0, busy = 0;
+    for (auto& f : replies) {
+        const auto [status, retry] = f.get();
+        if (status == 200) ++ok;
+        if (status == 503) {
+            ++busy;
+            EXPECT_FALSE(retry.empty());
+        }
+    }
+    EXPECT_GE(ok, 1);
+    EXPECT_GE(busy, 1);
+    EXPECT_EQ(ok + busy, 6);
+    auto c = server.client();
+    expect_error(test::post_scene(c, "{\"seed\": ") , 400, "malformed_json");
+}
+
+TEST(HttpErrors, BearerTokenGuardsV1Only) {
+    http::ServerConfig config;
+    config.api_token = "s3cret-token";
+    test::TestServer server(config);
+    auto c = server.client();
+    const char* small = R"({"forest": {"trees": 1}, "image": {"width": 32, "height": 32}})";
+    auto none = test::post_scene(c, small);
+    expect_error(none, 401, "unauthorized");
+    EXPECT_EQ(none->get_header_value("WWW-Authenticate"), "Bearer");
+    expect_error(test::post_scene(c, small, {{"Authorization", "Bearer wrong"}}), 401, "unauthorized");
+    expect_error(test::post_scene(c, small, {{"Authorization", "Bearer s3cret-toke"}}), 401, "unauthorized");
+    EXPECT_EQ(test::post_scene(c, small, {{"Authorization", "Bearer s3cret-token"}})->status, 200);
+    for (const char* open : {"/healthz", "/readyz", "/", "/openapi.json", "/metrics"}) EXPECT_EQ(c.Get(open)->status, 200) << open;
+}
+
+TEST(HttpErrors, MetricsCanMoveToTheirOwnPort) {
+    http::ServerConfig config;
+    config.metrics_port = 0;
+    test::TestServer server(config);
+    auto c = server.client();
+    EXPECT_EQ(c.Get("/metrics")->status, 404);
+    httplib::Client m("127.0.0.1", server.server().metrics_port());
+    auto r = m.Get("/metrics");
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 200);
+    EXPECT_NE(r->body.find("sylva_ready 1"), std::string::npos);
+}

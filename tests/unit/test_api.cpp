@@ -1,0 +1,127 @@
+// The service's plain functions, tested without HTTP.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "sylva/api/errors.h"
+#include "sylva/api/etag.h"
+#include "sylva/api/metrics.h"
+#include "sylva/api/negotiate.h"
+#include "sylva/api/openapi.h"
+#include "sylva/api/util.h"
+#include "sylva/scene/scene.h"
+
+using namespace sylva;
+using api::Representation;
+using scene::OutputFormat;
+
+TEST(Negotiate, ExplicitFormatWins) {
+    EXPECT_EQ(api::negotiate(OutputFormat::Exr, "image/png"), Representation::Exr);
+    EXPECT_EQ(api::negotiate(OutputFormat::Png, "application/json"), Representation::Png);
+}
+
+TEST(Negotiate, AcceptChooses) {
+    EXPECT_EQ(api::negotiate(OutputFormat::Unset, ""), Representation::Png);
+    EXPECT_EQ(api::negotiate(OutputFormat::Unset, "*/*"), Representation::Png);
+    EXPECT_EQ(api::negotiate(OutputFormat::Unset, "image/x-exr"), Representation::Exr);
+    EXPECT_EQ(api::negotiate(OutputFormat::Unset, "application/json"), Representation::Json);
+    EXPECT_EQ(api::negotiate(OutputFormat::Unset, "image/png;q=0.5, application/json"), Representation::Json);
+    EXPECT_EQ(api::negotiate(OutputFormat::Unset, "IMAGE/*"), Representation::Png);
+    EXPECT_EQ(api::negotiate(OutputFormat::Unset, "image/*;q=0.2, image/x-exr;q=0.9"), Representation::Exr);
+    EXPECT_EQ(api::negotiate(OutputFormat::Unset, "text/html, */*;q=0.1"), Representation::Png);
+}
+
+TEST(Negotiate, NothingAcceptable) {
+    EXPECT_FALSE(api::negotiate(OutputFormat::Unset, "image/gif"));
+    EXPECT_FALSE(api::negotiate(OutputFormat::Unset, "image/png;q=0"));
+    EXPECT_FALSE(api::negotiate(OutputFormat::Unset, "text/html, image/*;q=0"));
+}
+
+TEST(Etag, DependsOnWhatDeterminesTheBytesOnly) {
+    const auto a = api::make_etag("{}", Representation::Png, "llvmpipe", "0.1.0", 42);
+    EXPECT_EQ(a, api::make_etag("{}", Representation::Png, "llvmpipe", "0.1.0", 42));
+    EXPECT_EQ(a.front(), '"');
+    EXPECT_EQ(a.back(), '"');
+    EXPECT_NE(a, api::make_etag("{ }", Representation::Png, "llvmpipe", "0.1.0", 42));
+    EXPECT_NE(a, api::make_etag("{}", Representation::Exr, "llvmpipe", "0.1.0", 42));
+    EXPECT_NE(a, api::make_etag("{}", Representation::Png, "RTX", "0.1.0", 42));
+    EXPECT_NE(a, api::make_etag("{}", Representation::Png, "llvmpipe", "0.1.1", 42));
+    EXPECT_NE(a, api::make_etag("{}", Representation::Png, "llvmpipe", "0.1.0", 43));
+    // No ambiguity between fields: "ab"+"c" differs from "a"+"bc".
+    EXPECT_NE(api::make_etag("ab", Representation::Png, "c", "", 0), api::make_etag("a", Representation::Png, "bc", "", 0));
+}
+
+TEST(Etag, IfNoneMatch) {
+    EXPECT_TRUE(api::if_none_match("\"abc\"", "\"abc\""));
+    EXPECT_TRUE(api::if_none_match("\"x\", \"abc\"", "\"abc\""));
+    EXPECT_TRUE(api::if_none_match("W/\"abc\"", "\"abc\""));
+    EXPECT_TRUE(api::if_none_match("*", "\"abc\""));
+    EXPECT_FALSE(api::if_none_match("", "\"abc\""));
+    EXPECT_FALSE(api::if_none_match("\"abcd\"", "\"abc\""));
+}
+
+TEST(Util, Base64) {
+    EXPECT_EQ(api::base64_encode(""), "");
+    EXPECT_EQ(api::base64_encode("f"), "Zg==");
+    EXPECT_EQ(api::base64_encode("fo"), "Zm8=");
+    EXPECT_EQ(api::base64_encode("foo"), "Zm9v");
+    EXPECT_EQ(api::base64_encode("foobar"), "Zm9vYmFy");
+    EXPECT_EQ(api::base64_encode(std::string("\xff\x00\x80", 3)), "/wCA");
+}
+
+TEST(Util, RequestIds) {
+    EXPECT_EQ(api::request_id("abc-1.2_3"), "abc-1.2_3");
+    EXPECT_EQ(api::request_id("a b").size(), 16u);
+    EXPECT_EQ(api::request_id("").size(), 16u);
+    EXPECT_EQ(api::request_id(std::string(65, 'a')).size(), 16u);
+    EXPECT_EQ(api::request_id("x\r\nSet-Cookie: a").size(), 16u);
+    EXPECT_NE(api::request_id(""), api::request_id(""));
+}
+
+TEST(Util, TokensCompareInFullAndParse) {
+    EXPECT_TRUE(api::constant_time_equal("secret", "secret"));
+    EXPECT_FALSE(api::constant_time_equal("secret", "secreT"));
+    EXPECT_FALSE(api::constant_time_equal("secret", "secret2"));
+    EXPECT_FALSE(api::constant_time_equal("", "x"));
+    EXPECT_EQ(api::bearer_token("Bearer abc"), "abc");
+    EXPECT_EQ(api::bearer_token("Basic abc"), "");
+    EXPECT_EQ(api::bearer_token("Bearer"), "");
+}
+
+TEST(Errors, JsonShape) {
+    const auto j = nlohmann::json::parse(api::error_body({422, "invalid_scene", "must be in [16, 4096]", "/image/width"}));
+    EXPECT_EQ(j["error"]["code"], "invalid_scene");
+    EXPECT_EQ(j["error"]["field"], "/image/width");
+    const auto k = nlohmann::json::parse(api::error_body({503, "queue_full", "full", ""}));
+    EXPECT_TRUE(k["error"]["field"].is_null());
+}
+
+TEST(Metrics, PrometheusText) {
+    api::Metrics m;
+    m.request("POST /v1/render", 200, 0.2);
+    m.request("POST /v1/render", 200, 3.0);
+    m.request("POST /v1/render", 422, 0.001);
+    m.frame(0.1);
+    m.set_device("llvm\"pipe", "mesa", "cpu");
+    const std::string t = m.prometheus({2, 3, true});
+    EXPECT_NE(t.find("sylva_http_requests_total{route=\"POST /v1/render\",status=\"200\"} 2\n"), std::string::npos);
+    EXPECT_NE(t.find("sylva_http_request_duration_seconds_bucket{route=\"POST /v1/render\",le=\"0.25\"} 2\n"), std::string::npos);
+    EXPECT_NE(t.find("sylva_http_request_duration_seconds_bucket{route=\"POST /v1/render\",le=\"+Inf\"} 3\n"), std::string::npos);
+    EXPECT_NE(t.find("sylva_frame_seconds_count 1\n"), std::string::npos);
+    EXPECT_NE(t.find("sylva_render_queue_depth 2\n"), std::string::npos);
+    EXPECT_NE(t.find("sylva_renders_in_flight 3\n"), std::string::npos);
+    EXPECT_NE(t.find("device=\"llvm\\\"pipe\""), std::string::npos) << "label values are escaped";
+    EXPECT_EQ(api::route_label("GET", "/x/../../etc"), "other");
+    EXPECT_EQ(api::route_label("POST", "/v1/render"), "POST /v1/render");
+}
+
+TEST(OpenApi, EmbedsTheSceneSchemaAndGivesItBack) {
+    const auto doc = api::openapi_document(scene::scene_schema(), "0.1.0");
+    const auto& s = doc["components"]["schemas"]["Scene"];
+    EXPECT_EQ(s["properties"]["camera"]["properties"]["position"]["$ref"], "#/components/schemas/Scene/$defs/vec3");
+    const auto back = api::scene_schema_from_openapi(doc);
+    EXPECT_EQ(back["properties"]["camera"]["properties"]["position"]["$ref"], "#/$defs/vec3");
+    auto original = scene::scene_schema().raw();
+    original.erase("$schema");
+    original.erase("$id");
+    EXPECT_EQ(back, original) << "the published schema is the schema file";
+}
