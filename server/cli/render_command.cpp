@@ -3,6 +3,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <regex>
 #include <sstream>
 
 #include "sylva/image/encode.h"
@@ -26,36 +27,78 @@ std::string read_all(const std::filesystem::path& p) {
 }
 }  // namespace
 
+namespace {
+
+// "frame_%04d.png" → "frame_0007.png"; a name without a %d pattern is returned unchanged.
+std::string sequence_name(const std::string& pattern, unsigned i) {
+    const auto pct = pattern.find('%');
+    if (pct == std::string::npos) return pattern;
+    auto d = pattern.find('d', pct);
+    int width = 0;
+    for (std::size_t k = pct + 1; k < d; ++k) width = width * 10 + (pattern[k] - '0');
+    std::string n = std::to_string(i);
+    if (static_cast<int>(n.size()) < width) n = std::string(static_cast<std::size_t>(width) - n.size(), '0') + n;
+    return pattern.substr(0, pct) + n + pattern.substr(d + 1);
+}
+
+bool has_sequence_pattern(const std::string& name) {
+    static const std::regex re(R"(%0?[0-9]?d)");
+    return std::regex_search(name, re);
+}
+
+void write_file(const std::filesystem::path& p, const std::vector<unsigned char>& bytes) {
+    std::ofstream f(p, std::ios::binary);
+    f.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    if (!f) throw std::runtime_error("cannot write " + p.string());
+}
+
+}  // namespace
+
 int cmd_render(const Assets& assets, const RenderOptions& opt, std::ostream& out) {
     scene::SceneSpec spec = scene::parse_scene(read_all(opt.scene));
+    const std::string name = opt.output.string();
     const std::string ext = opt.output.extension().string();
-    scene::OutputFormat by_name = ext == ".exr" ? scene::OutputFormat::Exr
-                                  : ext == ".png" ? scene::OutputFormat::Png
-                                                  : scene::OutputFormat::Unset;
+    const scene::OutputFormat by_name = ext == ".exr"   ? scene::OutputFormat::Exr
+                                        : ext == ".png" ? scene::OutputFormat::Png
+                                        : ext == ".gif" ? scene::OutputFormat::Gif
+                                                        : scene::OutputFormat::Unset;
     if (by_name == scene::OutputFormat::Unset)
-        throw std::invalid_argument("output file must end in .png or .exr, got '" + opt.output.string() + "'");
+        throw std::invalid_argument("output file must end in .png, .exr or .gif, got '" + name + "'");
     if (spec.format != scene::OutputFormat::Unset && spec.format != by_name)
-        throw std::invalid_argument("the scene asks for " + std::string(spec.format == scene::OutputFormat::Exr ? "exr" : "png") +
-                                    " but the output file is " + ext);
+        throw std::invalid_argument("the scene's output.format does not match the output file '" + name + "'");
     if (by_name == scene::OutputFormat::Exr && spec.image.msaa != 1)
         throw scene::SceneError("/image/msaa", "must be 1 for exr output");
+    const bool sequence = has_sequence_pattern(name);
+    if (by_name != scene::OutputFormat::Gif && spec.frames > 1 && !sequence)
+        throw std::invalid_argument("the scene has " + std::to_string(spec.frames) +
+                                    " frames: write a .gif, or a sequence such as -o frame_%04d" + ext);
 
     auto ctx = vk::Context::create({opt.device, opt.validation});
     render::ForestRenderer renderer(*ctx, assets.elements, assets.species);
     const render::SceneResult r = render::render_scene(renderer, assets.elements, assets.species, spec);
-    const auto bytes = by_name == scene::OutputFormat::Exr ? image::encode_exr(r.image)
-                                                           : image::encode_png(r.image, spec.image.exposure);
-    std::ofstream f(opt.output, std::ios::binary);
-    f.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    if (!f) throw std::runtime_error("cannot write " + opt.output.string());
+    std::size_t total = 0;
+    if (by_name == scene::OutputFormat::Gif) {
+        const auto bytes = image::encode_gif(r.frames, spec.image.exposure, spec.fps);
+        write_file(opt.output, bytes);
+        total = bytes.size();
+    } else {
+        for (std::size_t i = 0; i < r.frames.size(); ++i) {
+            const auto bytes = by_name == scene::OutputFormat::Exr ? image::encode_exr(r.frames[i])
+                                                                   : image::encode_png(r.frames[i], spec.image.exposure);
+            write_file(sequence ? sequence_name(name, static_cast<unsigned>(i)) : name, bytes);
+            total += bytes.size();
+        }
+    }
     const auto& s = r.stats;
-    out << std::fixed << std::setprecision(2) << "wrote " << opt.output.string() << " (" << r.image.width << "x"
-        << r.image.height << ", " << bytes.size() << " bytes)\n"
+    const auto& img = r.image();
+    out << std::fixed << std::setprecision(2) << "wrote " << name << " (" << r.frames.size() << " frame"
+        << (r.frames.size() == 1 ? "" : "s") << ", " << img.width << "x" << img.height << ", " << total << " bytes)\n"
         << "device      " << s.device << " (" << s.driver << ")\n"
         << "trees       " << r.trees << ", elements " << r.elements << "\n"
         << "batching    " << s.batching << ", " << s.draw_calls << " draw calls, " << s.triangles << " triangles\n"
         << "time        grow " << r.timings.grow_ms << " ms, pose " << r.timings.pose_ms << " ms, upload "
-        << s.upload_ms << " ms, render " << s.gpu_ms << " ms, readback " << s.readback_ms << " ms\n";
+        << s.upload_ms << " ms, render " << s.gpu_ms << " ms, readback " << s.readback_ms << " ms\n"
+        << "frame       " << r.timings.frame_ms << " ms (pose + upload + draw, mean)\n";
     if (opt.validation) {
         const auto problems = ctx->validation_problems();
         for (const auto& p : problems) out << "validation: " << p << "\n";

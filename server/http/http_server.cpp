@@ -159,10 +159,18 @@ void HttpServer::routes() {
             return;
         }
         res.set_header("Vary", "Accept");
-        const auto rep = api::negotiate(spec.format, req.get_header_value("Accept"));
+        const bool animated = spec.frames > 1;
+        if (animated && (spec.format == scene::OutputFormat::Png || spec.format == scene::OutputFormat::Exr)) {
+            send_error(res, {422, "invalid_scene", "an animation (output.frames > 1) is answered as gif (or JSON); png and exr "
+                                                   "sequences are for the CLI", "/output/format"});
+            return;
+        }
+        const auto rep = api::negotiate(spec.format, req.get_header_value("Accept"), animated);
         if (!rep) {
             send_error(res, {406, "not_acceptable",
-                             "Accept allows none of image/png, image/x-exr, application/json: '" + req.get_header_value("Accept") + "'", ""});
+                             std::string("Accept allows none of ") +
+                                 (animated ? "image/gif, application/json" : "image/png, image/x-exr, image/gif, application/json") +
+                                 ": '" + req.get_header_value("Accept") + "'", ""});
             return;
         }
         if (*rep == api::Representation::Exr && spec.image.msaa != 1) {
@@ -193,13 +201,15 @@ void HttpServer::routes() {
         const auto t_enc = Clock::now();
         std::vector<unsigned char> bytes;
         try {
-            bytes = *rep == api::Representation::Exr ? image::encode_exr(r.image) : image::encode_png(r.image, spec.image.exposure);
+            if (*rep == api::Representation::Exr) bytes = image::encode_exr(r.image());
+            else if (*rep == api::Representation::Gif || animated) bytes = image::encode_gif(r.frames, spec.image.exposure, spec.fps);
+            else bytes = image::encode_png(r.image(), spec.image.exposure);
         } catch (const std::exception& e) {
             send_error(res, {500, "encode_failed", e.what(), ""});
             return;
         }
         const double encode_ms = ms(t_enc, Clock::now());
-        const double frame_ms = r.stats.upload_ms + r.stats.gpu_ms;
+        const double frame_ms = r.timings.frame_ms;
         metrics_.frame(r.stats.gpu_ms / 1000.0);
         const std::string timing = "parse;dur=" + fmt_ms(ms(t0, t_parsed)) + ", queue;dur=" + fmt_ms(out.queue_ms) +
                                    ", grow;dur=" + fmt_ms(r.timings.grow_ms) + ", pose;dur=" + fmt_ms(r.timings.pose_ms) +
@@ -213,13 +223,14 @@ void HttpServer::routes() {
         res.set_header("X-Sylva-Triangles", std::to_string(r.stats.triangles));
         if (*rep == api::Representation::Json) {
             nlohmann::json j = {
-                {"image", {{"content_type", "image/png"}, {"width", r.image.width}, {"height", r.image.height},
+                {"image", {{"content_type", animated ? "image/gif" : "image/png"}, {"width", r.image().width},
+                           {"height", r.image().height}, {"frames", r.frames.size()},
                            {"base64", api::base64_encode({reinterpret_cast<const char*>(bytes.data()), bytes.size()})}}},
                 {"metrics",
                  {{"device", r.stats.device}, {"driver", r.stats.driver}, {"batching", r.stats.batching},
                   {"trees", r.trees}, {"elements", r.elements}, {"instances", r.stats.instances},
                   {"draw_calls", r.stats.draw_calls}, {"triangles", r.stats.triangles},
-                  {"frame_ms", frame_ms}, {"fps", frame_ms > 0 ? 1000.0 / frame_ms : 0.0},
+                  {"frame_ms", frame_ms}, {"fps", frame_ms > 0 ? 1000.0 / frame_ms : 0.0}, {"frames", r.frames.size()},
                   {"timings_ms", {{"parse", ms(t0, t_parsed)}, {"queue", out.queue_ms}, {"grow", r.timings.grow_ms},
                                   {"pose", r.timings.pose_ms}, {"upload", r.stats.upload_ms}, {"render", r.stats.gpu_ms},
                                   {"readback", r.stats.readback_ms}, {"encode", encode_ms}}}}},

@@ -1,8 +1,19 @@
-// One element instance (model::InstanceData, 64 bytes).
+// One element instance (model::InstanceData, 64 bytes) and the joint palette
+// (model::JointPose, 32 bytes a joint).
 struct Instance {
-    vec4 r0;     // rows of the 3×4 world matrix M·T
+    vec4 r0;     // rows of the 3×4 world matrix M·F (a similarity)
     vec4 r1;
     vec4 r2;
-    uvec4 meta;  // x tree index + 1, y seed, z species, w stretch (float bits)
+    uvec4 meta;  // x tree index + 1 (low 24 bits) | species << 24, y seed, z first joint, w stretch (float bits)
+};
+struct JointPose {
+    vec4 rotation;     // quaternion xyzw
+    vec4 translation;  // xyz
 };
 layout(std430, set = 0, binding = 1) readonly buffer Instances { Instance inst[]; };
+layout(std430, set = 0, binding = 2) readonly buffer Palette { JointPose joints[]; };
+
+vec3 quat_rotate(vec4 q, vec3 v) {
+    vec3 t = 2.0 * cross(q.xyz, v);
+    return v + q.w * t + cross(q.xyz, t);
+}

@@ -41,8 +41,8 @@ TEST_F(RenderTest, BatchingDoesNotChangeThePicture) {
     std::snprintf(a, sizeof a, base, "instanced");
     std::snprintf(b, sizeof b, base, "per_element");
     const auto ia = test::render_json(a), ib = test::render_json(b);
-    EXPECT_EQ(ia.image.id, ib.image.id);
-    EXPECT_EQ(ia.image.rgba_half, ib.image.rgba_half);
+    EXPECT_EQ(ia.image().id, ib.image().id);
+    EXPECT_EQ(ia.image().rgba_half, ib.image().rgba_half);
 }
 
 TEST_F(RenderTest, AutoBatchingFollowsTheDevice) {

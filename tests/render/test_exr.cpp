@@ -12,7 +12,7 @@ using test::RenderTest;
 
 TEST_F(RenderTest, ExrHasColourDepthAndTreeIdChannels) {
     const auto r = test::render_json(R"({"seed": 5, "forest": {"trees": 20}, "image": {"width": 256, "height": 160}, "output": {"format": "exr"}})");
-    const auto bytes = image::encode_exr(r.image);
+    const auto bytes = image::encode_exr(r.image());
     const auto file = std::filesystem::path(SYLVA_RENDER_OUT) / "frame.exr";
     std::filesystem::create_directories(file.parent_path());
     std::ofstream(file, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
@@ -42,7 +42,7 @@ TEST_F(RenderTest, ExrHasColourDepthAndTreeIdChannels) {
     ASSERT_TRUE(in->read_image(0, 0, ic, ic + 1, OIIO::TypeDesc::UINT32, id.data()));
     in->close();
     // The ids are exact integers (a half channel would collapse above 2048).
-    EXPECT_EQ(id, r.image.id);
+    EXPECT_EQ(id, r.image().id);
     std::uint32_t max_id = 0;
     for (auto v : id) max_id = std::max(max_id, v);
     EXPECT_GT(max_id, 10u);

@@ -18,7 +18,7 @@ bool is_sky(const render::RenderedImage& img, std::size_t i) { return img.id[i] 
 TEST_F(RenderTest, DefaultForestMatchesGolden) {
     if (!test::golden_device()) GTEST_SKIP() << "goldens are made on lavapipe";
     const auto r = test::render_json(kSmall);
-    test::expect_matches_golden("forest-320x180", test::to_rgba8(r.image));
+    test::expect_matches_golden("forest-320x180", test::to_rgba8(r.image()));
 }
 
 TEST_F(RenderTest, MsaaForestMatchesGolden) {
@@ -26,13 +26,13 @@ TEST_F(RenderTest, MsaaForestMatchesGolden) {
     const auto r = test::render_json(
         R"({"seed": 4, "forest": {"trees": 30, "species": [{"name": "spruce"}, {"name": "birch"}]},
             "image": {"width": 320, "height": 180, "msaa": 4}})");
-    EXPECT_FALSE(r.image.has_aux);
-    test::expect_matches_golden("forest-msaa-320x180", test::to_rgba8(r.image));
+    EXPECT_FALSE(r.image().has_aux);
+    test::expect_matches_golden("forest-msaa-320x180", test::to_rgba8(r.image()));
 }
 
 TEST_F(RenderTest, FrameShowsTreesSkyAndGround) {
     const auto r = test::render_json(kSmall);
-    const auto& img = r.image;
+    const auto& img = r.image();
     ASSERT_TRUE(img.has_aux);
     const auto rgb = test::to_rgba8(img);
     const std::uint32_t w = img.width, h = img.height;
@@ -76,11 +76,11 @@ TEST_F(RenderTest, FrameShowsTreesSkyAndGround) {
 TEST_F(RenderTest, TreePixelsLookLikeBark) {
     // Tree pixels differ from the ground around them: darker or lighter, not green.
     const auto r = test::render_json(R"({"seed": 2, "forest": {"trees": 6, "species": [{"name": "oak"}]}, "image": {"width": 320, "height": 180}})");
-    const auto rgb = test::to_rgba8(r.image);
+    const auto rgb = test::to_rgba8(r.image());
     double tree_g = 0, tree_r = 0;
     std::size_t n = 0;
-    for (std::size_t i = 0; i < r.image.id.size(); ++i)
-        if (r.image.id[i]) {
+    for (std::size_t i = 0; i < r.image().id.size(); ++i)
+        if (r.image().id[i]) {
             tree_r += rgb.pixels[4 * i];
             tree_g += rgb.pixels[4 * i + 1];
             ++n;
@@ -92,15 +92,15 @@ TEST_F(RenderTest, TreePixelsLookLikeBark) {
 TEST_F(RenderTest, DifferentSeedsGiveDifferentImages) {
     const auto a = test::render_json(R"({"seed": 1, "image": {"width": 160, "height": 90}})");
     const auto b = test::render_json(R"({"seed": 2, "image": {"width": 160, "height": 90}})");
-    EXPECT_NE(a.image.id, b.image.id);
-    EXPECT_NE(a.image.rgba_half, b.image.rgba_half);
+    EXPECT_NE(a.image().id, b.image().id);
+    EXPECT_NE(a.image().rgba_half, b.image().rgba_half);
 }
 
 TEST_F(RenderTest, SameRequestGivesIdenticalBytes) {
     const auto a = test::render_json(kSmall);
     const auto b = test::render_json(kSmall);
-    EXPECT_EQ(image::encode_png(a.image, 1.0f), image::encode_png(b.image, 1.0f));
-    EXPECT_EQ(image::encode_exr(a.image), image::encode_exr(b.image));
+    EXPECT_EQ(image::encode_png(a.image(), 1.0f), image::encode_png(b.image(), 1.0f));
+    EXPECT_EQ(image::encode_exr(a.image()), image::encode_exr(b.image()));
 }
 
 TEST_F(RenderTest, ReportsTheDeviceWithEveryFrame) {
@@ -112,7 +112,7 @@ TEST_F(RenderTest, ReportsTheDeviceWithEveryFrame) {
 
 TEST_F(RenderTest, ImagesOfAnySizeWithinTheLimit) {
     const auto r = test::render_json(R"({"forest": {"trees": 2}, "image": {"width": 17, "height": 311}})");
-    EXPECT_EQ(r.image.width, 17u);
-    EXPECT_EQ(r.image.height, 311u);
-    EXPECT_EQ(r.image.rgba_half.size(), 17u * 311u * 4u);
+    EXPECT_EQ(r.image().width, 17u);
+    EXPECT_EQ(r.image().height, 311u);
+    EXPECT_EQ(r.image().rgba_half.size(), 17u * 311u * 4u);
 }

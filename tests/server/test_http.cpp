@@ -168,3 +168,24 @@ TEST(Http, RequestIdIsEchoedOrGenerated) {
     EXPECT_EQ(id.size(), 16u);
     EXPECT_NE(id, "bad id with spaces");
 }
+
+TEST(Http, AnimationIsAnsweredAsGif) {
+    auto c = test::shared_server().client();
+    auto r = test::post_scene(c, R"({"forest": {"trees": 3}, "wind": {"strength": 9}, "image": {"width": 96, "height": 64},
+                                    "output": {"frames": 4, "fps": 8}})");
+    ASSERT_EQ(r->status, 200) << r->body;
+    EXPECT_EQ(r->get_header_value("Content-Type"), "image/gif");
+    OIIO::Filesystem::IOMemReader mem(r->body.data(), r->body.size());
+    auto in = OIIO::ImageInput::open("a.gif", nullptr, &mem);
+    ASSERT_TRUE(in);
+    int frames = 0;
+    while (in->seek_subimage(frames, 0)) ++frames;
+    EXPECT_EQ(frames, 4);
+    auto png = test::post_scene(c, R"({"image": {"width": 64, "height": 64}, "output": {"frames": 3, "format": "png"}})");
+    EXPECT_EQ(png->status, 422);
+    auto no_gif = test::post_scene(c, R"({"image": {"width": 64, "height": 64}, "output": {"frames": 3}})", {{"Accept", "image/png"}});
+    EXPECT_EQ(no_gif->status, 406);
+    auto too_long = test::post_scene(c, R"({"image": {"width": 1920, "height": 1080}, "output": {"frames": 120}})");
+    EXPECT_EQ(too_long->status, 422);
+    EXPECT_NE(too_long->body.find("/output/frames"), std::string::npos);
+}

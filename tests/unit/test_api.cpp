@@ -31,7 +31,9 @@ TEST(Negotiate, AcceptChooses) {
 }
 
 TEST(Negotiate, NothingAcceptable) {
-    EXPECT_FALSE(api::negotiate(OutputFormat::Unset, "image/gif"));
+    EXPECT_FALSE(api::negotiate(OutputFormat::Unset, "image/webp"));
+    EXPECT_FALSE(api::negotiate(OutputFormat::Unset, "image/png", true)) << "an animation cannot be a PNG";
+    EXPECT_EQ(api::negotiate(OutputFormat::Unset, "*/*", true), Representation::Gif);
     EXPECT_FALSE(api::negotiate(OutputFormat::Unset, "image/png;q=0"));
     EXPECT_FALSE(api::negotiate(OutputFormat::Unset, "text/html, image/*;q=0"));
 }

@@ -80,7 +80,7 @@ TEST(Scene, WrongTypesAndUnknownFields) {
 TEST(Scene, EnumsAndPatterns) {
     expect_refused(R"({"image": {"msaa": 2}})", "/image/msaa", "must be one of 1, 4, got 2");
     expect_refused(R"({"quality": {"batching": "fast"}})", "/quality/batching", "\"instanced\", \"per_element\", \"auto\"");
-    expect_refused(R"({"output": {"format": "gif"}})", "/output/format", "one of");
+    expect_refused(R"({"output": {"format": "jpeg"}})", "/output/format", "one of");
     expect_refused(R"({"forest": {"species": [{"name": "../../etc/passwd"}]}})", "/forest/species/0/name", "must match");
     expect_refused(R"({"forest": {"species": []}})", "/forest/species", "1 to 16 items");
     expect_refused(R"({"forest": {"species": [{"weight": 1}]}})", "/forest/species/0/name", "is required");

@@ -74,4 +74,31 @@ std::vector<unsigned char> encode_exr(const render::RenderedImage& img) {
     return write("frame.exr", spec, data.data());
 }
 
+std::vector<unsigned char> encode_gif(const std::vector<render::RenderedImage>& frames, float exposure, float fps) {
+    if (frames.empty()) throw std::invalid_argument("a GIF needs at least one frame");
+    std::vector<unsigned char> bytes;
+    OIIO::Filesystem::IOVecOutput proxy(bytes);
+    auto out = OIIO::ImageOutput::create("frames.gif", &proxy);
+    if (!out) throw std::runtime_error(std::string("no OpenImageIO writer for GIF: ") + OIIO::geterror());
+    OIIO::ImageSpec spec(static_cast<int>(frames[0].width), static_cast<int>(frames[0].height), 4, OIIO::TypeDesc::UINT8);
+    const int rate[2] = {static_cast<int>(std::lround(fps * 100.0f)), 100};
+    spec.attribute("FramesPerSecond", OIIO::TypeRational, rate);
+    spec.attribute("oiio:Movie", 1);
+    spec.attribute("gif:LoopCount", 0);
+    std::vector<OIIO::ImageSpec> specs(frames.size(), spec);
+    if (!out->open("frames.gif", static_cast<int>(specs.size()), specs.data()))
+        throw std::runtime_error("cannot encode GIF: " + out->geterror());
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+        if (frames[i].width != frames[0].width || frames[i].height != frames[0].height)
+            throw std::invalid_argument("GIF frames must have the same size");
+        if (i > 0 && !out->open("frames.gif", specs[i], OIIO::ImageOutput::AppendSubimage))
+            throw std::runtime_error("cannot encode GIF frame: " + out->geterror());
+        const auto rgba = to_srgb8(frames[i], exposure);
+        if (!out->write_image(OIIO::TypeDesc::UINT8, rgba.data()))
+            throw std::runtime_error("cannot encode GIF frame: " + out->geterror());
+    }
+    if (!out->close()) throw std::runtime_error("cannot encode GIF: " + out->geterror());
+    return bytes;
+}
+
 }  // namespace sylva::image

@@ -121,9 +121,11 @@ private:
             if (p < 0) {
                 ++roots;
                 root_joint_ = static_cast<int>(j);
-            } else if (p >= static_cast<int>(e_.joints.size())) {
-                fail("", "joint '" + e_.joints[j].name + "' has no valid parent",
-                     "joint-hierarchy");
+            } else if (p >= static_cast<int>(j)) {
+                // Posing walks joints in order, so a parent must come before its children.
+                fail("", "joint '" + e_.joints[j].name + "' is listed before its parent '" +
+                             (p < static_cast<int>(e_.joints.size()) ? e_.joints[p].name : "?") +
+                             "' (list parents first)", "joint-hierarchy");
             }
             // Walk up: a cycle would never reach a root.
             int steps = 0;

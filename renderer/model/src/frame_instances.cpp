@@ -1,17 +1,58 @@
 #include "sylva/model/frame_instances.h"
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
+
+#include "sylva/model/geometry.h"
 
 namespace sylva::model {
 
-void FrameInstances::build(const ElementSet& elements, std::span<const Tree> trees,
-                           std::span<const TreePlacement> placements) {
+namespace {
+
+RigidTransform from_pose(const JointPose& p) {
+    return {glm::quat(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z), glm::vec3(p.translation)};
+}
+
+JointPose to_pose(const RigidTransform& r) {
+    return {glm::vec4(r.rotation.x, r.rotation.y, r.rotation.z, r.rotation.w), glm::vec4(r.translation, 0.0f)};
+}
+
+// Rotation part of a similarity.
+glm::quat rotation_of(const glm::mat4& m) {
+    glm::mat3 r(m);
+    r[0] = glm::normalize(r[0]);
+    r[1] = glm::normalize(r[1]);
+    r[2] = glm::normalize(r[2]);
+    return glm::normalize(glm::quat_cast(r));
+}
+
+// How far joint j's part of the element reaches, in model units: to the leaf face it
+// carries, else to its first child joint, else to the element's top.
+float reach(const Element& e, std::size_t j) {
+    const glm::vec3 p(e.joints[j].joint_transform[3]);
+    for (const auto& f : e.leaf_faces)
+        if (f.joint == j) return glm::length(f.centre - p);
+    for (const auto& c : e.joints)
+        if (c.parent == static_cast<int>(j)) return std::max(0.1f, glm::length(glm::vec3(c.joint_transform[3]) - p));
+    return std::max(0.1f, e.bounds_max.y - p.y);
+}
+
+}  // namespace
+
+void FrameInstances::pose(const ElementSet& elements, const PoseInput& in) {
+    const auto& trees = in.trees;
     ranges_.assign(elements.size(), ElementRange{});
     cursor_.assign(elements.size(), 0);
-    std::size_t total = 0;
-    for (const auto& t : trees) {
-        total += t.instances.size();
-        for (const auto& i : t.instances) ++ranges_[i.element].count;
+    tree_base_.resize(trees.size());
+    std::size_t total = 0, joints = 0;
+    for (std::size_t t = 0; t < trees.size(); ++t) {
+        tree_base_[t] = static_cast<std::uint32_t>(total);
+        total += trees[t].instances.size();
+        for (const auto& i : trees[t].instances) {
+            ++ranges_[i.element].count;
+            joints += elements[i.element].joints.size();
+        }
     }
     std::uint32_t first = 0;
     for (std::size_t e = 0; e < ranges_.size(); ++e) {
@@ -20,24 +61,90 @@ void FrameInstances::build(const ElementSet& elements, std::span<const Tree> tre
         first += ranges_[e].count;
     }
     instances_.resize(total);
+    record_index_.resize(total);
+    palette_.resize(joints);
     trees_ = static_cast<std::uint32_t>(trees.size());
+
+    const bool windy = in.wind.strength > 0.0f;
+    const glm::vec3 wind_dir(in.wind.direction.x, 0.0f, in.wind.direction.y);
+    const glm::vec3 bend_axis = windy ? glm::normalize(glm::cross(kGrowthAxis, wind_dir)) : glm::vec3(1, 0, 0);
+
     glm::vec3 lo(std::numeric_limits<float>::max()), hi(std::numeric_limits<float>::lowest());
+    std::uint32_t next_joint = 0;
     for (std::size_t t = 0; t < trees.size(); ++t) {
-        const glm::mat4 m = model_transform(placements[t], trees[t]);
-        for (const auto& inst : trees[t].instances) {
-            const glm::mat4 w = m * inst.topology;
-            InstanceData& d = instances_[cursor_[inst.element]++];
-            for (int r = 0; r < 3; ++r) d.rows[r] = glm::vec4(w[0][r], w[1][r], w[2][r], w[3][r]);
-            d.tree = static_cast<std::uint32_t>(t + 1);
-            d.seed = static_cast<std::uint32_t>(inst.seed ^ (inst.seed >> 32));
-            d.species = static_cast<std::uint32_t>(trees[t].species);
-            d.stretch = inst.stretch;
-            // Bounds from the element's box corners (cheap, slightly loose).
+        const Tree& tree = trees[t];
+        const glm::mat4 m = model_transform(in.placements[t], tree);
+        const float metres = in.placements[t].scale * tree.trunk_radius_m;
+        const RestPose* rest = in.rest.empty() ? nullptr : &in.rest[t];
+        frames_.resize(tree.instances.size());
+        for (std::size_t i = 0; i < tree.instances.size(); ++i) {
+            const ElementInstance& inst = tree.instances[i];
             const Element& e = elements[inst.element];
+            glm::mat4 f(1.0f);
+            if (inst.parent >= 0) {
+                const auto p = static_cast<std::size_t>(inst.parent);
+                const ElementInstance& pi = tree.instances[p];
+                const Element& pe = elements[pi.element];
+                const std::uint32_t jk = pe.leaf_faces[inst.parent_face].joint;
+                const InstanceData& prec = instances_[record_index_[tree_base_[t] + p]];
+                const RigidTransform a = from_pose(palette_[prec.palette + jk]);
+                const glm::mat4 b = growth_stretch(pi.stretch) * pe.building_transforms[inst.parent_face] *
+                                    growth_stretch(1.0f / pi.stretch);
+                f = frames_[p] * a.matrix() * b * root_face_rotation(inst.rotation);
+            }
+            frames_[i] = f;
+            const glm::mat4 w = m * f;
+            const glm::quat w_rot = rotation_of(w);
+            const float radius_m = metres * glm::length(glm::vec3(f[0]));
+
+            // Joint palette: A_j = A_parent · (J'_j R_j J'_j⁻¹) in the stretched space.
+            const std::uint32_t base = next_joint;
+            next_joint += static_cast<std::uint32_t>(e.joints.size());
+            for (std::size_t j = 0; j < e.joints.size(); ++j) {
+                const Joint& joint = e.joints[j];
+                glm::quat r = rest ? rest->rotations[rest->joint_base[i] + j] : glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
+                const glm::vec3 pj(joint.joint_transform[3].x, joint.joint_transform[3].y * inst.stretch,
+                                   joint.joint_transform[3].z);
+                const glm::quat rj = rotation_of(joint.joint_transform);
+                if (windy && joint.parent >= 0 && joint.max_bend_deg > 0.0f) {
+                    const glm::vec3 world_pos = glm::vec3(w * glm::vec4(pj, 1.0f));
+                    const float segment_m = reach(e, j) * inst.stretch * metres * glm::length(glm::vec3(f[0]));
+                    float angle = wind_angle(in.wind, in.time, glm::radians(joint.max_bend_deg), radius_m, segment_m,
+                                             static_cast<std::uint32_t>(inst.seed >> 7) + static_cast<std::uint32_t>(j) * 0x9e3779b9u,
+                                             world_pos);
+                    // The push falls off as the branch turns into the wind (drag torque ∝ sin φ
+                    // between branch and wind), and no joint turns it past the wind: chains of
+                    // many joints lean over, they never curl.
+                    const glm::quat parent_rot =
+                        joint.parent >= 0 ? glm::quat(palette_[base + joint.parent].rotation.w, palette_[base + joint.parent].rotation.x,
+                                                      palette_[base + joint.parent].rotation.y, palette_[base + joint.parent].rotation.z)
+                                          : glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
+                    const glm::vec3 axis_world = glm::normalize(w_rot * (parent_rot * (rj * (r * kGrowthAxis))));
+                    const float phi = std::acos(std::clamp(glm::dot(axis_world, wind_dir), -1.0f, 1.0f));
+                    angle = std::clamp(angle * std::sin(phi), -0.5f * phi, 0.5f * phi);
+                    const glm::vec3 axis_joint = glm::inverse(w_rot * rj) * bend_axis;
+                    r = r * glm::angleAxis(angle, axis_joint);
+                }
+                const glm::quat q = rj * r * glm::inverse(rj);
+                const RigidTransform local{q, pj - q * pj};
+                const RigidTransform a = joint.parent >= 0 ? from_pose(palette_[base + static_cast<std::uint32_t>(joint.parent)]) * local
+                                                           : local;
+                palette_[base + j] = to_pose(a);
+            }
+
+            const std::uint32_t rec = cursor_[inst.element]++;
+            record_index_[tree_base_[t] + i] = rec;
+            InstanceData& d = instances_[rec];
+            for (int row = 0; row < 3; ++row) d.rows[row] = glm::vec4(w[0][row], w[1][row], w[2][row], w[3][row]);
+            d.tree_species = static_cast<std::uint32_t>(t + 1) | (static_cast<std::uint32_t>(tree.species) << 24);
+            d.seed = static_cast<std::uint32_t>(inst.seed ^ (inst.seed >> 32));
+            d.palette = base;
+            d.stretch = inst.stretch;
+            const glm::mat4 ws = w * growth_stretch(inst.stretch);
             for (int c = 0; c < 8; ++c) {
                 const glm::vec3 p((c & 1) ? e.bounds_max.x : e.bounds_min.x, (c & 2) ? e.bounds_max.y : e.bounds_min.y,
                                   (c & 4) ? e.bounds_max.z : e.bounds_min.z);
-                const glm::vec3 wp = glm::vec3(w * glm::vec4(p, 1.0f));
+                const glm::vec3 wp = glm::vec3(ws * glm::vec4(p, 1.0f));
                 lo = glm::min(lo, wp);
                 hi = glm::max(hi, wp);
             }
@@ -45,6 +152,30 @@ void FrameInstances::build(const ElementSet& elements, std::span<const Tree> tre
     }
     bounds_min_ = total ? lo : glm::vec3(0.0f);
     bounds_max_ = total ? hi : glm::vec3(0.0f);
+}
+
+glm::vec3 skinned_position(const Element& e, const InstanceData& d, const JointPose* palette, std::uint32_t v) {
+    const glm::vec3 p = e.mesh.positions[v];
+    const glm::vec3 ps(p.x, p.y * d.stretch, p.z);
+    glm::vec3 s(0.0f);
+    for (int i = 0; i < 4; ++i) {
+        const float wt = e.mesh.weights[v][i];
+        if (wt > 0.0f) s += wt * from_pose(palette[d.palette + e.mesh.joints[v][i]]).apply(ps);
+    }
+    const glm::vec4 h(s, 1.0f);
+    return {glm::dot(d.rows[0], h), glm::dot(d.rows[1], h), glm::dot(d.rows[2], h)};
+}
+
+glm::vec3 skinned_normal(const Element& e, const InstanceData& d, const JointPose* palette, std::uint32_t v) {
+    const glm::vec3 n = e.mesh.normals[v];
+    const glm::vec3 ns = glm::normalize(glm::vec3(n.x, n.y / d.stretch, n.z));
+    glm::vec3 s(0.0f);
+    for (int i = 0; i < 4; ++i) {
+        const float wt = e.mesh.weights[v][i];
+        if (wt > 0.0f) s += wt * from_pose(palette[d.palette + e.mesh.joints[v][i]]).rotate(ns);
+    }
+    return glm::normalize(glm::vec3(glm::dot(glm::vec3(d.rows[0]), s), glm::dot(glm::vec3(d.rows[1]), s),
+                                    glm::dot(glm::vec3(d.rows[2]), s)));
 }
 
 }  // namespace sylva::model

@@ -88,7 +88,7 @@ RuleSet RuleSet::parse(std::string_view json_text, std::string_view origin,
     const nlohmann::json doc = JsonField::parse(json_text, origin);
     const JsonField root(doc, "", origin);
     root.allow_only({"format", "name", "description", "trunk", "seal_element", "limits",
-                     "tropism", "foliage", "appearance", "rules"});
+                     "tropism", "foliage", "appearance", "pose", "rules"});
     if (root["format"].string() != "sylva-species/1")
         root["format"].fail("must be \"sylva-species/1\"");
     RuleSet rs;
@@ -136,6 +136,12 @@ RuleSet RuleSet::parse(std::string_view json_text, std::string_view origin,
         rs.foliage_size = f["size"].real(0.01f, 100.0f);
         rs.foliage_min_order = static_cast<int>(f["min_order"].integer(0, kMaxTreeDepth));
         rs.foliage_anchor_probability = f["anchor_probability"].real(0.0f, 1.0f);
+    }
+    if (root.has("pose")) {
+        const auto p = root["pose"];
+        p.allow_only({"rest_bend_deg", "rest_twist_deg"});
+        rs.rest_bend_deg = p["rest_bend_deg"].real(0.0f, 45.0f);
+        rs.rest_twist_deg = p["rest_twist_deg"].real(0.0f, 180.0f);
     }
     if (root.has("appearance")) {
         const auto a = root["appearance"];

@@ -39,6 +39,8 @@ struct Vertex {
     glm::vec3 position;
     glm::vec3 normal;
     glm::vec2 uv;
+    glm::u16vec4 joints;
+    glm::vec4 weights;
 };
 
 struct MeshRange {
@@ -77,6 +79,7 @@ struct ForestRenderer::Impl {
     vk::Buffer vertices, indices;
     vk::Buffer uniforms;
     vk::Buffer instances;  // host-visible, grown on demand
+    vk::Buffer palette;    // joint poses, host-visible, grown on demand
     vk::Unique<VkDescriptorSetLayout> set_layout;
     vk::Unique<VkPipelineLayout> layout;
     vk::Unique<VkDescriptorPool> pool;
@@ -99,7 +102,7 @@ struct ForestRenderer::Impl {
             r.first_index = static_cast<std::uint32_t>(idx.size());
             r.vertex_offset = static_cast<std::int32_t>(v.size());
             for (std::size_t i = 0; i < e.mesh.positions.size(); ++i)
-                v.push_back({e.mesh.positions[i], e.mesh.normals[i], e.mesh.uvs[i]});
+                v.push_back({e.mesh.positions[i], e.mesh.normals[i], e.mesh.uvs[i], e.mesh.joints[i], e.mesh.weights[i]});
             for (const auto& q : e.mesh.quads) idx.insert(idx.end(), {q[0], q[1], q[2], q[0], q[2], q[3]});
             r.index_count = static_cast<std::uint32_t>(idx.size()) - r.first_index;
             meshes.push_back(r);
@@ -119,7 +122,7 @@ struct ForestRenderer::Impl {
     }
 
     void create_layout() {
-        VkDescriptorSetLayoutBinding b[2]{};
+        VkDescriptorSetLayoutBinding b[3]{};
         b[0].binding = 0;
         b[0].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
         b[0].descriptorCount = 1;
@@ -128,8 +131,12 @@ struct ForestRenderer::Impl {
         b[1].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
         b[1].descriptorCount = 1;
         b[1].stageFlags = VK_SHADER_STAGE_VERTEX_BIT;
+        b[2].binding = 2;
+        b[2].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+        b[2].descriptorCount = 1;
+        b[2].stageFlags = VK_SHADER_STAGE_VERTEX_BIT;
         VkDescriptorSetLayoutCreateInfo li{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-        li.bindingCount = 2;
+        li.bindingCount = 3;
         li.pBindings = b;
         VkDescriptorSetLayout sl;
         vk::check(vkCreateDescriptorSetLayout(ctx.device(), &li, nullptr, &sl), "vkCreateDescriptorSetLayout");
@@ -140,7 +147,7 @@ struct ForestRenderer::Impl {
         VkPipelineLayout pl;
         vk::check(vkCreatePipelineLayout(ctx.device(), &pi, nullptr, &pl), "vkCreatePipelineLayout");
         layout = {ctx.device(), pl, vkDestroyPipelineLayout};
-        VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}, {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1}};
+        VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}, {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2}};
         VkDescriptorPoolCreateInfo dp{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
         dp.maxSets = 1;
         dp.poolSizeCount = 2;
@@ -154,30 +161,39 @@ struct ForestRenderer::Impl {
         ai.pSetLayouts = &sl;
         vk::check(vkAllocateDescriptorSets(ctx.device(), &ai, &set), "vkAllocateDescriptorSets");
         uniforms = vk::Buffer(ctx, sizeof(FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
-        ensure_instances(1024);
+        ensure_buffers(1024, 4096);
     }
 
-    void ensure_instances(std::size_t count) {
-        const VkDeviceSize need = std::max<std::size_t>(count, 1) * sizeof(model::InstanceData);
-        if (instances.get() && instances.size() >= need) return;
-        VkDeviceSize cap = instances.get() ? instances.size() : 0;
-        while (cap < need) cap = std::max<VkDeviceSize>(cap * 2, 64 * 1024);
-        cap = std::min<VkDeviceSize>(cap, kMaxInstancesPerFrame * sizeof(model::InstanceData));
-        instances = vk::Buffer(ctx, cap, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+    // Grows the instance and palette buffers (capacity doubling, capped at one storage
+    // buffer's range) and points the descriptor set at them.
+    void ensure_buffers(std::size_t instance_count, std::size_t joint_count) {
+        auto grow = [&](vk::Buffer& buf, std::size_t count, std::size_t stride, std::size_t cap_count) {
+            const VkDeviceSize need = std::max<std::size_t>(count, 1) * stride;
+            if (buf.get() && buf.size() >= need) return false;
+            VkDeviceSize cap = buf.get() ? buf.size() : 0;
+            while (cap < need) cap = std::max<VkDeviceSize>(cap * 2, 64 * 1024);
+            cap = std::min<VkDeviceSize>(cap, cap_count * stride);
+            buf = vk::Buffer(ctx, cap, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+            return true;
+        };
+        const bool a = grow(instances, instance_count, sizeof(model::InstanceData), kMaxInstancesPerFrame);
+        const bool b = grow(palette, joint_count, sizeof(model::JointPose), kMaxJointsPerFrame);
+        if (!a && !b) return;
         VkDescriptorBufferInfo ub{uniforms.get(), 0, sizeof(FrameUniforms)};
         VkDescriptorBufferInfo sb{instances.get(), 0, VK_WHOLE_SIZE};
-        VkWriteDescriptorSet w[2]{};
-        w[0].sType = w[1].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-        w[0].dstSet = w[1].dstSet = set;
-        w[0].dstBinding = 0;
-        w[0].descriptorCount = 1;
-        w[0].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+        VkDescriptorBufferInfo pb{palette.get(), 0, VK_WHOLE_SIZE};
+        VkWriteDescriptorSet w[3]{};
+        for (int i = 0; i < 3; ++i) {
+            w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+            w[i].dstSet = set;
+            w[i].dstBinding = static_cast<std::uint32_t>(i);
+            w[i].descriptorCount = 1;
+            w[i].descriptorType = i == 0 ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+        }
         w[0].pBufferInfo = &ub;
-        w[1].dstBinding = 1;
-        w[1].descriptorCount = 1;
-        w[1].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
         w[1].pBufferInfo = &sb;
-        vkUpdateDescriptorSets(ctx.device(), 2, w, 0, nullptr);
+        w[2].pBufferInfo = &pb;
+        vkUpdateDescriptorSets(ctx.device(), 3, w, 0, nullptr);
     }
 
     vk::Unique<VkRenderPass> make_pass(Config c) {
@@ -270,15 +286,17 @@ struct ForestRenderer::Impl {
         stages[1].module = fm.get();
         stages[1].pName = "main";
         VkVertexInputBindingDescription binding{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX};
-        VkVertexInputAttributeDescription attrs[3] = {
+        VkVertexInputAttributeDescription attrs[5] = {
             {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
             {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)},
-            {2, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)}};
+            {2, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)},
+            {3, 0, VK_FORMAT_R16G16B16A16_UINT, offsetof(Vertex, joints)},
+            {4, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(Vertex, weights)}};
         VkPipelineVertexInputStateCreateInfo vi{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
         if (mesh) {
             vi.vertexBindingDescriptionCount = 1;
             vi.pVertexBindingDescriptions = &binding;
-            vi.vertexAttributeDescriptionCount = 3;
+            vi.vertexAttributeDescriptionCount = 5;
             vi.pVertexAttributeDescriptions = attrs;
         }
         VkPipelineInputAssemblyStateCreateInfo ia{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
@@ -435,16 +453,19 @@ RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const F
         throw std::invalid_argument("image size must be 1 to " + std::to_string(kMaxImageSide) + " pixels a side");
     if (p.msaa != 1 && p.msaa != 4) throw std::invalid_argument("msaa must be 1 or 4");
     const auto& inst = frame.instances();
-    if (inst.size() > kMaxInstancesPerFrame)
-        throw std::invalid_argument("the frame has " + std::to_string(inst.size()) + " element instances, more than the " +
-                                    std::to_string(kMaxInstancesPerFrame) + " one frame can hold");
+    const auto& pal = frame.palette();
+    if (inst.size() > kMaxInstancesPerFrame || pal.size() > kMaxJointsPerFrame)
+        throw std::invalid_argument("the frame has " + std::to_string(inst.size()) + " element instances and " +
+                                    std::to_string(pal.size()) + " joints, more than the " + std::to_string(kMaxInstancesPerFrame) +
+                                    " and " + std::to_string(kMaxJointsPerFrame) + " one frame can hold");
     const Config config{p.msaa};
     Pipelines& pipes = m.pipelines_for(config);
     m.ensure_targets(p.width, p.height, config, pipes.pass.get());
 
     auto t0 = Clock::now();
-    m.ensure_instances(inst.size());
+    m.ensure_buffers(inst.size(), pal.size());
     if (!inst.empty()) std::memcpy(m.instances.mapped(), inst.data(), inst.size() * sizeof(model::InstanceData));
+    if (!pal.empty()) std::memcpy(m.palette.mapped(), pal.data(), pal.size() * sizeof(model::JointPose));
     m.write_uniforms(p);
     stats.upload_ms = ms_since(t0);
 

@@ -11,24 +11,38 @@ SceneResult render_scene(ForestRenderer& renderer, const model::ElementSet& elem
     auto t0 = Clock::now();
     const scene::Forest forest = scene::build_forest(spec, elements, species);
     out.timings.grow_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-    if (forest.elements > kMaxInstancesPerFrame)
-        throw scene::SceneError("/forest/trees", "the forest has " + std::to_string(forest.elements) +
-                                                     " elements, more than the " + std::to_string(kMaxInstancesPerFrame) +
-                                                     " one frame can draw; plant fewer trees");
-    t0 = Clock::now();
-    model::FrameInstances frame;
-    frame.build(elements, forest.trees, forest.placements);
-    out.timings.pose_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-
+    if (forest.elements > kMaxInstancesPerFrame || forest.joints > kMaxJointsPerFrame)
+        throw scene::SceneError("/forest/trees", "the forest has " + std::to_string(forest.elements) + " elements and " +
+                                                     std::to_string(forest.joints) + " joints, more than the " +
+                                                     std::to_string(kMaxInstancesPerFrame) + " and " +
+                                                     std::to_string(kMaxJointsPerFrame) + " one frame can draw; plant fewer trees");
     FrameParams p;
-    p.camera = scene::resolve_camera(spec, frame.bounds_min(), frame.bounds_max());
     p.light = spec.light;
     p.width = spec.image.width;
     p.height = spec.image.height;
     p.msaa = spec.image.msaa;
     p.batching = spec.batching;
     p.far_m = spec.camera.far_m;
-    out.image = renderer.render(frame, p, out.stats);
+    model::PoseInput input{forest.trees, forest.placements, forest.rest, {}, spec.time};
+    input.wind.direction = spec.wind.direction;
+    input.wind.strength = spec.wind.strength;
+    input.wind.gustiness = spec.wind.gustiness;
+    input.wind.turbulence = spec.wind.turbulence;
+    model::FrameInstances frame;
+    out.frames.reserve(spec.frames);
+    double frame_ms = 0.0;
+    for (std::uint32_t i = 0; i < spec.frames; ++i) {
+        input.time = spec.time + static_cast<float>(i) / spec.fps;
+        t0 = Clock::now();
+        frame.pose(elements, input);
+        const double pose_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+        out.timings.pose_ms += pose_ms;
+        // The camera frames the forest of the first frame and stays put.
+        if (i == 0) p.camera = scene::resolve_camera(spec, frame.bounds_min(), frame.bounds_max());
+        out.frames.push_back(renderer.render(frame, p, out.stats));
+        frame_ms += pose_ms + out.stats.upload_ms + out.stats.gpu_ms;
+    }
+    out.timings.frame_ms = frame_ms / spec.frames;
     out.trees = frame.trees();
     out.elements = forest.elements;
     return out;

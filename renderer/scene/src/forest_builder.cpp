@@ -32,9 +32,13 @@ Forest build_forest(const SceneSpec& spec, const model::ElementSet& elements, co
         throw SceneError("/forest/trees", e.what());
     }
     f.trees.reserve(f.placements.size());
+    f.rest.reserve(f.placements.size());
     for (const auto& p : f.placements) {
-        f.trees.push_back(model::grow_tree(elements, species.species()[static_cast<std::size_t>(p.species)], p.species, p.seed));
+        const auto& rules = species.species()[static_cast<std::size_t>(p.species)];
+        f.trees.push_back(model::grow_tree(elements, rules, p.species, p.seed));
+        f.rest.push_back(model::make_rest_pose(elements, rules, f.trees.back()));
         f.elements += f.trees.back().instances.size();
+        f.joints += f.rest.back().rotations.size();
     }
     return f;
 }

@@ -79,6 +79,14 @@ SceneSpec parse_scene_json(const json& input) {
 
     SceneSpec s;
     s.seed = j["seed"].get<std::uint32_t>();
+    s.time = j["time"].get<float>();
+    const auto& w = j["wind"];
+    const glm::vec2 wd(w["direction"][0].get<float>(), w["direction"][1].get<float>());
+    if (glm::length(wd) < 1e-6f) issues.push_back({"/wind/direction", "must not be the zero vector"});
+    else s.wind.direction = glm::normalize(wd);
+    s.wind.strength = w["strength"].get<float>();
+    s.wind.gustiness = w["gustiness"].get<float>();
+    s.wind.turbulence = w["turbulence"].get<float>();
     const auto& f = j["forest"];
     s.forest.trees = f["trees"].get<std::uint32_t>();
     s.forest.spacing_m = f["spacing"].get<float>();
@@ -135,7 +143,14 @@ SceneSpec parse_scene_json(const json& input) {
     s.image.exposure = im["exposure"].get<float>();
 
     const auto& o = j["output"];
-    if (o.contains("format")) s.format = o["format"] == "exr" ? OutputFormat::Exr : OutputFormat::Png;
+    if (o.contains("format"))
+        s.format = o["format"] == "exr" ? OutputFormat::Exr : o["format"] == "gif" ? OutputFormat::Gif : OutputFormat::Png;
+    s.frames = o["frames"].get<std::uint32_t>();
+    s.fps = o["fps"].get<float>();
+    if (std::uint64_t(s.frames) * s.image.width * s.image.height > kMaxAnimationPixels)
+        issues.push_back({"/output/frames", "frames × width × height must be at most " + std::to_string(kMaxAnimationPixels) +
+                                                " (120 frames of 1280×720), got " + std::to_string(s.frames) + " × " +
+                                                std::to_string(s.image.width) + " × " + std::to_string(s.image.height)});
     if (s.format == OutputFormat::Exr && s.image.msaa != 1)
         issues.push_back({"/image/msaa", "must be 1 for exr output (its depth and tree-id channels need one sample per pixel)"});
 

@@ -1,6 +1,7 @@
 #include "sylva/api/negotiate.h"
 
 #include <cstdlib>
+#include <span>
 #include <vector>
 
 namespace sylva::api {
@@ -9,6 +10,7 @@ const char* content_type(Representation r) {
     switch (r) {
         case Representation::Png: return "image/png";
         case Representation::Exr: return "image/x-exr";
+        case Representation::Gif: return "image/gif";
         case Representation::Json: return "application/json";
     }
     return "application/octet-stream";
@@ -70,13 +72,16 @@ double quality(const std::vector<Range>& ranges, std::string_view type) {
 
 }  // namespace
 
-std::optional<Representation> negotiate(scene::OutputFormat explicit_format, std::string_view accept) {
+std::optional<Representation> negotiate(scene::OutputFormat explicit_format, std::string_view accept, bool animated) {
     if (explicit_format == scene::OutputFormat::Png) return Representation::Png;
     if (explicit_format == scene::OutputFormat::Exr) return Representation::Exr;
-    if (trim(accept).empty()) return Representation::Png;
+    if (explicit_format == scene::OutputFormat::Gif) return Representation::Gif;
+    const Representation still[] = {Representation::Png, Representation::Exr, Representation::Json, Representation::Gif};
+    const Representation moving[] = {Representation::Gif, Representation::Json};
+    const std::span<const Representation> order = animated ? std::span<const Representation>(moving) : std::span<const Representation>(still);
+    if (trim(accept).empty()) return order.front();
     const auto ranges = parse_accept(accept);
-    // In order of preference when the client is indifferent: PNG, then EXR, then JSON.
-    const Representation order[] = {Representation::Png, Representation::Exr, Representation::Json};
+    // In order of preference when the client is indifferent.
     std::optional<Representation> best;
     double best_q = 0.0;
     for (auto r : order) {

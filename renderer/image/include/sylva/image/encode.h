@@ -17,4 +17,8 @@ std::vector<unsigned char> encode_png(const render::RenderedImage& img, float ex
 // nothing was hit) and id (uint32: tree index + 1, 0 = no tree). Needs img.has_aux.
 std::vector<unsigned char> encode_exr(const render::RenderedImage& img);
 
+// Animated GIF, one subimage per frame, at `fps` (OpenImageIO's GIF writer quantises each
+// frame to 256 colours). All frames must have the same size.
+std::vector<unsigned char> encode_gif(const std::vector<render::RenderedImage>& frames, float exposure, float fps);
+
 }  // namespace sylva::image

@@ -1,14 +1,20 @@
 #pragma once
-// FrameInstances: what the renderer draws each frame — per element mesh, a contiguous run of
-// compact per-instance records (world transform M·T as 3×4, tree id, tile seed, species,
-// stretch). Rebuilt every frame into the same storage: no allocation once capacity is
-// reached.
+// FrameInstances: what the renderer draws each frame, recomputed by pose() every frame.
+// Per element mesh, a contiguous run of compact per-instance records; per instance, its
+// joint palette (animation transforms A_j). The topology transforms are recomputed as the
+// chain of (animation transform of the leaf face's joint, building transform) pairs, so
+// joins stay sealed under any pose (method §3):
+//     F_child = F_p · A_joint(k)(p) · B'_k(p) · R(k·60°),   T_child = F_child · S_child
+// where B'_k = S_p·B_k·S_p⁻¹ is the building transform of the stretched parent and the A_j
+// are computed in the stretched element space. Linear in the number of elements, and no
+// allocation once the buffers have grown to the forest's size.
 #include <cstdint>
 #include <span>
 #include <vector>
 
 #include <glm/glm.hpp>
 
+#include "sylva/model/animation.h"
 #include "sylva/model/forest.h"
 #include "sylva/model/growth.h"
 
@@ -16,39 +22,71 @@ namespace sylva::model {
 
 // 64 bytes, std430-compatible (shaders/include/instance.glsl).
 struct InstanceData {
-    glm::vec4 rows[3];        // rows of the 3×4 world matrix M·T
-    std::uint32_t tree = 0;   // tree index + 1 (0 = no tree)
-    std::uint32_t seed = 0;   // per-instance tile / variety seed
-    std::uint32_t species = 0;
-    float stretch = 1.0f;     // S of the element, for normals (n' ∝ F·S⁻¹·n)
+    glm::vec4 rows[3];               // rows of the 3×4 world matrix M·F (a similarity)
+    std::uint32_t tree_species = 0;  // tree index + 1 in the low 24 bits, species in the high 8
+    std::uint32_t seed = 0;          // per-instance tile / variety seed
+    std::uint32_t palette = 0;       // first joint of this instance in the palette
+    float stretch = 1.0f;            // S of the element along its axis
+
+    std::uint32_t tree() const { return tree_species & 0xffffffu; }
+    std::uint32_t species() const { return tree_species >> 24; }
 };
 static_assert(sizeof(InstanceData) == 64);
+
+// One joint's animation transform in the stretched element space, 32 bytes (std430).
+struct JointPose {
+    glm::vec4 rotation{0.0f, 0.0f, 0.0f, 1.0f};  // quaternion x, y, z, w
+    glm::vec4 translation{0.0f};                  // xyz
+};
+static_assert(sizeof(JointPose) == 32);
 
 struct ElementRange {
     std::uint32_t first = 0;
     std::uint32_t count = 0;
 };
 
+struct PoseInput {
+    std::span<const Tree> trees;
+    std::span<const TreePlacement> placements;
+    std::span<const RestPose> rest;  // empty: no rest-pose variety
+    Wind wind;
+    float time = 0.0f;
+};
+
 class FrameInstances {
 public:
-    // Fills the records of every element instance of every tree, grouped by element mesh.
-    void build(const ElementSet& elements, std::span<const Tree> trees,
-               std::span<const TreePlacement> placements);
+    void pose(const ElementSet& elements, const PoseInput& input);
 
     const std::vector<InstanceData>& instances() const { return instances_; }
+    const std::vector<JointPose>& palette() const { return palette_; }
     const std::vector<ElementRange>& ranges() const { return ranges_; }  // one per element
     std::uint32_t trees() const { return trees_; }
     // World-space bounds of the instanced geometry (element mesh bounds, transformed).
     glm::vec3 bounds_min() const { return bounds_min_; }
     glm::vec3 bounds_max() const { return bounds_max_; }
 
+    // Index of tree t's instance i in instances() (records are grouped by element).
+    std::uint32_t record_of(std::size_t tree, std::size_t instance) const {
+        return record_index_[tree_base_[tree] + instance];
+    }
+
 private:
     std::vector<InstanceData> instances_;
+    std::vector<JointPose> palette_;
     std::vector<ElementRange> ranges_;
     std::vector<std::uint32_t> cursor_;
+    std::vector<std::uint32_t> record_index_;
+    std::vector<std::uint32_t> tree_base_;
+    // Per-frame scratch: each instance's frame F and the first joint of its palette.
+    std::vector<glm::mat4> frames_;
     std::uint32_t trees_ = 0;
     glm::vec3 bounds_min_{0.0f};
     glm::vec3 bounds_max_{0.0f};
 };
+
+// CPU reference of the vertex shader's skinning: the world position and normal of vertex v
+// of `element` drawn with `record` and `palette`.
+glm::vec3 skinned_position(const Element& element, const InstanceData& record, const JointPose* palette, std::uint32_t v);
+glm::vec3 skinned_normal(const Element& element, const InstanceData& record, const JointPose* palette, std::uint32_t v);
 
 }  // namespace sylva::model

@@ -60,6 +60,8 @@ struct RuleSet {
     float foliage_size = 1.0f;       // leaf-cloud size in root-face radii of the trunk
     int foliage_min_order = 1;       // element anchors carry leaves from this branch order
     float foliage_anchor_probability = 0.0f;
+    float rest_bend_deg = 6.0f;    // rest-pose bend per joint, up to this (and the joint's limit)
+    float rest_twist_deg = 20.0f;  // rest-pose twist about the joint's axis, ± this
     glm::vec3 bark_colour{0.35f, 0.27f, 0.2f};  // linear RGB
     glm::vec3 leaf_colour{0.2f, 0.4f, 0.1f};    // linear RGB
     // rules[element][leaf face]; an element without rules grows nothing.

@@ -25,6 +25,8 @@ inline constexpr std::uint32_t kMaxImageSide = 4096;
 // One storage buffer of instances must fit maxStorageBufferRange (128 MiB on lavapipe):
 // 64-byte records, so 2 097 152 element instances per frame.
 inline constexpr std::size_t kMaxInstancesPerFrame = (128u << 20) / sizeof(model::InstanceData);
+// The joint palette likewise: 32-byte joint poses, 4 194 304 joints per frame.
+inline constexpr std::size_t kMaxJointsPerFrame = (128u << 20) / sizeof(model::JointPose);
 
 struct RenderedImage {
     std::uint32_t width = 0;

@@ -6,13 +6,15 @@
 namespace sylva::render {
 
 struct SceneTimings {
-    double grow_ms = 0.0;  // planting and growth
-    double pose_ms = 0.0;  // FrameInstances
+    double grow_ms = 0.0;  // planting, growth and rest poses (once)
+    double pose_ms = 0.0;  // FrameInstances::pose, summed over the frames
+    double frame_ms = 0.0; // pose + upload + draw, mean over the frames
 };
 
 struct SceneResult {
-    RenderedImage image;
-    FrameStats stats;
+    std::vector<RenderedImage> frames;  // output.frames of them, at time + i / fps
+    const RenderedImage& image() const { return frames.front(); }
+    FrameStats stats;  // of the last frame (timings: the last frame's)
     SceneTimings timings;
     std::uint32_t trees = 0;
     std::uint64_t elements = 0;

@@ -4,6 +4,7 @@
 
 #include <glm/glm.hpp>
 
+#include "sylva/model/animation.h"
 #include "sylva/model/forest.h"
 #include "sylva/model/growth.h"
 #include "sylva/model/rule_set.h"
@@ -14,7 +15,9 @@ namespace sylva::scene {
 struct Forest {
     std::vector<model::TreePlacement> placements;
     std::vector<model::Tree> trees;
+    std::vector<model::RestPose> rest;  // one per tree
     std::size_t elements = 0;
+    std::size_t joints = 0;
 };
 
 // Refuses unknown species (field /forest/species/i/name) and areas too small for the trees

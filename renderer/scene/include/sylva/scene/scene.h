@@ -15,8 +15,10 @@ namespace sylva::scene {
 
 // Limits that the schema cannot express alone, documented in the README.
 inline constexpr std::size_t kMaxJsonDepth = 32;
+// An animation's frames × width × height: 120 frames of 1280×720.
+inline constexpr std::uint64_t kMaxAnimationPixels = 120ull * 1280ull * 720ull;
 
-enum class OutputFormat : std::uint8_t { Unset, Png, Exr };
+enum class OutputFormat : std::uint8_t { Unset, Png, Exr, Gif };
 enum class Batching : std::uint8_t { Instanced, PerElement, Auto };
 
 struct SpeciesShare {
@@ -26,6 +28,13 @@ struct SpeciesShare {
 
 struct SceneSpec {
     std::uint32_t seed = 1;
+    float time = 0.0f;
+    struct Wind {
+        glm::vec2 direction{1.0f, 0.0f};  // normalised
+        float strength = 2.0f;
+        float gustiness = 0.5f;
+        float turbulence = 0.2f;
+    } wind;
     struct Forest {
         std::uint32_t trees = 12;
         float spacing_m = 5.0f;
@@ -60,6 +69,8 @@ struct SceneSpec {
         float exposure = 1.0f;
     } image;
     OutputFormat format = OutputFormat::Unset;
+    std::uint32_t frames = 1;
+    float fps = 12.0f;
     Batching batching = Batching::Auto;
 
     // The request in canonical form (defaults applied, keys sorted): equal scenes give

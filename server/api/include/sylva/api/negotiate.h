@@ -1,7 +1,7 @@
 #pragma once
 // Which representation a render answers with: an explicit output.format wins; else the
 // Accept header chooses among image/png, image/x-exr and application/json (q-values,
-// wildcards); nothing acceptable → 406.
+// wildcards), and image/gif; nothing acceptable → 406.
 #include <optional>
 #include <string>
 #include <string_view>
@@ -10,11 +10,12 @@
 
 namespace sylva::api {
 
-enum class Representation { Png, Exr, Json };
+enum class Representation { Png, Exr, Gif, Json };
 
 const char* content_type(Representation r);
 
-// nullopt: nothing the client accepts can be produced (406).
-std::optional<Representation> negotiate(scene::OutputFormat explicit_format, std::string_view accept);
+// nullopt: nothing the client accepts can be produced (406). An animation (frames > 1) can
+// only be a GIF or JSON (with the GIF inside).
+std::optional<Representation> negotiate(scene::OutputFormat explicit_format, std::string_view accept, bool animated = false);
 
 }  // namespace sylva::api
