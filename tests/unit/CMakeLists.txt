@@ -32,3 +32,9 @@ add_test(NAME scene_docs_are_current
   COMMAND ${CMAKE_COMMAND} -DSYLVA=$<TARGET_FILE:sylva> -DDOC=${PROJECT_SOURCE_DIR}/docs/scene.md
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/scene.md -P ${CMAKE_CURRENT_SOURCE_DIR}/check_scene_docs.cmake)
 set_tests_properties(scene_docs_are_current PROPERTIES LABELS fast)
+
+add_executable(sylva_pose_alloc_test test_pose_alloc.cpp test_support.cpp)
+target_link_libraries(sylva_pose_alloc_test PRIVATE sylva::model GTest::gtest_main)
+target_compile_definitions(sylva_pose_alloc_test PRIVATE SYLVA_TEST_ASSETS="${SYLVA_ASSETS_DIR}")
+sylva_target_defaults(sylva_pose_alloc_test)
+gtest_discover_tests(sylva_pose_alloc_test PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)
