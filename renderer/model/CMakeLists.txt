@@ -11,6 +11,7 @@ add_library(sylva_model STATIC
   src/json_reader.cpp
   src/frame_instances.cpp
   src/animation.cpp
+  src/tessellation.cpp
 )
 add_library(sylva::model ALIAS sylva_model)
 target_include_directories(sylva_model PUBLIC include PRIVATE src)

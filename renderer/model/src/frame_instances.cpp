@@ -62,6 +62,7 @@ void FrameInstances::pose(const ElementSet& elements, const PoseInput& in) {
     }
     instances_.resize(total);
     record_index_.resize(total);
+    record_owner_.resize(total);
     palette_.resize(joints);
     trees_ = static_cast<std::uint32_t>(trees.size());
 
@@ -134,6 +135,7 @@ void FrameInstances::pose(const ElementSet& elements, const PoseInput& in) {
 
             const std::uint32_t rec = cursor_[inst.element]++;
             record_index_[tree_base_[t] + i] = rec;
+            record_owner_[rec] = tree_base_[t] + static_cast<std::uint32_t>(i);
             InstanceData& d = instances_[rec];
             for (int row = 0; row < 3; ++row) d.rows[row] = glm::vec4(w[0][row], w[1][row], w[2][row], w[3][row]);
             d.tree_species = static_cast<std::uint32_t>(t + 1) | (static_cast<std::uint32_t>(tree.species) << 24);
@@ -152,6 +154,39 @@ void FrameInstances::pose(const ElementSet& elements, const PoseInput& in) {
     }
     bounds_min_ = total ? lo : glm::vec3(0.0f);
     bounds_max_ = total ? hi : glm::vec3(0.0f);
+    near_.assign(ranges_.size(), ElementRange{});
+    far_ = ranges_;
+}
+
+void FrameInstances::split_lod(const ElementSet& elements, const glm::vec3& camera, float lod_distance) {
+    near_.assign(ranges_.size(), ElementRange{});
+    far_ = ranges_;
+    if (lod_distance <= 0.0f) return;
+    scratch_.resize(instances_.size());
+    scratch_owner_.resize(instances_.size());
+    for (std::size_t e = 0; e < ranges_.size(); ++e) {
+        const Element& el = elements[e];
+        const glm::vec3 centre = 0.5f * (el.bounds_min + el.bounds_max);
+        const glm::vec3 half = 0.5f * (el.bounds_max - el.bounds_min);
+        const auto [first, count] = ranges_[e];
+        std::uint32_t n = first, f = first + count;
+        for (std::uint32_t r = first; r < first + count; ++r) {
+            const InstanceData& d = instances_[r];
+            const glm::vec4 c(centre.x, centre.y * d.stretch, centre.z, 1.0f);
+            const glm::vec3 wc(glm::dot(d.rows[0], c), glm::dot(d.rows[1], c), glm::dot(d.rows[2], c));
+            const float scale = glm::length(glm::vec3(d.rows[0].x, d.rows[1].x, d.rows[2].x));
+            const float radius = scale * glm::length(glm::vec3(half.x, half.y * d.stretch, half.z));
+            const bool near = glm::length(wc - camera) - radius < lod_distance;
+            const std::uint32_t slot = near ? n++ : --f;
+            scratch_[slot] = d;
+            scratch_owner_[slot] = record_owner_[r];
+        }
+        near_[e] = {first, n - first};
+        far_[e] = {n, first + count - n};
+    }
+    instances_.swap(scratch_);
+    record_owner_.swap(scratch_owner_);
+    for (std::uint32_t r = 0; r < record_owner_.size(); ++r) record_index_[record_owner_[r]] = r;
 }
 
 glm::vec3 skinned_position(const Element& e, const InstanceData& d, const JointPose* palette, std::uint32_t v) {

@@ -47,6 +47,13 @@ struct MeshRange {
     std::uint32_t first_index = 0;
     std::uint32_t index_count = 0;
     std::int32_t vertex_offset = 0;
+    std::uint32_t first_patch_index = 0;  // 4 indices a quad, for the tessellation pipeline
+    std::uint32_t quads = 0;
+};
+
+// Push constants of the tessellation stages (shaders/include/tessellation.glsl).
+struct TessellationConstants {
+    float max_level, alpha, full_detail_distance, half_distance, lod_distance;
 };
 
 // Two render-target configurations: one sample with the depth and id outputs (what EXR
@@ -59,7 +66,7 @@ struct Config {
 
 struct Pipelines {
     vk::Unique<VkRenderPass> pass;
-    vk::Unique<VkPipeline> sky, ground, branch;
+    vk::Unique<VkPipeline> sky, ground, branch, branch_tess;
 };
 
 struct Targets {
@@ -87,8 +94,20 @@ struct ForestRenderer::Impl {
     std::map<Config, Pipelines> pipelines;
     Targets targets;
     std::array<glm::vec4, 16> bark{};
+    vk::Unique<VkQueryPool> stats_pool;  // pipeline statistics: clipping invocations, patches
 
-    explicit Impl(vk::Context& c) : ctx(c) {}
+    explicit Impl(vk::Context& c) : ctx(c) {
+        if (ctx.info().pipeline_statistics) {
+            VkQueryPoolCreateInfo qi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+            qi.queryType = VK_QUERY_TYPE_PIPELINE_STATISTICS;
+            qi.queryCount = 1;
+            qi.pipelineStatistics = VK_QUERY_PIPELINE_STATISTIC_CLIPPING_INVOCATIONS_BIT |
+                                    (ctx.info().tessellation ? VkQueryPipelineStatisticFlags(VK_QUERY_PIPELINE_STATISTIC_TESSELLATION_CONTROL_SHADER_PATCHES_BIT) : VkQueryPipelineStatisticFlags(0));
+            VkQueryPool pool_handle;
+            vk::check(vkCreateQueryPool(ctx.device(), &qi, nullptr, &pool_handle), "vkCreateQueryPool");
+            stats_pool = {ctx.device(), pool_handle, vkDestroyQueryPool};
+        }
+    }
 
     vk::Unique<VkShaderModule> module(const unsigned char* code, std::size_t size) {
         return vk::create_shader_module(ctx, reinterpret_cast<const std::uint32_t*>(code), size);
@@ -105,7 +124,12 @@ struct ForestRenderer::Impl {
                 v.push_back({e.mesh.positions[i], e.mesh.normals[i], e.mesh.uvs[i], e.mesh.joints[i], e.mesh.weights[i]});
             for (const auto& q : e.mesh.quads) idx.insert(idx.end(), {q[0], q[1], q[2], q[0], q[2], q[3]});
             r.index_count = static_cast<std::uint32_t>(idx.size()) - r.first_index;
+            r.quads = static_cast<std::uint32_t>(e.mesh.quads.size());
             meshes.push_back(r);
+        }
+        for (std::size_t k = 0; k < elements.size(); ++k) {
+            meshes[k].first_patch_index = static_cast<std::uint32_t>(idx.size());
+            for (const auto& q : elements[k].mesh.quads) idx.insert(idx.end(), {q[0], q[1], q[2], q[3]});
         }
         const VkDeviceSize vb = v.size() * sizeof(Vertex), ib = idx.size() * sizeof(std::uint32_t);
         mesh_bytes = vb + ib;
@@ -126,7 +150,8 @@ struct ForestRenderer::Impl {
         b[0].binding = 0;
         b[0].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
         b[0].descriptorCount = 1;
-        b[0].stageFlags = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+        b[0].stageFlags = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT |
+                          VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT;
         b[1].binding = 1;
         b[1].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
         b[1].descriptorCount = 1;
@@ -141,9 +166,13 @@ struct ForestRenderer::Impl {
         VkDescriptorSetLayout sl;
         vk::check(vkCreateDescriptorSetLayout(ctx.device(), &li, nullptr, &sl), "vkCreateDescriptorSetLayout");
         set_layout = {ctx.device(), sl, vkDestroyDescriptorSetLayout};
+        VkPushConstantRange push{VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT | VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, 0,
+                                 sizeof(TessellationConstants)};
         VkPipelineLayoutCreateInfo pi{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
         pi.setLayoutCount = 1;
         pi.pSetLayouts = &sl;
+        pi.pushConstantRangeCount = 1;
+        pi.pPushConstantRanges = &push;
         VkPipelineLayout pl;
         vk::check(vkCreatePipelineLayout(ctx.device(), &pi, nullptr, &pl), "vkCreatePipelineLayout");
         layout = {ctx.device(), pl, vkDestroyPipelineLayout};
@@ -275,16 +304,27 @@ struct ForestRenderer::Impl {
     }
 
     vk::Unique<VkPipeline> make_pipeline(VkRenderPass pass, Config c, const unsigned char* vs, std::size_t vs_size,
-                                         const unsigned char* fs, std::size_t fs_size, bool mesh, bool depth_test) {
+                                         const unsigned char* fs, std::size_t fs_size, bool mesh, bool depth_test,
+                                         bool tessellated = false) {
         auto vm = module(vs, vs_size), fm = module(fs, fs_size);
-        VkPipelineShaderStageCreateInfo stages[2]{};
-        stages[0].sType = stages[1].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+        vk::Unique<VkShaderModule> cm, em;
+        if (tessellated) {
+            cm = module(kBranchTesc, kBranchTesc_size);
+            em = module(kBranchTese, kBranchTese_size);
+        }
+        VkPipelineShaderStageCreateInfo stages[4]{};
+        for (auto& st : stages) {
+            st.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+            st.pName = "main";
+        }
         stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
         stages[0].module = vm.get();
-        stages[0].pName = "main";
         stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
         stages[1].module = fm.get();
-        stages[1].pName = "main";
+        stages[2].stage = VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT;
+        stages[2].module = cm.get();
+        stages[3].stage = VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT;
+        stages[3].module = em.get();
         VkVertexInputBindingDescription binding{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX};
         VkVertexInputAttributeDescription attrs[5] = {
             {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
@@ -300,7 +340,9 @@ struct ForestRenderer::Impl {
             vi.pVertexAttributeDescriptions = attrs;
         }
         VkPipelineInputAssemblyStateCreateInfo ia{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
-        ia.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+        ia.topology = tessellated ? VK_PRIMITIVE_TOPOLOGY_PATCH_LIST : VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+        VkPipelineTessellationStateCreateInfo ts{VK_STRUCTURE_TYPE_PIPELINE_TESSELLATION_STATE_CREATE_INFO};
+        ts.patchControlPoints = 4;
         VkPipelineViewportStateCreateInfo vp{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
         vp.viewportCount = 1;
         vp.scissorCount = 1;
@@ -329,8 +371,9 @@ struct ForestRenderer::Impl {
         dy.dynamicStateCount = 2;
         dy.pDynamicStates = dyn;
         VkGraphicsPipelineCreateInfo gi{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
-        gi.stageCount = 2;
+        gi.stageCount = tessellated ? 4u : 2u;
         gi.pStages = stages;
+        gi.pTessellationState = tessellated ? &ts : nullptr;
         gi.pVertexInputState = &vi;
         gi.pInputAssemblyState = &ia;
         gi.pViewportState = &vp;
@@ -358,6 +401,9 @@ struct ForestRenderer::Impl {
                                  a ? kGroundFragAux_size : kGroundFrag_size, false, true);
         p.branch = make_pipeline(p.pass.get(), c, kBranchVert, kBranchVert_size, a ? kBranchFragAux : kBranchFrag,
                                  a ? kBranchFragAux_size : kBranchFrag_size, true, true);
+        if (ctx.info().tessellation)
+            p.branch_tess = make_pipeline(p.pass.get(), c, kBranchTessVert, kBranchTessVert_size, a ? kBranchFragAux : kBranchFrag,
+                                          a ? kBranchFragAux_size : kBranchFrag_size, true, true, true);
         return pipelines.emplace(c, std::move(p)).first->second;
     }
 
@@ -439,6 +485,24 @@ ForestRenderer::ForestRenderer(vk::Context& ctx, const model::ElementSet& elemen
 
 ForestRenderer::~ForestRenderer() = default;
 
+model::TessellationParams default_tessellation(const vk::DeviceInfo& device) {
+    model::TessellationParams t;
+    if (device.is_cpu) {
+        t.max_level = 4.0f;
+        t.full_detail_distance = 3.0f;
+        t.half_distance = 4.0f;
+        t.lod_distance = 12.0f;
+    } else {
+        t.max_level = 16.0f;
+        t.full_detail_distance = 8.0f;
+        t.half_distance = 12.0f;
+        t.lod_distance = 60.0f;
+    }
+    t.max_level = std::min(t.max_level, static_cast<float>(device.limits.maxTessellationGenerationLevel));
+    if (!device.tessellation) t.max_level = 1.0f;
+    return t;
+}
+
 scene::Batching ForestRenderer::resolve(scene::Batching b) const {
     if (b != scene::Batching::Auto) return b;
     // Measured on lavapipe with Sylva's element meshes (1280×720, 1 sample): a 40-tree grove
@@ -470,6 +534,7 @@ RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const F
     stats.upload_ms = ms_since(t0);
 
     const scene::Batching batching = resolve(p.batching);
+    const bool tessellate = p.tessellate && pipes.branch_tess && p.tess.max_level > 1.0f;
     stats.device = ctx_.info().name;
     stats.driver = ctx_.info().driver;
     stats.batching = batching == scene::Batching::Instanced ? "instanced" : "per_element";
@@ -477,16 +542,28 @@ RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const F
     stats.mesh_bytes = m.mesh_bytes;
     stats.draw_calls = 2;  // sky, ground
     stats.triangles = 1 + 2;
-    const auto& ranges = frame.ranges();
-    for (std::size_t e = 0; e < ranges.size() && e < m.meshes.size(); ++e) {
-        if (!ranges[e].count) continue;
-        stats.draw_calls += batching == scene::Batching::Instanced ? 1u : ranges[e].count;
-        stats.triangles += std::uint64_t(m.meshes[e].index_count / 3) * ranges[e].count;
+    stats.tessellated_instances = 0;
+    stats.patches = 0;
+    const auto& plain = tessellate ? frame.far_ranges() : frame.ranges();
+    const auto& near = frame.near_ranges();
+    std::uint64_t plain_triangles = 0;
+    for (std::size_t e = 0; e < plain.size() && e < m.meshes.size(); ++e) {
+        if (plain[e].count) stats.draw_calls += batching == scene::Batching::Instanced ? 1u : plain[e].count;
+        plain_triangles += std::uint64_t(m.meshes[e].index_count / 3) * plain[e].count;
+        if (tessellate && near[e].count) {
+            stats.draw_calls += batching == scene::Batching::Instanced ? 1u : near[e].count;
+            stats.tessellated_instances += near[e].count;
+            stats.patches += std::uint64_t(m.meshes[e].quads) * near[e].count;
+        }
     }
+    const TessellationConstants tc{p.tess.max_level, p.tess.alpha, p.tess.full_detail_distance, p.tess.half_distance,
+                                   p.tess.lod_distance};
+    const bool query = static_cast<bool>(m.stats_pool);
 
     Targets& t = m.targets;
     t0 = Clock::now();
     ctx_.submit_and_wait([&](VkCommandBuffer cmd) {
+        if (query) vkCmdResetQueryPool(cmd, m.stats_pool.get(), 0, 1);
         VkClearValue clears[5]{};
         std::uint32_t n = 0;
         clears[n++].color = {{0.0f, 0.0f, 0.0f, 1.0f}};
@@ -512,22 +589,35 @@ RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const F
         vkCmdDraw(cmd, 3, 1, 0, 0);
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipes.ground.get());
         vkCmdDraw(cmd, 6, 1, 0, 0);
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipes.branch.get());
         VkDeviceSize zero = 0;
         VkBuffer vb = m.vertices.get();
         vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
         vkCmdBindIndexBuffer(cmd, m.indices.get(), 0, VK_INDEX_TYPE_UINT32);
-        for (std::size_t e = 0; e < ranges.size() && e < m.meshes.size(); ++e) {
-            const auto& r = ranges[e];
-            const auto& mesh = m.meshes[e];
-            if (!r.count) continue;
-            if (batching == scene::Batching::Instanced) {
-                vkCmdDrawIndexed(cmd, mesh.index_count, r.count, mesh.first_index, mesh.vertex_offset, r.first);
-            } else {
-                for (std::uint32_t i = 0; i < r.count; ++i)
-                    vkCmdDrawIndexed(cmd, mesh.index_count, 1, mesh.first_index, mesh.vertex_offset, r.first + i);
+        if (query) vkCmdBeginQuery(cmd, m.stats_pool.get(), 0, 0);
+        auto draw = [&](const std::vector<model::ElementRange>& ranges, bool patches) {
+            for (std::size_t e = 0; e < ranges.size() && e < m.meshes.size(); ++e) {
+                const auto& r = ranges[e];
+                const auto& mesh = m.meshes[e];
+                if (!r.count) continue;
+                const std::uint32_t count = patches ? mesh.quads * 4 : mesh.index_count;
+                const std::uint32_t first = patches ? mesh.first_patch_index : mesh.first_index;
+                if (batching == scene::Batching::Instanced) {
+                    vkCmdDrawIndexed(cmd, count, r.count, first, mesh.vertex_offset, r.first);
+                } else {
+                    for (std::uint32_t i = 0; i < r.count; ++i)
+                        vkCmdDrawIndexed(cmd, count, 1, first, mesh.vertex_offset, r.first + i);
+                }
             }
+        };
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipes.branch.get());
+        draw(plain, false);
+        if (tessellate) {
+            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipes.branch_tess.get());
+            vkCmdPushConstants(cmd, m.layout.get(), VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT | VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT,
+                               0, sizeof tc, &tc);
+            draw(near, true);
         }
+        if (query) vkCmdEndQuery(cmd, m.stats_pool.get(), 0);
         vkCmdEndRenderPass(cmd);
         VkBufferImageCopy region{};
         region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
@@ -544,6 +634,22 @@ RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const F
         vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
     });
     stats.gpu_ms = ms_since(t0);
+    if (query) {
+        std::uint64_t results[2] = {0, 0};
+        const std::uint32_t n = ctx_.info().tessellation ? 2u : 1u;
+        vk::check(vkGetQueryPoolResults(ctx_.device(), m.stats_pool.get(), 0, 1, n * sizeof(std::uint64_t), results,
+                                        sizeof(std::uint64_t), VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT),
+                  "vkGetQueryPoolResults");
+        stats.primitives = results[0];  // clipping invocations: every primitive the element draws made
+        stats.primitives_measured = true;
+        if (n == 2 && results[1] != stats.patches && tessellate) stats.patches = results[1];
+    } else {
+        // CPU count: plain triangles, and for tessellated quads about 2·L² triangles at the
+        // level of the instance's distance (the same formula the shader uses).
+        stats.primitives = plain_triangles + (tessellate ? 2 * stats.patches * std::uint64_t(p.tess.max_level * p.tess.max_level) / 4 : 0);
+        stats.primitives_measured = false;
+    }
+    stats.triangles = 3 + (tessellate ? stats.primitives : plain_triangles);
 
     t0 = Clock::now();
     RenderedImage img;

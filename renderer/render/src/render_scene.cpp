@@ -23,6 +23,22 @@ SceneResult render_scene(ForestRenderer& renderer, const model::ElementSet& elem
     p.msaa = spec.image.msaa;
     p.batching = spec.batching;
     p.far_m = spec.camera.far_m;
+    // Tessellation: the device's defaults, overridden field by field by the scene.
+    p.tess = default_tessellation(renderer.context().info());
+    const auto& st = spec.tessellation;
+    if (st.max_level >= 0.0f) {
+        const auto limit = renderer.context().info().tessellation ? renderer.context().info().limits.maxTessellationGenerationLevel : 1u;
+        if (st.max_level > static_cast<float>(limit))
+            throw scene::SceneError("/quality/tessellation/max_level",
+                                    "must be at most " + std::to_string(limit) + " on " + renderer.context().info().name +
+                                        ", got " + std::to_string(st.max_level));
+        p.tess.max_level = st.max_level;
+    }
+    p.tess.alpha = st.alpha;
+    if (st.full_detail_distance >= 0.0f) p.tess.full_detail_distance = st.full_detail_distance;
+    if (st.half_distance >= 0.0f) p.tess.half_distance = st.half_distance;
+    if (st.lod_distance >= 0.0f) p.tess.lod_distance = st.lod_distance;
+    p.tessellate = p.tess.max_level > 1.0f;
     model::PoseInput input{forest.trees, forest.placements, forest.rest, {}, spec.time};
     input.wind.direction = spec.wind.direction;
     input.wind.strength = spec.wind.strength;
@@ -39,6 +55,7 @@ SceneResult render_scene(ForestRenderer& renderer, const model::ElementSet& elem
         out.timings.pose_ms += pose_ms;
         // The camera frames the forest of the first frame and stays put.
         if (i == 0) p.camera = scene::resolve_camera(spec, frame.bounds_min(), frame.bounds_max());
+        if (p.tessellate) frame.split_lod(elements, p.camera.position, p.tess.lod_distance);
         out.frames.push_back(renderer.render(frame, p, out.stats));
         frame_ms += pose_ms + out.stats.upload_ms + out.stats.gpu_ms;
     }

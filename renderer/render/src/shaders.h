@@ -6,6 +6,9 @@
     extern const unsigned char name[];        \
     extern const std::size_t name##_size;
 SYLVA_SHADER(kBranchVert)
+SYLVA_SHADER(kBranchTessVert)
+SYLVA_SHADER(kBranchTesc)
+SYLVA_SHADER(kBranchTese)
 SYLVA_SHADER(kBranchFragAux)
 SYLVA_SHADER(kBranchFrag)
 SYLVA_SHADER(kGroundVert)

@@ -156,6 +156,13 @@ SceneSpec parse_scene_json(const json& input) {
 
     const std::string b = j["quality"]["batching"];
     s.batching = b == "instanced" ? Batching::Instanced : b == "per_element" ? Batching::PerElement : Batching::Auto;
+    const auto& t = j["quality"]["tessellation"];
+    auto opt = [&](const char* k) { return t.contains(k) ? t[k].get<float>() : -1.0f; };
+    s.tessellation.max_level = opt("max_level");
+    s.tessellation.alpha = t["alpha"].get<float>();
+    s.tessellation.full_detail_distance = opt("full_detail_distance");
+    s.tessellation.half_distance = opt("half_distance");
+    s.tessellation.lod_distance = opt("lod_distance");
 
     if (!issues.empty()) throw SceneError(std::move(issues));
     s.canonical = j.dump();

@@ -60,6 +60,12 @@ public:
     const std::vector<InstanceData>& instances() const { return instances_; }
     const std::vector<JointPose>& palette() const { return palette_; }
     const std::vector<ElementRange>& ranges() const { return ranges_; }  // one per element
+    // Level of detail: reorders each element's run into near instances (any part nearer
+    // than lod_distance to the camera: the tessellation pipeline) and far ones (the plain
+    // pipeline). No allocation once the buffers have grown. lod_distance ≤ 0: all far.
+    void split_lod(const ElementSet& elements, const glm::vec3& camera, float lod_distance);
+    const std::vector<ElementRange>& near_ranges() const { return near_; }
+    const std::vector<ElementRange>& far_ranges() const { return far_; }
     std::uint32_t trees() const { return trees_; }
     // World-space bounds of the instanced geometry (element mesh bounds, transformed).
     glm::vec3 bounds_min() const { return bounds_min_; }
@@ -76,6 +82,10 @@ private:
     std::vector<ElementRange> ranges_;
     std::vector<std::uint32_t> cursor_;
     std::vector<std::uint32_t> record_index_;
+    std::vector<std::uint32_t> record_owner_;  // record → tree_base + instance
+    std::vector<ElementRange> near_, far_;
+    std::vector<InstanceData> scratch_;
+    std::vector<std::uint32_t> scratch_owner_;
     std::vector<std::uint32_t> tree_base_;
     // Per-frame scratch: each instance's frame F and the first joint of its palette.
     std::vector<glm::mat4> frames_;

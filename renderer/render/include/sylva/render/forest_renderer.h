@@ -13,6 +13,7 @@
 #include "sylva/model/element_set.h"
 #include "sylva/model/frame_instances.h"
 #include "sylva/model/rule_set.h"
+#include "sylva/model/tessellation.h"
 #include "sylva/scene/forest_builder.h"
 #include "sylva/scene/scene.h"
 #include "sylva/vk/context.h"
@@ -43,8 +44,12 @@ struct FrameStats {
     std::string batching;       // "instanced" or "per_element", after resolving auto
     std::uint32_t draw_calls = 0;
     std::uint64_t instances = 0;
-    std::uint64_t triangles = 0;
-    std::uint64_t mesh_bytes = 0;  // vertex + index buffers of the element meshes
+    std::uint64_t triangles = 0;       // of the plain pipeline (CPU count) + tessellated primitives
+    std::uint64_t tessellated_instances = 0;
+    std::uint64_t patches = 0;         // quads sent through the tessellation pipeline
+    std::uint64_t primitives = 0;      // primitives the element draws produced
+    bool primitives_measured = false;  // from pipeline statistics queries, else a CPU count
+    std::uint64_t mesh_bytes = 0;      // vertex + index buffers of the element meshes
     double upload_ms = 0.0;
     double gpu_ms = 0.0;        // submit to fence (record included)
     double readback_ms = 0.0;
@@ -58,7 +63,16 @@ struct FrameParams {
     std::uint32_t msaa = 1;
     scene::Batching batching = scene::Batching::Auto;
     float far_m = 2000.0f;
+    // Near instances (FrameInstances::near_ranges) go through the tessellation pipeline
+    // with these parameters; far ones through the plain one.
+    bool tessellate = false;
+    model::TessellationParams tess;
 };
+
+// The device's default tessellation: tessellation is costly on lavapipe (about 2·L² more
+// triangles a quad, a few million triangles a second), so CPU devices get a low level and a
+// short reach. Max level within the device limit.
+model::TessellationParams default_tessellation(const vk::DeviceInfo& device);
 
 class ForestRenderer {
 public:

@@ -72,6 +72,13 @@ struct SceneSpec {
     std::uint32_t frames = 1;
     float fps = 12.0f;
     Batching batching = Batching::Auto;
+    struct Tessellation {  // negative: the device's default
+        float max_level = -1.0f;
+        float alpha = 0.75f;
+        float full_detail_distance = -1.0f;
+        float half_distance = -1.0f;
+        float lod_distance = -1.0f;
+    } tessellation;
 
     // The request in canonical form (defaults applied, keys sorted): equal scenes give
     // equal text. Used for caching and ETags.

@@ -1,0 +1,8 @@
+// Tessellation parameters (model::TessellationParams) as specialization-free push constants.
+layout(push_constant) uniform Tessellation {
+    float max_level;
+    float alpha;
+    float full_detail_distance;
+    float half_distance;
+    float lod_distance;
+} tess;
