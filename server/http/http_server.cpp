@@ -221,6 +221,7 @@ void HttpServer::routes() {
         res.set_header("X-Sylva-Device", r.stats.device);
         res.set_header("X-Sylva-Draw-Calls", std::to_string(r.stats.draw_calls));
         res.set_header("X-Sylva-Triangles", std::to_string(r.stats.triangles));
+        res.set_header("X-Sylva-Patches", std::to_string(r.stats.patches));
         if (*rep == api::Representation::Json) {
             nlohmann::json j = {
                 {"image", {{"content_type", animated ? "image/gif" : "image/png"}, {"width", r.image().width},
@@ -230,6 +231,8 @@ void HttpServer::routes() {
                  {{"device", r.stats.device}, {"driver", r.stats.driver}, {"batching", r.stats.batching},
                   {"trees", r.trees}, {"elements", r.elements}, {"instances", r.stats.instances},
                   {"draw_calls", r.stats.draw_calls}, {"triangles", r.stats.triangles},
+                  {"tessellated_instances", r.stats.tessellated_instances}, {"patches", r.stats.patches},
+                  {"primitives", r.stats.primitives}, {"primitives_measured", r.stats.primitives_measured},
                   {"frame_ms", frame_ms}, {"fps", frame_ms > 0 ? 1000.0 / frame_ms : 0.0}, {"frames", r.frames.size()},
                   {"timings_ms", {{"parse", ms(t0, t_parsed)}, {"queue", out.queue_ms}, {"grow", r.timings.grow_ms},
                                   {"pose", r.timings.pose_ms}, {"upload", r.stats.upload_ms}, {"render", r.stats.gpu_ms},

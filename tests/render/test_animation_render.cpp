@@ -56,6 +56,6 @@ TEST_F(RenderTest, PosedTreeMatchesGolden) {
     const auto r = test::render_json(R"({"seed": 3, "forest": {"trees": 1, "species": [{"name": "oak"}]},
                                          "camera": {"position": [-9, 5, -9], "target": [0, 4, 0]},
                                          "wind": {"strength": 10, "gustiness": 0.7, "turbulence": 0.4}, "time": 2.5,
-                                         "image": {"width": 320, "height": 240}})");
+                                         "image": {"width": 320, "height": 240}, "quality": {"tessellation": {"max_level": 1}}})");
     test::expect_matches_golden("posed-oak-t2.5", test::to_rgba8(r.image()));
 }

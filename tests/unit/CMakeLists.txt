@@ -12,6 +12,7 @@ add_executable(sylva_unit_tests
   test_scene.cpp
   test_api.cpp
   test_animation.cpp
+  test_tessellation.cpp
 )
 target_link_libraries(sylva_unit_tests PRIVATE sylva::model sylva::scene sylva::api sylva_elementgen sylva_app
   assimp::assimp nlohmann_json::nlohmann_json GTest::gtest_main)
