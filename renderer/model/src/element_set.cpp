@@ -17,6 +17,7 @@
 namespace sylva::model {
 
 using detail::JsonField;
+using detail::read_file;
 
 std::string_view to_string(PolygonType t) {
     switch (t) {
@@ -40,13 +41,6 @@ bool parse_polygon_type(std::string_view name, PolygonType& out) {
 
 namespace {
 
-std::string read_file(const std::filesystem::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    if (!in) throw AssetError(p.string() + ": cannot be read");
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
 
 glm::mat4 to_glm(const aiMatrix4x4& m) {
     // Assimp is row-major (a1..a4 is the first row), glm column-major.

@@ -1,6 +1,7 @@
 #include "json_reader.h"
 
 #include <cmath>
+#include <fstream>
 #include <sstream>
 
 #include "sylva/model/error.h"
@@ -16,6 +17,14 @@ std::string format_number(double v) {
     return s.str();
 }
 }  // namespace
+
+std::string read_file(const std::filesystem::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    if (!in) throw AssetError(p.string() + ": cannot be read");
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
 
 nlohmann::json JsonField::parse(std::string_view text, std::string_view origin) {
     try {

@@ -3,6 +3,7 @@
 // field and what is allowed: "assets/species/oak.json: /rules/Y/0/choices/1/weight: must be
 // a number in [0, 1000], got -1".
 #include <cstdint>
+#include <filesystem>
 #include <initializer_list>
 #include <string>
 #include <string_view>
@@ -12,6 +13,9 @@
 #include <nlohmann/json.hpp>
 
 namespace sylva::model::detail {
+
+// The whole file, or AssetError naming it.
+std::string read_file(const std::filesystem::path& p);
 
 class JsonField {
 public:

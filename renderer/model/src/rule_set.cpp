@@ -12,6 +12,7 @@
 namespace sylva::model {
 
 using detail::JsonField;
+using detail::read_file;
 
 namespace {
 
@@ -73,13 +74,6 @@ Choice read_choice(const JsonField& c, const ElementSet& elements) {
     return ch;
 }
 
-std::string read_file(const std::filesystem::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    if (!in) throw AssetError(p.string() + ": cannot be read");
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
 
 }  // namespace
 
