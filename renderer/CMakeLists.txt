@@ -1,5 +1,6 @@
 add_subdirectory(model)
 add_subdirectory(scene)
+add_subdirectory(texture)
 add_subdirectory(vk)
 add_subdirectory(render)
 add_subdirectory(image)

@@ -13,8 +13,9 @@ add_executable(sylva_unit_tests
   test_api.cpp
   test_animation.cpp
   test_tessellation.cpp
+  test_texture.cpp
 )
-target_link_libraries(sylva_unit_tests PRIVATE sylva::model sylva::scene sylva::api sylva_elementgen sylva_app
+target_link_libraries(sylva_unit_tests PRIVATE sylva::model sylva::scene sylva::api sylva::texture sylva_elementgen sylva_app
   assimp::assimp nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(sylva_unit_tests PRIVATE SYLVA_TEST_ASSETS="${SYLVA_ASSETS_DIR}")
 sylva_target_defaults(sylva_unit_tests)
@@ -39,3 +40,10 @@ target_link_libraries(sylva_pose_alloc_test PRIVATE sylva::model GTest::gtest_ma
 target_compile_definitions(sylva_pose_alloc_test PRIVATE SYLVA_TEST_ASSETS="${SYLVA_ASSETS_DIR}")
 sylva_target_defaults(sylva_pose_alloc_test)
 gtest_discover_tests(sylva_pose_alloc_test PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)
+
+# The committed bark exemplars must be exactly what the generator makes today.
+add_test(NAME bark_exemplars_are_generated
+  COMMAND ${CMAKE_COMMAND} -DGENERATOR=$<TARGET_FILE:sylva-barkgen>
+          -DCOMMITTED=${SYLVA_ASSETS_DIR}/bark -DWORK=${CMAKE_CURRENT_BINARY_DIR}/barkgen-check
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_generated.cmake)
+set_tests_properties(bark_exemplars_are_generated PROPERTIES LABELS fast)

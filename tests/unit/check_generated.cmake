@@ -1,4 +1,4 @@
-# Regenerates the element set into WORK and compares it byte for byte with COMMITTED.
+# Regenerates a generated asset folder into WORK and compares it byte for byte with COMMITTED.
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 execute_process(COMMAND ${GENERATOR} ${WORK} RESULT_VARIABLE rc OUTPUT_QUIET)
@@ -10,7 +10,6 @@ foreach(f IN LISTS generated)
   execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${WORK}/${f} ${COMMITTED}/${f}
                   RESULT_VARIABLE diff)
   if(NOT diff EQUAL 0)
-    message(FATAL_ERROR "assets/elements/${f} differs from what sylva-elementgen writes; "
-                        "run: build/release/tools/elementgen/sylva-elementgen assets/elements")
+    message(FATAL_ERROR "${COMMITTED}/${f} differs from what ${GENERATOR} writes; regenerate it: ${GENERATOR} ${COMMITTED}")
   endif()
 endforeach()

@@ -1,0 +1,50 @@
+#pragma once
+// Wang tiles for bark (Cohen et al. 2003, method §5). Edge colours are source strips from
+// the exemplar: every tile whose north edge has colour c begins with the same rows of the
+// same strip that every tile whose south edge has colour c ends with, so any two tiles
+// that agree on an edge's colour continue each other there. The interior of each tile is
+// its own exemplar block, joined to the four borders by minimum-error cuts (image
+// quilting). Per polygon type: plain bark, hollow (a knot-hole in the middle), crotch (bark
+// that bends, as into a fork), each with C⁴ colour combinations × variants.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sylva/model/element_set.h"
+#include "sylva/texture/quilting.h"
+
+namespace sylva::texture {
+
+struct WangParams {
+    int tile_size = 64;     // texels a side
+    int colours = 2;        // edge colours per direction (C ≥ 2)
+    int variants = 2;       // tiles per colour combination and type (≥ 2)
+    std::uint64_t seed = 1;
+};
+
+struct WangTile {
+    int n = 0, e = 0, s = 0, w = 0;  // edge colours: north/south from the horizontal set, east/west from the vertical set
+    int variant = 0;
+    model::PolygonType type = model::PolygonType::Plain;
+    Image image;
+};
+
+struct WangTileSet {
+    WangParams params;
+    std::vector<WangTile> tiles;  // in layer order, see layer()
+    // Layer of the tile (type, n, e, s, w, variant) in the texture array.
+    int layer(model::PolygonType type, int n, int e, int s, int w, int variant) const;
+    // Width of the border strip each edge colour fixes (texels).
+    int border() const { return std::max(2, params.tile_size / 8); }
+};
+
+// Throws std::invalid_argument for parameters out of range (tile size 16..512, colours
+// 2..4, variants 2..4) or an exemplar smaller than a tile.
+WangTileSet synthesize_wang_tiles(const Image& exemplar, const WangParams& params);
+
+// Procedural bark exemplars with real structure: "furrowed" (deep vertical furrows between
+// ridges that split and merge, oak-like) and "plated" (flat plates separated by vertical
+// cracks with fine horizontal fissures, pine-like). Rows run along the branch (v).
+Image make_bark_exemplar(const std::string& kind, int size, std::uint64_t seed);
+
+}  // namespace sylva::texture

@@ -1,0 +1,226 @@
+#include "sylva/texture/wang_tiles.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "sylva/model/prng.h"
+
+namespace sylva::texture {
+
+using model::PolygonType;
+
+int WangTileSet::layer(PolygonType type, int n, int e, int s, int w, int variant) const {
+    const int C = params.colours;
+    return ((((static_cast<int>(type) * C + n) * C + e) * C + s) * C + w) * params.variants + variant;
+}
+
+namespace {
+
+// Joins a border strip piece onto the canvas along one side. `piece(along, across)` gives the
+// strip texel `across` texels in from the edge (0 ≤ across < 2b); the outer b are fixed, the
+// inner b are an overlap where a minimum-error cut decides between strip and canvas.
+template <class Get, class Put, class Canvas>
+void join_border(int T, int b, Get piece, Canvas canvas, Put put) {
+    std::vector<float> e(std::size_t(T) * std::size_t(b));
+    for (int a = 0; a < T; ++a)
+        for (int k = 0; k < b; ++k) {
+            const glm::vec3 d = piece(a, b + k) - canvas(a, b + k);
+            e[std::size_t(a) * std::size_t(b) + std::size_t(k)] = glm::dot(d, d);
+        }
+    const auto cut = min_error_cut(e, T, b);
+    for (int a = 0; a < T; ++a)
+        for (int k = 0; k < b + cut[std::size_t(a)]; ++k) put(a, k, piece(a, k));
+}
+
+// Knot-hole: a dark elliptical hollow with a raised lip, centred, away from the borders.
+void add_hollow(Image& t, int border, model::Pcg32& rng) {
+    const float T = float(t.width);
+    const float cx = T * rng.uniform(0.42f, 0.58f), cy = T * rng.uniform(0.4f, 0.6f);
+    const float rx = (T * 0.5f - float(border) * 2.0f) * rng.uniform(0.45f, 0.65f), ry = rx * rng.uniform(1.2f, 1.6f);
+    for (int y = 0; y < t.height; ++y)
+        for (int x = 0; x < t.width; ++x) {
+            const float dx = (float(x) - cx) / rx, dy = (float(y) - cy) / ry;
+            const float r = std::sqrt(dx * dx + dy * dy);
+            glm::vec3& p = t.at(x, y);
+            if (r < 0.7f) p *= 0.18f + 0.25f * r;                                // the hollow
+            else if (r < 1.0f) p *= 1.0f + 0.15f * std::sin((r - 0.7f) / 0.3f * 3.14159f);  // the lip
+            else if (r < 1.4f) p *= 1.0f - 0.2f * (1.4f - r);                    // bark pulled around it
+        }
+}
+
+// Crotch: the furrows bend toward the middle, as bark does where a fork splits; the
+// displacement vanishes on the borders so edge colours still match.
+void add_crotch(Image& t, int border, model::Pcg32& rng) {
+    const Image src = t;
+    const float T = float(t.width);
+    const float amp = T * rng.uniform(0.08f, 0.14f);
+    for (int y = 0; y < t.height; ++y)
+        for (int x = 0; x < t.width; ++x) {
+            auto window = [&](float v) {
+                const float m = std::clamp((v - float(2 * border)) / (T * 0.5f - float(2 * border)), 0.0f, 1.0f);
+                return m * m * (3.0f - 2.0f * m);
+            };
+            const float wx = std::min(window(float(x)), window(T - 1.0f - float(x)));
+            const float wy = std::min(window(float(y)), window(T - 1.0f - float(y)));
+            const float u = (float(x) / T - 0.5f) * 2.0f, v = float(y) / T;
+            const float shift = amp * wx * wy * u * (1.0f - v) * 2.0f;  // fan out toward the top
+            const int sx = std::clamp(int(std::lround(float(x) - shift)), 0, t.width - 1);
+            t.at(x, y) = src.at(sx, y) * (1.0f - 0.15f * wx * wy);
+        }
+}
+
+Image best_interior(const Image& ex, int T, int b, const Image& north, const Image& south, const Image& west, const Image& east,
+                    model::Pcg32& rng) {
+    constexpr int kCandidates = 256;
+    int best_x = 0, best_y = 0;
+    std::vector<std::pair<float, std::pair<int, int>>> scored;
+    scored.reserve(kCandidates);
+    for (int c = 0; c < kCandidates; ++c) {
+        const int x = int(rng.below(std::uint32_t(ex.width))), y = int(rng.below(std::uint32_t(ex.height)));
+        float err = 0.0f;
+        for (int a = 0; a < T; a += 2)
+            for (int k = b; k < 2 * b; ++k) {
+                auto sq = [](const glm::vec3& d) { return glm::dot(d, d); };
+                err += sq(ex.wrap(x + k, y + a) - west.at(2 * b + k, a));
+                err += sq(ex.wrap(x + T - 1 - k, y + a) - east.at(2 * b - 1 - k, a));
+                err += sq(ex.wrap(x + a, y + k) - north.at(a, 2 * b + k));
+                err += sq(ex.wrap(x + a, y + T - 1 - k) - south.at(a, 2 * b - 1 - k));
+            }
+        scored.push_back({err, {x, y}});
+    }
+    std::sort(scored.begin(), scored.end(), [](const auto& l, const auto& r) { return l.first < r.first; });
+    // Efros & Freeman: pick at random among blocks within 10 % of the best.
+    std::size_t near = 1;
+    while (near < scored.size() && scored[near].first <= scored[0].first * 1.1f) ++near;
+    const auto& pick = scored[rng.below(std::uint32_t(near))].second;
+    best_x = pick.first;
+    best_y = pick.second;
+    return crop(ex, best_x, best_y, T, T);
+}
+
+}  // namespace
+
+WangTileSet synthesize_wang_tiles(const Image& ex, const WangParams& p) {
+    if (p.tile_size < 16 || p.tile_size > 512) throw std::invalid_argument("tile_size must be in [16, 512]");
+    if (p.colours < 2 || p.colours > 4) throw std::invalid_argument("edge colours must be in [2, 4]");
+    if (p.variants < 2 || p.variants > 4) throw std::invalid_argument("variants must be in [2, 4]");
+    if (ex.width < p.tile_size || ex.height < p.tile_size) throw std::invalid_argument("the exemplar is smaller than a tile");
+    WangTileSet set;
+    set.params = p;
+    const int T = p.tile_size, b = set.border(), C = p.colours;
+    model::Pcg32 rng(p.seed, 0x77616e67);  // "wang"
+    // One strip per colour and direction: horizontal strips (for north/south edges) are
+    // T × 4b, vertical ones 4b × T, from distinct places of the exemplar.
+    std::vector<Image> hstrip, vstrip;
+    for (int c = 0; c < C; ++c) {
+        hstrip.push_back(crop(ex, int(rng.below(std::uint32_t(ex.width))), int(rng.below(std::uint32_t(ex.height))), T, 4 * b));
+        vstrip.push_back(crop(ex, int(rng.below(std::uint32_t(ex.width))), int(rng.below(std::uint32_t(ex.height))), 4 * b, T));
+    }
+    const int types = model::kPolygonTypeCount;
+    set.tiles.resize(std::size_t(types) * std::size_t(C * C * C * C) * std::size_t(p.variants));
+    for (int type = 0; type < types; ++type)
+        for (int n = 0; n < C; ++n)
+            for (int e = 0; e < C; ++e)
+                for (int s = 0; s < C; ++s)
+                    for (int w = 0; w < C; ++w)
+                        for (int v = 0; v < p.variants; ++v) {
+                            const auto pt = static_cast<PolygonType>(type);
+                            WangTile& tile = set.tiles[std::size_t(set.layer(pt, n, e, s, w, v))];
+                            tile.n = n, tile.e = e, tile.s = s, tile.w = w, tile.variant = v, tile.type = pt;
+                            // Image quilting's block choice: among random exemplar blocks, one
+                            // whose overlap with the four border strips has (nearly) the least
+                            // error; the variant takes another of the near-best.
+                            Image img = best_interior(ex, T, b, hstrip[std::size_t(n)], hstrip[std::size_t(s)],
+                                                      vstrip[std::size_t(w)], vstrip[std::size_t(e)], rng);
+                            auto put = [&](int x, int y, const glm::vec3& c) { img.at(x, y) = c; };
+                            // West: strip columns 2b.. (the east neighbour of the colour uses b..2b).
+                            join_border(T, b, [&](int a, int k) { return vstrip[std::size_t(w)].at(2 * b + k, a); },
+                                        [&](int a, int k) { return img.at(k, a); }, [&](int a, int k, glm::vec3 c) { put(k, a, c); });
+                            // East: strip columns 2b−1 down to 0.
+                            join_border(T, b, [&](int a, int k) { return vstrip[std::size_t(e)].at(2 * b - 1 - k, a); },
+                                        [&](int a, int k) { return img.at(T - 1 - k, a); },
+                                        [&](int a, int k, glm::vec3 c) { put(T - 1 - k, a, c); });
+                            // North (row 0 is the top): strip rows 2b..; south: rows 2b−1 down.
+                            join_border(T, b, [&](int a, int k) { return hstrip[std::size_t(n)].at(a, 2 * b + k); },
+                                        [&](int a, int k) { return img.at(a, k); }, [&](int a, int k, glm::vec3 c) { put(a, k, c); });
+                            join_border(T, b, [&](int a, int k) { return hstrip[std::size_t(s)].at(a, 2 * b - 1 - k); },
+                                        [&](int a, int k) { return img.at(a, T - 1 - k); },
+                                        [&](int a, int k, glm::vec3 c) { put(a, T - 1 - k, c); });
+                            if (pt == PolygonType::Hollow) add_hollow(img, b, rng);
+                            if (pt == PolygonType::Crotch) add_crotch(img, b, rng);
+                            tile.image = std::move(img);
+                        }
+    return set;
+}
+
+namespace {
+
+float hash01(std::int64_t x, std::int64_t y, std::uint64_t seed) {
+    const std::uint64_t h = model::splitmix64(static_cast<std::uint64_t>(x) * 0x9e3779b97f4a7c15ull ^
+                                              static_cast<std::uint64_t>(y) * 0xc2b2ae3d27d4eb4full ^ seed);
+    return static_cast<float>(h >> 40) * (1.0f / 16777216.0f);
+}
+
+// Periodic value noise on a `period`-cell lattice, so the exemplar tiles seamlessly.
+float noise(float x, float y, int period, std::uint64_t seed) {
+    const float fx = std::floor(x), fy = std::floor(y);
+    const auto ix = static_cast<std::int64_t>(fx), iy = static_cast<std::int64_t>(fy);
+    const float u = x - fx, v = y - fy;
+    const float su = u * u * (3 - 2 * u), sv = v * v * (3 - 2 * v);
+    auto h = [&](std::int64_t a, std::int64_t b) { return hash01(((a % period) + period) % period, ((b % period) + period) % period, seed); };
+    const float a = h(ix, iy), bb = h(ix + 1, iy), c = h(ix, iy + 1), d = h(ix + 1, iy + 1);
+    return a + (bb - a) * su + (c - a) * sv + (a - bb - c + d) * su * sv;
+}
+
+float fbm(float x, float y, int period, std::uint64_t seed) {
+    float s = 0.0f, amp = 0.5f;
+    for (int o = 0; o < 4; ++o) {
+        s += amp * noise(x, y, period, seed + std::uint64_t(o));
+        x *= 2.0f;
+        y *= 2.0f;
+        period *= 2;
+        amp *= 0.5f;
+    }
+    return s;
+}
+
+}  // namespace
+
+Image make_bark_exemplar(const std::string& kind, int size, std::uint64_t seed) {
+    if (kind != "furrowed" && kind != "plated") throw std::invalid_argument("unknown bark kind '" + kind + "'");
+    Image img(size, size);
+    const float S = float(size);
+    for (int y = 0; y < size; ++y)
+        for (int x = 0; x < size; ++x) {
+            const float u = float(x) / S, v = float(y) / S;
+            float h;
+            if (kind == "furrowed") {
+                // Ridges along v that wander sideways, split and break; wide, dark furrows.
+                const float warp = 1.4f * (fbm(u * 3.0f, v * 1.5f, 3, seed) - 0.5f);
+                const float ridges = std::abs(std::sin(3.14159265f * (u * 6.0f + warp)));
+                const float breaks = fbm(u * 6.0f, v * 10.0f, 6, seed + 7);
+                const float r = std::clamp((ridges - 0.35f) / 0.5f, 0.0f, 1.0f);
+                h = r * r * (3.0f - 2.0f * r) * std::clamp(0.4f + 1.2f * (breaks - 0.3f), 0.0f, 1.0f);
+            } else {
+                // Plates: irregular cells stretched along v, bounded by cracks, with fine fissures.
+                const float warp = 0.6f * (fbm(u * 3.0f, v * 3.0f, 3, seed) - 0.5f);
+                const float cu = u * 5.0f + warp;
+                const float column = std::floor(cu);
+                const float cv = v * 2.0f + hash01(static_cast<std::int64_t>(column), 0, seed) +
+                                 0.3f * (fbm(u * 4.0f, v * 4.0f, 4, seed + 5) - 0.5f);
+                const float fu = cu - column, fv = cv - std::floor(cv);
+                const float edge = std::min(std::min(fu, 1.0f - fu) * 2.0f, std::min(fv, 1.0f - fv) * 4.0f);
+                const float fissure = std::abs(std::sin(3.14159265f * v * 20.0f + 8.0f * fbm(u * 6.0f, v * 6.0f, 6, seed + 3)));
+                h = std::clamp(edge * 2.5f - 0.1f, 0.0f, 1.0f) * (0.7f + 0.3f * fissure) *
+                    (0.75f + 0.25f * fbm(u * 5, v * 5, 5, seed + 9));
+            }
+            const float grain = fbm(u * 32.0f, v * 12.0f, 32, seed + 11);
+            const float l = std::clamp(0.04f + 0.5f * h * (0.8f + 0.4f * grain), 0.0f, 1.0f);
+            // Neutral grey-brown albedo; species tint it.
+            img.at(x, y) = glm::vec3(l * 1.0f, l * 0.92f, l * 0.82f);
+        }
+    return img;
+}
+
+}  // namespace sylva::texture

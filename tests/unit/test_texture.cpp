@@ -1,0 +1,161 @@
+// Image quilting's minimum-error cut and the Wang tiles built with it (method §5).
+#include <algorithm>
+#include <functional>
+
+#include <gtest/gtest.h>
+
+#include "sylva/model/prng.h"
+#include "sylva/texture/quilting.h"
+#include "sylva/texture/wang_tiles.h"
+
+using namespace sylva;
+using namespace sylva::texture;
+
+namespace {
+
+// The cheapest connected cut by exhaustive search.
+float brute_force(const std::vector<float>& e, int rows, int cols) {
+    float best = 1e30f;
+    std::vector<int> path(static_cast<std::size_t>(rows));
+    std::function<void(int, int, float)> go = [&](int row, int col, float cost) {
+        cost += e[std::size_t(row) * std::size_t(cols) + std::size_t(col)];
+        if (row + 1 == rows) {
+            best = std::min(best, cost);
+            return;
+        }
+        for (int c = std::max(0, col - 1); c <= std::min(cols - 1, col + 1); ++c) go(row + 1, c, cost);
+    };
+    for (int c = 0; c < cols; ++c) go(0, c, 0.0f);
+    return best;
+}
+
+float seam_mse(const std::vector<glm::vec3>& a, const std::vector<glm::vec3>& b) {
+    double s = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) s += glm::dot(a[i] - b[i], a[i] - b[i]);
+    return float(s / double(a.size()));
+}
+
+}  // namespace
+
+TEST(Quilting, DynamicProgrammingCutIsTheBruteForceMinimum) {
+    model::Pcg32 rng(3);
+    for (int trial = 0; trial < 200; ++trial) {
+        const int rows = 2 + int(rng.below(6)), cols = 1 + int(rng.below(5));
+        std::vector<float> e(std::size_t(rows * cols));
+        for (auto& v : e) v = rng.uniform01();
+        const auto cut = min_error_cut(e, rows, cols);
+        ASSERT_EQ(cut.size(), std::size_t(rows));
+        for (std::size_t i = 1; i < cut.size(); ++i) EXPECT_LE(std::abs(cut[i] - cut[i - 1]), 1) << "connected";
+        for (int c : cut) EXPECT_TRUE(c >= 0 && c < cols);
+        EXPECT_NEAR(cut_cost(e, cols, cut), brute_force(e, rows, cols), 1e-5f) << rows << "x" << cols;
+    }
+}
+
+TEST(Quilting, CutFollowsALowErrorValley) {
+    // A valley of zero error in column 3 of an otherwise costly surface.
+    const int rows = 20, cols = 7;
+    std::vector<float> e(std::size_t(rows * cols), 1.0f);
+    for (int r = 0; r < rows; ++r) e[std::size_t(r * cols + 3)] = 0.0f;
+    for (int c : min_error_cut(e, rows, cols)) EXPECT_EQ(c, 3);
+}
+
+TEST(Quilting, PlaceBlockKeepsTheCanvasLeftOfTheCut) {
+    Image canvas(8, 4), block(8, 4);
+    for (auto& p : canvas.pixels) p = glm::vec3(1.0f);
+    for (auto& p : block.pixels) p = glm::vec3(0.0f);
+    place_block(canvas, block, 0, 0, 3, 0);
+    for (int y = 0; y < 4; ++y) {
+        EXPECT_EQ(canvas.at(7, y), glm::vec3(0.0f)) << "beyond the overlap the block wins";
+    }
+}
+
+TEST(WangTiles, TilesThatShareAnEdgeColourContinueEachOther) {
+    const Image ex = make_bark_exemplar("furrowed", 128, 4);
+    WangParams p;
+    p.tile_size = 32;
+    const WangTileSet set = synthesize_wang_tiles(ex, p);
+    const int T = p.tile_size, C = p.colours;
+    ASSERT_EQ(set.tiles.size(), std::size_t(3 * C * C * C * C * p.variants));
+    // Across a north/south edge: the upper tile's last row and the lower tile's first row
+    // are neighbouring rows of the same exemplar strip when their colours agree.
+    double matched = 0, random = 0;
+    int nm = 0, nr = 0;
+    model::Pcg32 rng(9);
+    for (const auto& upper : set.tiles)
+        for (int k = 0; k < 6; ++k) {
+            const auto& lower = set.tiles[rng.below(std::uint32_t(set.tiles.size()))];
+            std::vector<glm::vec3> a, b;
+            for (int x = T / 8; x < T - T / 8; ++x) {  // away from the corners
+                a.push_back(upper.image.at(x, T - 1));
+                b.push_back(lower.image.at(x, 0));
+            }
+            if (upper.s == lower.n) {
+                matched += seam_mse(a, b);
+                ++nm;
+            } else {
+                random += seam_mse(a, b);
+                ++nr;
+            }
+        }
+    ASSERT_GT(nm, 20);
+    ASSERT_GT(nr, 20);
+    EXPECT_LT(matched / nm, 0.25 * random / nr) << "matched " << matched / nm << " vs unmatched " << random / nr;
+}
+
+TEST(WangTiles, EachColourHasItsOwnBorderStrip) {
+    const Image ex = make_bark_exemplar("plated", 128, 2);
+    WangParams p;
+    p.tile_size = 32;
+    const WangTileSet set = synthesize_wang_tiles(ex, p);
+    const int T = p.tile_size, b = set.border();
+    auto west_strip = [&](const WangTile& t) {
+        std::vector<glm::vec3> s;
+        for (int y = 2 * b; y < T - 2 * b; ++y)  // away from the corners the north/south borders take
+            for (int x = 0; x < b / 2; ++x) s.push_back(t.image.at(x, y));
+        return s;
+    };
+    // Equal west colours: identical fixed border; different colours: different borders.
+    const WangTile* by_colour[2] = {nullptr, nullptr};
+    for (const auto& t : set.tiles)
+        if (t.type == model::PolygonType::Plain) {
+            if (!by_colour[t.w]) by_colour[t.w] = &t;
+            else EXPECT_TRUE(west_strip(t) == west_strip(*by_colour[t.w])) << "west colour " << t.w;
+        }
+    EXPECT_GT(seam_mse(west_strip(*by_colour[0]), west_strip(*by_colour[1])), 1e-4f);
+}
+
+TEST(WangTiles, InteriorsVaryAndTypesDiffer) {
+    const Image ex = make_bark_exemplar("furrowed", 128, 4);
+    WangParams p;
+    p.tile_size = 32;
+    const WangTileSet set = synthesize_wang_tiles(ex, p);
+    const auto& a = set.tiles[std::size_t(set.layer(model::PolygonType::Plain, 0, 1, 0, 1, 0))];
+    const auto& b = set.tiles[std::size_t(set.layer(model::PolygonType::Plain, 0, 1, 0, 1, 1))];
+    const auto& h = set.tiles[std::size_t(set.layer(model::PolygonType::Hollow, 0, 1, 0, 1, 0))];
+    EXPECT_TRUE(a.image.pixels != b.image.pixels) << "two variants per colour combination";
+    // The hollow's centre is darker than plain bark's.
+    auto centre = [&](const WangTile& t) {
+        float s = 0;
+        for (int y = 12; y < 20; ++y)
+            for (int x = 12; x < 20; ++x) s += t.image.at(x, y).x;
+        return s;
+    };
+    EXPECT_LT(centre(h), 0.7f * centre(a));
+    EXPECT_THROW(synthesize_wang_tiles(ex, WangParams{8, 2, 2, 1}), std::invalid_argument);
+    EXPECT_THROW(synthesize_wang_tiles(ex, WangParams{32, 1, 2, 1}), std::invalid_argument);
+}
+
+TEST(BarkExemplars, HaveStructureAlongTheBranch) {
+    // Furrows run along v: texels correlate far more along a column than along a row.
+    for (const char* kind : {"furrowed", "plated"}) {
+        const Image ex = make_bark_exemplar(kind, 128, 1);
+        double along = 0, across = 0;
+        for (int y = 0; y < 127; ++y)
+            for (int x = 0; x < 127; ++x) {
+                along += std::abs(ex.at(x, y).x - ex.at(x, y + 1).x);
+                across += std::abs(ex.at(x, y).x - ex.at(x + 1, y).x);
+            }
+        EXPECT_LT(along, across) << kind;
+    }
+    EXPECT_THROW(make_bark_exemplar("marble", 64, 1), std::invalid_argument);
+}
