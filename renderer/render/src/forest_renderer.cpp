@@ -5,6 +5,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include "shaders.h"
 #include "sylva/vk/resources.h"
 
@@ -469,17 +471,40 @@ ForestRenderer::ForestRenderer(vk::Context& ctx, const model::ElementSet& elemen
     impl_->create_layout();
     for (std::size_t i = 0; i < species.species().size() && i < 16; ++i)
         impl_->bark[i] = glm::vec4(species.species()[i].bark_colour, 1.0f);
-    // Create and warm both configurations: lavapipe compiles shaders on first use, which
-    // must not land on a request.
-    model::FrameInstances none;
+    // Create and warm every pipeline of both configurations with a real draw: lavapipe
+    // compiles shaders on first use (~17 ms a pipeline), which must not land on a request.
+    // The warm-up frame is one element of every mesh, just in front of the camera, so the
+    // plain and the tessellation pipelines both draw.
+    model::Tree tree;
+    std::vector<model::TreePlacement> placement(1);
+    for (std::uint32_t e = 0; e < elements.size(); ++e) {
+        model::ElementInstance inst;
+        inst.element = e;
+        tree.instances.push_back(inst);
+    }
+    tree.trunk_radius_m = 0.1f;
+    const std::vector<model::Tree> trees{tree};
+    model::FrameInstances warm;
+    warm.pose(elements, {trees, placement, {}, {}, 0.0f});
     FrameParams p;
     p.width = p.height = 32;
-    p.camera.proj = glm::mat4(1.0f);
+    p.camera.position = glm::vec3(0.0f, 0.2f, -1.0f);
+    p.camera.view = glm::lookAt(p.camera.position, glm::vec3(0.0f, 0.2f, 0.0f), glm::vec3(0.0f, 1.0f, 0.0f));
+    p.camera.proj = glm::perspective(1.0f, 1.0f, 0.05f, 100.0f);
     p.light.sun_direction = glm::vec3(0, 1, 0);
     FrameStats s;
     for (std::uint32_t samples : {4u, 1u}) {
         p.msaa = samples;
-        render(none, p, s);
+        p.tessellate = false;
+        render(warm, p, s);
+        if (ctx_.info().tessellation) {
+            p.tessellate = true;
+            p.tess = default_tessellation(ctx_.info());
+            p.tess.max_level = std::max(2.0f, p.tess.max_level);
+            warm.split_lod(elements, p.camera.position, 1000.0f);
+            render(warm, p, s);
+            warm.pose(elements, {trees, placement, {}, {}, 0.0f});
+        }
     }
 }
 
