@@ -4,9 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include "sylva/model/growth.h"
 #include "sylva/model/prng.h"
 #include "sylva/texture/quilting.h"
 #include "sylva/texture/wang_tiles.h"
+#include "test_support.h"
+
+#include <map>
 
 using namespace sylva;
 using namespace sylva::texture;
@@ -158,4 +162,47 @@ TEST(BarkExemplars, HaveStructureAlongTheBranch) {
         EXPECT_LT(along, across) << kind;
     }
     EXPECT_THROW(make_bark_exemplar("marble", 64, 1), std::invalid_argument);
+}
+
+TEST(WangTiles, SharedEdgesOfGrownTreesGetTheSameColourOnBothSides) {
+    const auto& set = test::default_elements();
+    const Image ex = make_bark_exemplar("furrowed", 64, 1);
+    WangParams p;
+    p.tile_size = 16;
+    const WangTileSet tiles = synthesize_wang_tiles(ex, p);
+    int inside = 0, across = 0;
+    for (const auto& name : test::default_species().names()) {
+        const int sp = test::default_species().find(name);
+        const auto tree = model::grow_tree(set, test::default_species().species()[std::size_t(sp)], sp, 17);
+        for (const auto& inst : tree.instances) {
+            const auto& e = set[inst.element];
+            const auto seed = static_cast<std::uint32_t>(inst.seed ^ (inst.seed >> 32));
+            // Inside the element: every edge id seen from two quads gets one colour.
+            std::map<std::uint32_t, int> colour_of;
+            for (std::size_t q = 0; q < e.mesh.quads.size(); ++q) {
+                const auto t = choose_tile(tiles, e, seed, q);
+                const int c[4] = {t.s, t.e, t.n, t.w};
+                for (int k = 0; k < 4; ++k) {
+                    const auto [it, fresh] = colour_of.emplace(e.quad_edges[q][std::size_t(k)], c[k]);
+                    if (!fresh) {
+                        EXPECT_EQ(it->second, c[k]) << name << " " << e.name << " quad " << q;
+                        ++inside;
+                    }
+                }
+                EXPECT_EQ(&tiles.tiles[std::size_t(t.layer)] - tiles.tiles.data(), t.layer);
+                EXPECT_EQ(tiles.tiles[std::size_t(t.layer)].type, e.mesh.polygon_types[q]);
+            }
+            // Across joins: every attachment-face edge has the fixed colour on both sides.
+            for (std::size_t q = 0; q < e.mesh.quads.size(); ++q)
+                for (int k = 0; k < 4; ++k)
+                    if (e.quad_edges[q][std::size_t(k)] & model::kAttachmentEdge) {
+                        const auto t = choose_tile(tiles, e, seed, q);
+                        const int c[4] = {t.s, t.e, t.n, t.w};
+                        EXPECT_EQ(c[k], 0);
+                        ++across;
+                    }
+        }
+    }
+    EXPECT_GT(inside, 1000);
+    EXPECT_GT(across, 100);
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <tuple>
 #include <sstream>
 
 #include <assimp/Importer.hpp>
@@ -291,6 +292,30 @@ void derive(Element& e) {
             glm::normalize(glm::mat3(e.building_transforms[k]) * kGrowthAxis);
         if (glm::dot(e.leaf_faces[k].normal, kGrowthAxis) < 1.0f - 1e-6f) e.stretchable = false;
     }
+    // Edge identities by welded positions.
+    auto key = [&](std::uint32_t v) {
+        const auto& p = e.mesh.positions[v];
+        return std::make_tuple(std::lround(p.x * 1e4), std::lround(p.y * 1e4), std::lround(p.z * 1e4));
+    };
+    std::map<std::tuple<long, long, long>, std::uint32_t> welded;
+    auto weld = [&](std::uint32_t v) { return welded.emplace(key(v), static_cast<std::uint32_t>(welded.size())).first->second; };
+    std::vector<bool> on_face(e.mesh.positions.size(), false);
+    auto mark = [&](const AttachmentFace& f) {
+        for (auto c : f.vertices)
+            for (std::size_t v = 0; v < e.mesh.positions.size(); ++v)
+                if (key(static_cast<std::uint32_t>(v)) == key(c)) on_face[v] = true;
+    };
+    mark(e.root_face);
+    for (const auto& f : e.leaf_faces) mark(f);
+    std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> edge_ids;
+    auto edge = [&](std::uint32_t a, std::uint32_t b) {
+        std::uint32_t wa = weld(a), wb = weld(b);
+        if (wb < wa) std::swap(wa, wb);
+        const std::uint32_t id = edge_ids.emplace(std::make_pair(wa, wb), static_cast<std::uint32_t>(edge_ids.size())).first->second;
+        return id | ((on_face[a] && on_face[b]) ? kAttachmentEdge : 0u);
+    };
+    e.quad_edges.clear();
+    for (const auto& q : e.mesh.quads) e.quad_edges.push_back({edge(q[0], q[1]), edge(q[1], q[2]), edge(q[3], q[2]), edge(q[0], q[3])});
     e.bounds_min = glm::vec3(std::numeric_limits<float>::max());
     e.bounds_max = glm::vec3(std::numeric_limits<float>::lowest());
     for (const auto& p : e.mesh.positions) {

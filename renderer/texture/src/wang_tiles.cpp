@@ -224,3 +224,36 @@ Image make_bark_exemplar(const std::string& kind, int size, std::uint64_t seed) 
 }
 
 }  // namespace sylva::texture
+
+namespace sylva::texture {
+
+std::uint32_t bark_hash(std::uint32_t x) {
+    // The same integer hash as hash_u32 in shaders/include/lighting.glsl.
+    x ^= x >> 16;
+    x *= 0x7feb352du;
+    x ^= x >> 15;
+    x *= 0x846ca68bu;
+    x ^= x >> 16;
+    return x;
+}
+
+TileChoice choose_tile(const WangTileSet& set, const model::Element& element, std::uint32_t seed, std::size_t quad) {
+    const auto C = static_cast<std::uint32_t>(set.params.colours);
+    auto colour = [&](std::uint32_t edge) {
+        if (edge & model::kAttachmentEdge) return 0;
+        return static_cast<int>(bark_hash(seed ^ bark_hash(edge * 0x9e3779b9u + 1u)) % C);
+    };
+    const auto& edges = element.quad_edges[quad];
+    TileChoice t;
+    t.s = colour(edges[0]);
+    t.e = colour(edges[1]);
+    t.n = colour(edges[2]);
+    t.w = colour(edges[3]);
+    t.variant = static_cast<int>(bark_hash(seed * 31u + static_cast<std::uint32_t>(quad) * 0x85ebca6bu) %
+                                 static_cast<std::uint32_t>(set.params.variants));
+    t.type = element.mesh.polygon_types[quad];
+    t.layer = set.layer(t.type, t.n, t.e, t.s, t.w, t.variant);
+    return t;
+}
+
+}  // namespace sylva::texture

@@ -74,10 +74,17 @@ struct Element {
     // True when every leaf face is perpendicular to the growth axis, so that a stretch
     // along that axis keeps every face a regular hexagon (method §2).
     bool stretchable = false;
+    // Per quad, the identity of its south (a→b), east (b→c), north (d→c) and west (a→d)
+    // edges: equal for the two quads that share an edge (seam duplicates included, by
+    // position). kAttachmentEdge is set on edges of attachment faces, which tiles give a
+    // fixed colour so bark continues across joins.
+    std::vector<std::array<std::uint32_t, 4>> quad_edges;
     // Axis-aligned bounds of the mesh in model space.
     glm::vec3 bounds_min{0.0f};
     glm::vec3 bounds_max{0.0f};
 };
+
+inline constexpr std::uint32_t kAttachmentEdge = 0x80000000u;
 
 // The loaded, validated set. Elements are sorted by name; their index is their id.
 class ElementSet {

@@ -48,3 +48,20 @@ WangTileSet synthesize_wang_tiles(const Image& exemplar, const WangParams& param
 Image make_bark_exemplar(const std::string& kind, int size, std::uint64_t seed);
 
 }  // namespace sylva::texture
+
+namespace sylva::texture {
+
+// The tile of quad q of an element instance (method §5): every edge gets a colour from a
+// hash of the instance's seed and the edge's identity, so the two quads sharing an edge
+// agree; attachment-face edges get colour 0, so bark continues across joins; the variant
+// comes from the seed and the quad, the subset from the quad's polygon type. The shader
+// mirrors this exactly (shaders/include/bark.glsl).
+struct TileChoice {
+    int n = 0, e = 0, s = 0, w = 0, variant = 0;
+    model::PolygonType type = model::PolygonType::Plain;
+    int layer = 0;
+};
+std::uint32_t bark_hash(std::uint32_t x);
+TileChoice choose_tile(const WangTileSet& set, const model::Element& element, std::uint32_t instance_seed, std::size_t quad);
+
+}  // namespace sylva::texture
