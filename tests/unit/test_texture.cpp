@@ -7,6 +7,7 @@
 #include "sylva/model/growth.h"
 #include "sylva/model/prng.h"
 #include "sylva/texture/quilting.h"
+#include "sylva/texture/tile_cache.h"
 #include "sylva/texture/wang_tiles.h"
 #include "test_support.h"
 
@@ -205,4 +206,39 @@ TEST(WangTiles, SharedEdgesOfGrownTreesGetTheSameColourOnBothSides) {
     }
     EXPECT_GT(inside, 1000);
     EXPECT_GT(across, 100);
+}
+
+TEST(TileCache, StoresOnceReadsBackAndStaysBounded) {
+    test::TempDir dir;
+    const Image ex = make_bark_exemplar("plated", 64, 3);
+    WangParams p;
+    p.tile_size = 16;
+    TileCache cache(dir.path(), 1 << 30);
+    bool hit = true;
+    const auto first = cache.get(ex, p, &hit);
+    EXPECT_FALSE(hit);
+    const auto again = cache.get(ex, p, &hit);
+    EXPECT_TRUE(hit);
+    ASSERT_EQ(first.tiles.size(), again.tiles.size());
+    for (std::size_t i = 0; i < first.tiles.size(); ++i) {
+        EXPECT_TRUE(first.tiles[i].image.pixels == again.tiles[i].image.pixels);
+        EXPECT_EQ(first.tiles[i].n, again.tiles[i].n);
+        EXPECT_EQ(first.tiles[i].type, again.tiles[i].type);
+    }
+    // A damaged entry is replaced, not trusted.
+    for (const auto& e : std::filesystem::directory_iterator(dir.path())) std::filesystem::resize_file(e.path(), 100);
+    const auto repaired = cache.get(ex, p, &hit);
+    EXPECT_FALSE(hit);
+    EXPECT_TRUE(repaired.tiles[5].image.pixels == first.tiles[5].image.pixels);
+    // Other parameters are other entries; a small bound keeps only the newest.
+    const auto entry_size = std::filesystem::file_size(std::filesystem::directory_iterator(dir.path())->path());
+    TileCache small(dir.path(), entry_size + entry_size / 2);
+    WangParams q = p;
+    q.seed = 2;
+    small.get(ex, q, &hit);
+    EXPECT_FALSE(hit);
+    int entries = 0;
+    for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.path())) ++entries;
+    EXPECT_EQ(entries, 1);
+    EXPECT_NE(TileCache::key(ex, p), TileCache::key(ex, q));
 }
