@@ -1,9 +1,10 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Bark in daylight: species base colour, per-tree tint, furrows along growth (procedural
-// Wang-tile bark replaces this in its own pass). SYLVA_AUX adds depth and tree-id outputs.
+// Bark in daylight: Wang-tile bark tinted by the species (a procedural stripe without a
+// bark library), per-tree tint. SYLVA_AUX adds depth and tree-id outputs.
 #include "include/frame.glsl"
 #include "include/lighting.glsl"
+#include "include/bark.glsl"
 
 layout(location = 0) in vec3 v_world;
 layout(location = 1) in vec3 v_normal;
@@ -19,9 +20,14 @@ layout(location = 2) out uint out_id;
 void main() {
     vec3 n = normalize(v_normal);
     vec3 base = frame.bark[min(v_meta.z, 15u)].rgb;
-    float tint = 0.8 + 0.4 * hash01(v_meta.x * 7919u + 17u);
-    float furrow = 0.72 + 0.28 * smoothstep(-0.4, 0.7, sin(v_uv.x * 12.566 + sin(v_uv.y * 2.7 + v_uv.x) * 1.3));
-    vec3 albedo = base * tint * furrow;
+    float tint = 0.85 + 0.3 * hash01(v_meta.x * 7919u + 17u);
+    vec3 albedo;
+    if (frame.bark_params.z != 0u) {
+        albedo = bark_albedo(v_uv, v_meta.y, v_meta.z, base * tint);
+    } else {
+        float furrow = 0.72 + 0.28 * smoothstep(-0.4, 0.7, sin(v_uv.x * 12.566 + sin(v_uv.y * 2.7 + v_uv.x) * 1.3));
+        albedo = base * tint * furrow;
+    }
     vec3 c = shade(albedo, n, 0.9);
     out_colour = vec4(apply_haze(c, v_world), 1.0);
 #ifdef SYLVA_AUX

@@ -2,6 +2,8 @@
 
 #include <cstdlib>
 
+#include "sylva/image/encode.h"
+#include "sylva/model/error.h"
 #include "sylva/model/prng.h"
 
 namespace sylva::app {
@@ -13,13 +15,30 @@ std::filesystem::path resolve_assets_dir(const std::string& flag) {
 }
 
 std::uint64_t Assets::hash() const {
-    return model::derive_seed(elements.content_hash(), species.content_hash());
+    return model::derive_seed(model::derive_seed(elements.content_hash(), species.content_hash()), bark.content_hash);
+}
+
+std::filesystem::path cache_dir() {
+    if (const char* v = std::getenv("SYLVA_CACHE_DIR"); v && *v) return v;
+    if (const char* v = std::getenv("XDG_CACHE_HOME"); v && *v) return std::filesystem::path(v) / "sylva";
+    if (const char* v = std::getenv("HOME"); v && *v) return std::filesystem::path(v) / ".cache" / "sylva";
+    return std::filesystem::temp_directory_path() / "sylva-cache";
 }
 
 Assets load_assets(const std::filesystem::path& dir) {
     auto elements = model::ElementSet::load(dir / "elements");
     auto species = model::SpeciesLibrary::load(dir / "species", elements);
-    return {std::move(elements), std::move(species)};
+    texture::BarkLibrary bark;
+    try {
+        bark = image::load_bark_library(dir / "bark", cache_dir() / "tiles", 256ull << 20);
+    } catch (const std::exception& e) {
+        throw model::AssetError(e.what());
+    }
+    for (const auto& s : species.species())
+        if (bark.find(s.bark_exemplar) < 0)
+            throw model::AssetError("species '" + s.name + "': /appearance/bark_exemplar names '" + s.bark_exemplar +
+                                    "', which is not in " + (dir / "bark").string());
+    return {std::move(elements), std::move(species), std::move(bark)};
 }
 
 }  // namespace sylva::app

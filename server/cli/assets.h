@@ -5,6 +5,7 @@
 
 #include "sylva/model/element_set.h"
 #include "sylva/model/rule_set.h"
+#include "sylva/texture/bark_library.h"
 
 namespace sylva::app {
 
@@ -13,11 +14,17 @@ std::filesystem::path resolve_assets_dir(const std::string& flag);
 struct Assets {
     model::ElementSet elements;
     model::SpeciesLibrary species;
+    texture::BarkLibrary bark;
     // The asset set's identity (element files and species files together).
     std::uint64_t hash() const;
 };
 
-// Loads elements/ and species/ from the folder; throws model::AssetError.
+// Where synthesized bark tiles are cached: $SYLVA_CACHE_DIR, else $XDG_CACHE_HOME/sylva,
+// else $HOME/.cache/sylva, else the system temp folder; bounded to 256 MiB.
+std::filesystem::path cache_dir();
+
+// Loads elements/, species/ and bark/ (Wang tiles from the cache or synthesized) from the
+// folder; throws model::AssetError naming what is wrong.
 Assets load_assets(const std::filesystem::path& dir);
 
 }  // namespace sylva::app

@@ -9,6 +9,7 @@
 #include "sylva/render/render_scene.h"
 #include "sylva/scene/scene.h"
 #include "sylva/vk/context.h"
+#include "sylva/texture/bark_library.h"
 
 namespace sylva::test {
 
@@ -16,6 +17,7 @@ namespace sylva::test {
 struct RenderEnv {
     model::ElementSet elements;
     model::SpeciesLibrary species;
+    texture::BarkLibrary bark;
     std::unique_ptr<vk::Context> ctx;
     std::unique_ptr<render::ForestRenderer> renderer;
 };

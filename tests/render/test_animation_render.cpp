@@ -59,3 +59,13 @@ TEST_F(RenderTest, PosedTreeMatchesGolden) {
                                          "image": {"width": 320, "height": 240}, "quality": {"tessellation": {"max_level": 1}}})");
     test::expect_matches_golden("posed-oak-t2.5", test::to_rgba8(r.image()));
 }
+
+TEST_F(RenderTest, BarkCloseUpOnAForkMatchesGolden) {
+    if (!test::golden_device()) GTEST_SKIP() << "goldens are made on lavapipe";
+    // The oak's first fork, close: Wang-tile bark across quads, the crotch and the joins.
+    const auto r = test::render_json(R"({"seed": 2, "forest": {"trees": 1, "species": [{"name": "oak"}]},
+                                         "camera": {"position": [-1.9, 1.5, -1.9], "target": [0, 1.4, 0], "fov_deg": 40},
+                                         "wind": {"strength": 0}, "image": {"width": 320, "height": 240},
+                                         "quality": {"tessellation": {"max_level": 4}}})");
+    test::expect_matches_golden("bark-fork-closeup", test::to_rgba8(r.image()));
+}

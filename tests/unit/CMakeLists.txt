@@ -8,14 +8,13 @@ add_executable(sylva_unit_tests
   test_growth.cpp
   test_forest.cpp
   test_export.cpp
-  test_cli.cpp
   test_scene.cpp
   test_api.cpp
   test_animation.cpp
   test_tessellation.cpp
   test_texture.cpp
 )
-target_link_libraries(sylva_unit_tests PRIVATE sylva::model sylva::scene sylva::api sylva::texture sylva_elementgen sylva_app
+target_link_libraries(sylva_unit_tests PRIVATE sylva::model sylva::scene sylva::api sylva::texture sylva_elementgen
   assimp::assimp nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(sylva_unit_tests PRIVATE SYLVA_TEST_ASSETS="${SYLVA_ASSETS_DIR}")
 sylva_target_defaults(sylva_unit_tests)
@@ -47,3 +46,11 @@ add_test(NAME bark_exemplars_are_generated
           -DCOMMITTED=${SYLVA_ASSETS_DIR}/bark -DWORK=${CMAKE_CURRENT_BINARY_DIR}/barkgen-check
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_generated.cmake)
 set_tests_properties(bark_exemplars_are_generated PROPERTIES LABELS fast)
+
+# The CLI's commands load the whole asset set (bark through OpenImageIO, whose many shared
+# libraries take ~0.3 s to load): their own executable, so the other unit tests start fast.
+add_executable(sylva_cli_tests test_cli.cpp test_support.cpp)
+target_link_libraries(sylva_cli_tests PRIVATE sylva_app GTest::gtest_main)
+target_compile_definitions(sylva_cli_tests PRIVATE SYLVA_TEST_ASSETS="${SYLVA_ASSETS_DIR}")
+sylva_target_defaults(sylva_cli_tests)
+gtest_discover_tests(sylva_cli_tests PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)

@@ -1,5 +1,6 @@
 // Image quilting's minimum-error cut and the Wang tiles built with it (method §5).
 #include <algorithm>
+#include <cstdio>
 #include <functional>
 
 #include <gtest/gtest.h>
@@ -82,7 +83,7 @@ TEST(WangTiles, TilesThatShareAnEdgeColourContinueEachOther) {
     const int T = p.tile_size, C = p.colours;
     ASSERT_EQ(set.tiles.size(), std::size_t(3 * C * C * C * C * p.variants));
     // Across a north/south edge: the upper tile's last row and the lower tile's first row
-    // are neighbouring rows of the same exemplar strip when their colours agree.
+    // are the same row of the same exemplar strip when their colours agree.
     double matched = 0, random = 0;
     int nm = 0, nr = 0;
     model::Pcg32 rng(9);
@@ -241,4 +242,74 @@ TEST(TileCache, StoresOnceReadsBackAndStaysBounded) {
     for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.path())) ++entries;
     EXPECT_EQ(entries, 1);
     EXPECT_NE(TileCache::key(ex, p), TileCache::key(ex, q));
+}
+
+namespace {
+
+// The tile texels a quad shows along one side, from the side's first corner to its second
+// (S: a→b, E: b→c, N: d→c, W: a→d); tile row 0 is the north edge.
+std::vector<glm::vec3> side_texels(const Image& tile, int side) {
+    const int T = tile.width;
+    std::vector<glm::vec3> out;
+    for (int i = 0; i < T; ++i) {
+        switch (side) {
+            case 0: out.push_back(tile.at(i, T - 1)); break;      // S
+            case 1: out.push_back(tile.at(T - 1, T - 1 - i)); break;  // E
+            case 2: out.push_back(tile.at(i, 0)); break;          // N
+            default: out.push_back(tile.at(0, T - 1 - i)); break; // W
+        }
+    }
+    return out;
+}
+
+}  // namespace
+
+TEST(WangTiles, TexelsAcrossRealMeshEdgesMatchFarBetterThanRandomTiles) {
+    // Every shared edge inside the elements of grown trees (the Y crotch, where UV frames
+    // turn, included): the texels the two quads show along it, with the chosen tiles and
+    // with random ones.
+    const auto& set = test::default_elements();
+    const Image ex = make_bark_exemplar("furrowed", 128, 1);
+    WangParams p;
+    p.tile_size = 32;
+    const WangTileSet tiles = synthesize_wang_tiles(ex, p);
+    model::Pcg32 rng(12);
+    double chosen = 0.0, random = 0.0;
+    int edges = 0;
+    const int corner[4][2] = {{0, 1}, {1, 2}, {3, 2}, {0, 3}};
+    for (const auto& name : test::default_species().names()) {
+        const int sp = test::default_species().find(name);
+        const auto tree = model::grow_tree(set, test::default_species().species()[std::size_t(sp)], sp, 5);
+        for (const auto& inst : tree.instances) {
+            const auto& e = set[inst.element];
+            const auto seed = static_cast<std::uint32_t>(inst.seed ^ (inst.seed >> 32));
+            std::map<std::uint32_t, std::pair<std::size_t, int>> first;
+            for (std::size_t q = 0; q < e.mesh.quads.size(); ++q)
+                for (int k = 0; k < 4; ++k) {
+                    const auto id = e.quad_edges[q][std::size_t(k)];
+                    const auto [it, fresh] = first.emplace(id, std::make_pair(q, k));
+                    if (fresh) continue;
+                    const auto [q0, k0] = it->second;
+                    auto a = side_texels(tiles.tiles[std::size_t(choose_tile(tiles, e, seed, q0).layer)].image, k0);
+                    auto b = side_texels(tiles.tiles[std::size_t(choose_tile(tiles, e, seed, q).layer)].image, k);
+                    auto ra = side_texels(tiles.tiles[rng.below(std::uint32_t(tiles.tiles.size()))].image, k0);
+                    auto rb = side_texels(tiles.tiles[rng.below(std::uint32_t(tiles.tiles.size()))].image, k);
+                    // Run both the same way along the edge.
+                    const auto& P = e.mesh.positions;
+                    const glm::vec3 a0 = P[e.mesh.quads[q0][std::size_t(corner[k0][0])]];
+                    const glm::vec3 b0 = P[e.mesh.quads[q][std::size_t(corner[k][0])]];
+                    if (glm::length(a0 - b0) > 1e-4f) {
+                        std::reverse(b.begin(), b.end());
+                        std::reverse(rb.begin(), rb.end());
+                    }
+                    chosen += seam_mse(a, b);
+                    random += seam_mse(ra, rb);
+                    ++edges;
+                }
+        }
+    }
+    ASSERT_GT(edges, 500);
+    std::printf("texels across %d mesh edges: MSE %.5f with the chosen tiles, %.5f with random tiles\n", edges, chosen / edges,
+                random / edges);
+    EXPECT_LE(chosen, 0.25 * random);
 }

@@ -1,5 +1,9 @@
 #include "sylva/image/encode.h"
 
+#include <algorithm>
+
+#include "sylva/texture/tile_cache.h"
+
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -106,6 +110,43 @@ std::vector<unsigned char> encode_gif(const std::vector<render::RenderedImage>& 
     }
     if (!out->close()) throw std::runtime_error("cannot encode GIF: " + out->geterror());
     return bytes;
+}
+
+texture::BarkLibrary load_bark_library(const std::filesystem::path& dir, const std::filesystem::path& cache_dir,
+                                       std::uint64_t cache_bytes, const texture::WangParams& params) {
+    texture::BarkLibrary lib;
+    lib.params = params;
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dir, ec)) throw std::runtime_error(dir.string() + ": bark folder does not exist");
+    std::vector<std::filesystem::path> files;
+    for (const auto& e : std::filesystem::directory_iterator(dir))
+        if (e.is_regular_file() && !e.path().filename().string().starts_with(".")) files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    texture::TileCache cache(cache_dir, cache_bytes);
+    for (const auto& f : files) {
+        auto in = OIIO::ImageInput::open(f.string());
+        if (!in) throw std::runtime_error(f.string() + ": cannot be read as an image: " + OIIO::geterror());
+        const auto& spec = in->spec();
+        std::vector<float> px(std::size_t(spec.width) * spec.height * 3);
+        // Read RGB as float; OpenImageIO linearises nothing, so 8-bit files are taken as sRGB.
+        if (!in->read_image(0, 0, 0, 3, OIIO::TypeDesc::FLOAT, px.data()))
+            throw std::runtime_error(f.string() + ": " + in->geterror());
+        const bool srgb = spec.format == OIIO::TypeDesc::UINT8 || spec.format == OIIO::TypeDesc::UINT16;
+        texture::Image img(spec.width, spec.height);
+        for (std::size_t i = 0; i < img.pixels.size(); ++i)
+            for (int c = 0; c < 3; ++c) {
+                const float v = px[3 * i + std::size_t(c)];
+                img.pixels[i][c] = srgb ? (v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f)) : v;
+            }
+        if (img.width < params.tile_size || img.height < params.tile_size)
+            throw std::runtime_error(f.string() + ": a bark exemplar must be at least " + std::to_string(params.tile_size) +
+                                     " pixels a side");
+        lib.names.push_back(f.stem().string());
+        lib.sets.push_back(cache.get(img, params));
+        lib.content_hash = lib.content_hash * 0x100000001b3ull ^ texture::TileCache::key(img, params);
+    }
+    if (lib.names.empty()) throw std::runtime_error(dir.string() + ": no bark exemplars");
+    return lib;
 }
 
 }  // namespace sylva::image

@@ -139,9 +139,14 @@ RuleSet RuleSet::parse(std::string_view json_text, std::string_view origin,
     }
     if (root.has("appearance")) {
         const auto a = root["appearance"];
-        a.allow_only({"bark_colour", "leaf_colour"});
+        a.allow_only({"bark_colour", "leaf_colour", "bark_exemplar"});
         rs.bark_colour = a["bark_colour"].vec3(0.0f, 1.0f);
         rs.leaf_colour = a["leaf_colour"].vec3(0.0f, 1.0f);
+        if (a.has("bark_exemplar")) {
+            rs.bark_exemplar = a["bark_exemplar"].string();
+            if (rs.bark_exemplar.empty() || rs.bark_exemplar.size() > 64 || rs.bark_exemplar.find('/') != std::string::npos)
+                a["bark_exemplar"].fail("must be the name of a bark exemplar (a file stem in assets/bark/)");
+        }
     }
 
     rs.rules.assign(elements.size(), {});

@@ -1,6 +1,8 @@
 #include "sylva/render/forest_renderer.h"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <chrono>
 #include <cstring>
 #include <stdexcept>
@@ -34,7 +36,15 @@ struct FrameUniforms {
     glm::vec4 sky_colour;
     glm::vec4 horizon_colour;
     glm::vec4 ground;
-    glm::vec4 bark[16];
+    glm::vec4 bark[16];       // rgb tint, w first texture layer of the species' exemplar
+    glm::uvec4 bark_params;   // x edge colours, y variants, z enabled
+};
+
+// Per quad of every element mesh (shaders/include/bark.glsl): edge identities S, E, N, W
+// and the quad's polygon type and base UV.
+struct QuadData {
+    glm::uvec4 edges;
+    glm::vec4 base;  // u, v of corner a; z polygon type
 };
 
 struct Vertex {
@@ -97,6 +107,11 @@ struct ForestRenderer::Impl {
     Targets targets;
     std::array<glm::vec4, 16> bark{};
     vk::Unique<VkQueryPool> stats_pool;  // pipeline statistics: clipping invocations, patches
+    vk::Buffer quads;                    // QuadData of every element
+    std::vector<std::uint32_t> quad_base;  // first quad of each element
+    vk::Image bark_image;                // the Wang tiles, one layer each, with mipmaps
+    vk::Unique<VkSampler> bark_sampler;
+    glm::uvec4 bark_params{2, 2, 0, 0};
 
     explicit Impl(vk::Context& c) : ctx(c) {
         if (ctx.info().pipeline_statistics) {
@@ -133,6 +148,18 @@ struct ForestRenderer::Impl {
             meshes[k].first_patch_index = static_cast<std::uint32_t>(idx.size());
             for (const auto& q : elements[k].mesh.quads) idx.insert(idx.end(), {q[0], q[1], q[2], q[3]});
         }
+        std::vector<QuadData> qd;
+        for (const auto& e : elements.elements()) {
+            quad_base.push_back(static_cast<std::uint32_t>(qd.size()));
+            for (std::size_t q = 0; q < e.mesh.quads.size(); ++q) {
+                const auto& ed = e.quad_edges[q];
+                const glm::vec2 uv = e.mesh.uvs[e.mesh.quads[q][0]];
+                qd.push_back({glm::uvec4(ed[0], ed[1], ed[2], ed[3]),
+                              glm::vec4(uv.x, uv.y, static_cast<float>(e.mesh.polygon_types[q]), 0.0f)});
+            }
+        }
+        quads = vk::Buffer(ctx, qd.size() * sizeof(QuadData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+        std::memcpy(quads.mapped(), qd.data(), qd.size() * sizeof(QuadData));
         const VkDeviceSize vb = v.size() * sizeof(Vertex), ib = idx.size() * sizeof(std::uint32_t);
         mesh_bytes = vb + ib;
         vk::Buffer staging(ctx, vb + ib, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true);
@@ -148,7 +175,7 @@ struct ForestRenderer::Impl {
     }
 
     void create_layout() {
-        VkDescriptorSetLayoutBinding b[3]{};
+        VkDescriptorSetLayoutBinding b[5]{};
         b[0].binding = 0;
         b[0].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
         b[0].descriptorCount = 1;
@@ -162,26 +189,36 @@ struct ForestRenderer::Impl {
         b[2].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
         b[2].descriptorCount = 1;
         b[2].stageFlags = VK_SHADER_STAGE_VERTEX_BIT;
+        b[3].binding = 3;
+        b[3].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+        b[3].descriptorCount = 1;
+        b[3].stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT;
+        b[4].binding = 4;
+        b[4].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+        b[4].descriptorCount = 1;
+        b[4].stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT;
         VkDescriptorSetLayoutCreateInfo li{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-        li.bindingCount = 3;
+        li.bindingCount = 5;
         li.pBindings = b;
         VkDescriptorSetLayout sl;
         vk::check(vkCreateDescriptorSetLayout(ctx.device(), &li, nullptr, &sl), "vkCreateDescriptorSetLayout");
         set_layout = {ctx.device(), sl, vkDestroyDescriptorSetLayout};
-        VkPushConstantRange push{VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT | VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, 0,
-                                 sizeof(TessellationConstants)};
+        VkPushConstantRange push[2] = {
+            {VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT | VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, 0, sizeof(TessellationConstants)},
+            {VK_SHADER_STAGE_FRAGMENT_BIT, 32, 8}};  // first quad of the element, primitives a quad
         VkPipelineLayoutCreateInfo pi{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
         pi.setLayoutCount = 1;
         pi.pSetLayouts = &sl;
-        pi.pushConstantRangeCount = 1;
-        pi.pPushConstantRanges = &push;
+        pi.pushConstantRangeCount = 2;
+        pi.pPushConstantRanges = push;
         VkPipelineLayout pl;
         vk::check(vkCreatePipelineLayout(ctx.device(), &pi, nullptr, &pl), "vkCreatePipelineLayout");
         layout = {ctx.device(), pl, vkDestroyPipelineLayout};
-        VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}, {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2}};
+        VkDescriptorPoolSize sizes[3] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}, {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 3},
+                                         {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1}};
         VkDescriptorPoolCreateInfo dp{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
         dp.maxSets = 1;
-        dp.poolSizeCount = 2;
+        dp.poolSizeCount = 3;
         dp.pPoolSizes = sizes;
         VkDescriptorPool p;
         vk::check(vkCreateDescriptorPool(ctx.device(), &dp, nullptr, &p), "vkCreateDescriptorPool");
@@ -225,6 +262,101 @@ struct ForestRenderer::Impl {
         w[1].pBufferInfo = &sb;
         w[2].pBufferInfo = &pb;
         vkUpdateDescriptorSets(ctx.device(), 3, w, 0, nullptr);
+    }
+
+    // The Wang tiles as one sRGB texture array with box-filtered mipmaps; without a bark
+    // library one white layer, and the shaders use the species colour alone.
+    void upload_bark(const texture::BarkLibrary* lib) {
+        std::uint32_t size = 1, layers = 1;
+        if (lib && !lib->sets.empty()) {
+            size = static_cast<std::uint32_t>(lib->params.tile_size);
+            layers = static_cast<std::uint32_t>(lib->sets.size() * lib->sets[0].tiles.size());
+            bark_params = glm::uvec4(lib->params.colours, lib->params.variants, 1, 0);
+        }
+        std::uint32_t mips = 1;
+        while ((size >> mips) > 0) ++mips;
+        auto srgb = [](float c) {
+            c = std::clamp(c, 0.0f, 1.0f);
+            return static_cast<std::uint8_t>(std::lround((c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f) * 255.0f));
+        };
+        std::vector<std::uint8_t> bytes;
+        std::vector<VkBufferImageCopy> regions;
+        std::vector<glm::vec3> level, next;
+        for (std::uint32_t m = 0; m < mips; ++m) {
+            VkBufferImageCopy r{};
+            r.bufferOffset = bytes.size();
+            r.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, m, 0, layers};
+            const std::uint32_t s = std::max(1u, size >> m);
+            r.imageExtent = {s, s, 1};
+            regions.push_back(r);
+            for (std::uint32_t l = 0; l < layers; ++l) {
+                // Level m of layer l by repeated 2×2 box filtering of the linear texels.
+                if (lib && !lib->sets.empty()) {
+                    const auto& tiles = lib->sets[l / lib->sets[0].tiles.size()].tiles;
+                    level = tiles[l % tiles.size()].image.pixels;
+                } else {
+                    level.assign(1, glm::vec3(1.0f));
+                }
+                std::uint32_t cur = size;
+                while (cur > s) {
+                    const std::uint32_t h = cur / 2;
+                    next.assign(std::size_t(h) * h, glm::vec3(0.0f));
+                    for (std::uint32_t y = 0; y < h; ++y)
+                        for (std::uint32_t x = 0; x < h; ++x)
+                            next[y * h + x] = 0.25f * (level[(2 * y) * cur + 2 * x] + level[(2 * y) * cur + 2 * x + 1] +
+                                                       level[(2 * y + 1) * cur + 2 * x] + level[(2 * y + 1) * cur + 2 * x + 1]);
+                    level.swap(next);
+                    cur = h;
+                }
+                for (const auto& p : level) bytes.insert(bytes.end(), {srgb(p.x), srgb(p.y), srgb(p.z), 255});
+            }
+        }
+        bark_image = vk::Image(ctx, {VK_FORMAT_R8G8B8A8_SRGB, size, size, VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
+                                     VK_SAMPLE_COUNT_1_BIT, VK_IMAGE_ASPECT_COLOR_BIT, mips, layers, true});
+        vk::Buffer staging(ctx, bytes.size(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true);
+        std::memcpy(staging.mapped(), bytes.data(), bytes.size());
+        ctx.submit_and_wait([&](VkCommandBuffer cmd) {
+            VkImageMemoryBarrier b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
+            b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+            b.image = bark_image.get();
+            b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, mips, 0, layers};
+            b.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+            b.newLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+            b.dstAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+            vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0, nullptr, 0, nullptr, 1, &b);
+            vkCmdCopyBufferToImage(cmd, staging.get(), bark_image.get(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                                   static_cast<std::uint32_t>(regions.size()), regions.data());
+            b.oldLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+            b.newLayout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+            b.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+            b.dstAccessMask = VK_ACCESS_SHADER_READ_BIT;
+            vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT, 0, 0, nullptr, 0, nullptr, 1, &b);
+        });
+        VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+        si.magFilter = si.minFilter = VK_FILTER_LINEAR;
+        si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_LINEAR;
+        si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+        si.maxLod = static_cast<float>(mips);
+        // Anisotropic filtering where the device has it (branches are seen at grazing angles).
+        si.anisotropyEnable = (ctx.info().anisotropy && !ctx.info().is_cpu) ? VK_TRUE : VK_FALSE;
+        si.maxAnisotropy = si.anisotropyEnable ? std::min(8.0f, ctx.info().limits.maxSamplerAnisotropy) : 1.0f;
+        VkSampler sampler;
+        vk::check(vkCreateSampler(ctx.device(), &si, nullptr, &sampler), "vkCreateSampler");
+        bark_sampler = {ctx.device(), sampler, vkDestroySampler};
+        VkDescriptorImageInfo ii{sampler, bark_image.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+        VkDescriptorBufferInfo qb{quads.get(), 0, VK_WHOLE_SIZE};
+        VkWriteDescriptorSet w[2]{};
+        for (int i = 0; i < 2; ++i) {
+            w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+            w[i].dstSet = set;
+            w[i].dstBinding = 3 + static_cast<std::uint32_t>(i);
+            w[i].descriptorCount = 1;
+        }
+        w[0].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+        w[0].pImageInfo = &ii;
+        w[1].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+        w[1].pBufferInfo = &qb;
+        vkUpdateDescriptorSets(ctx.device(), 2, w, 0, nullptr);
     }
 
     vk::Unique<VkRenderPass> make_pass(Config c) {
@@ -461,16 +593,27 @@ struct ForestRenderer::Impl {
         u.horizon_colour = glm::vec4(p.light.horizon_colour, p.light.haze);
         u.ground = glm::vec4(p.light.ground_colour, p.far_m * 0.9f);
         for (std::size_t i = 0; i < 16; ++i) u.bark[i] = bark[i];
+        u.bark_params = bark_params;
         std::memcpy(uniforms.mapped(), &u, sizeof u);
     }
 };
 
-ForestRenderer::ForestRenderer(vk::Context& ctx, const model::ElementSet& elements, const model::SpeciesLibrary& species)
+ForestRenderer::ForestRenderer(vk::Context& ctx, const model::ElementSet& elements, const model::SpeciesLibrary& species,
+                               const texture::BarkLibrary* bark)
     : ctx_(ctx), impl_(std::make_unique<Impl>(ctx)) {
     impl_->upload_meshes(elements);
     impl_->create_layout();
-    for (std::size_t i = 0; i < species.species().size() && i < 16; ++i)
-        impl_->bark[i] = glm::vec4(species.species()[i].bark_colour, 1.0f);
+    impl_->upload_bark(bark);
+    for (std::size_t i = 0; i < species.species().size() && i < 16; ++i) {
+        const auto& sp = species.species()[i];
+        int first_layer = 0;
+        if (bark && !bark->sets.empty()) {
+            const int ex = bark->find(sp.bark_exemplar);
+            if (ex < 0) throw std::invalid_argument("species '" + sp.name + "' names bark exemplar '" + sp.bark_exemplar + "', which is not loaded");
+            first_layer = ex * bark->layers_per_set();
+        }
+        impl_->bark[i] = glm::vec4(sp.bark_colour, static_cast<float>(first_layer));
+    }
     // Create and warm every pipeline of both configurations with a real draw: lavapipe
     // compiles shaders on first use (~17 ms a pipeline), which must not land on a request.
     // The warm-up frame is one element of every mesh, just in front of the camera, so the
@@ -626,6 +769,8 @@ RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const F
                 if (!r.count) continue;
                 const std::uint32_t count = patches ? mesh.quads * 4 : mesh.index_count;
                 const std::uint32_t first = patches ? mesh.first_patch_index : mesh.first_index;
+                const std::uint32_t quad_info[2] = {m.quad_base[e], patches ? 1u : 2u};
+                vkCmdPushConstants(cmd, m.layout.get(), VK_SHADER_STAGE_FRAGMENT_BIT, 32, sizeof quad_info, quad_info);
                 if (batching == scene::Batching::Instanced) {
                     vkCmdDrawIndexed(cmd, count, r.count, first, mesh.vertex_offset, r.first);
                 } else {

@@ -12,7 +12,7 @@ namespace sylva::texture {
 
 namespace {
 constexpr std::uint32_t kMagic = 0x53594c54;   // "SYLT"
-constexpr std::uint32_t kVersion = 1;          // bump when the synthesis changes
+constexpr std::uint32_t kVersion = 3;          // bump when the synthesis changes
 
 std::string hex(std::uint64_t v) {
     char b[20];

@@ -20,17 +20,21 @@ namespace {
 // Joins a border strip piece onto the canvas along one side. `piece(along, across)` gives the
 // strip texel `across` texels in from the edge (0 ≤ across < 2b); the outer b are fixed, the
 // inner b are an overlap where a minimum-error cut decides between strip and canvas.
+// Only `along` in [lo, hi) is joined (north and south leave the west and east borders alone).
 template <class Get, class Put, class Canvas>
-void join_border(int T, int b, Get piece, Canvas canvas, Put put) {
-    std::vector<float> e(std::size_t(T) * std::size_t(b));
-    for (int a = 0; a < T; ++a)
+void join_border(int T, int b, Get piece, Canvas canvas, Put put, int lo = 0, int hi = -1) {
+    if (hi < 0) hi = T;
+    const int n = hi - lo;
+    std::vector<float> e(std::size_t(n) * std::size_t(b));
+    for (int a = 0; a < n; ++a)
         for (int k = 0; k < b; ++k) {
-            const glm::vec3 d = piece(a, b + k) - canvas(a, b + k);
+            const glm::vec3 d = piece(lo + a, b + k) - canvas(lo + a, b + k);
             e[std::size_t(a) * std::size_t(b) + std::size_t(k)] = glm::dot(d, d);
         }
-    const auto cut = min_error_cut(e, T, b);
-    for (int a = 0; a < T; ++a)
-        for (int k = 0; k < b + cut[std::size_t(a)]; ++k) put(a, k, piece(a, k));
+    const auto cut = min_error_cut(e, n, b);
+    for (int a = 0; a < n; ++a)
+        for (int k = 0; k < b + cut[std::size_t(a)]; ++k) put(lo + a, k, piece(lo + a, k));
+    (void)T;
 }
 
 // Knot-hole: a dark elliptical hollow with a raised lip, centred, away from the borders.
@@ -134,19 +138,35 @@ WangTileSet synthesize_wang_tiles(const Image& ex, const WangParams& p) {
                             Image img = best_interior(ex, T, b, hstrip[std::size_t(n)], hstrip[std::size_t(s)],
                                                       vstrip[std::size_t(w)], vstrip[std::size_t(e)], rng);
                             auto put = [&](int x, int y, const glm::vec3& c) { img.at(x, y) = c; };
-                            // West: strip columns 2b.. (the east neighbour of the colour uses b..2b).
+                            // The two tiles on either side of an edge of colour c both end on
+                            // column (row) 2b of c's strip, so with clamp-to-edge sampling the
+                            // texels meeting at the edge are the same. West: strip columns 2b..
                             join_border(T, b, [&](int a, int k) { return vstrip[std::size_t(w)].at(2 * b + k, a); },
                                         [&](int a, int k) { return img.at(k, a); }, [&](int a, int k, glm::vec3 c) { put(k, a, c); });
                             // East: strip columns 2b−1 down to 0.
-                            join_border(T, b, [&](int a, int k) { return vstrip[std::size_t(e)].at(2 * b - 1 - k, a); },
+                            join_border(T, b, [&](int a, int k) { return vstrip[std::size_t(e)].at(2 * b - k, a); },
                                         [&](int a, int k) { return img.at(T - 1 - k, a); },
                                         [&](int a, int k, glm::vec3 c) { put(T - 1 - k, a, c); });
                             // North (row 0 is the top): strip rows 2b..; south: rows 2b−1 down.
                             join_border(T, b, [&](int a, int k) { return hstrip[std::size_t(n)].at(a, 2 * b + k); },
-                                        [&](int a, int k) { return img.at(a, k); }, [&](int a, int k, glm::vec3 c) { put(a, k, c); });
-                            join_border(T, b, [&](int a, int k) { return hstrip[std::size_t(s)].at(a, 2 * b - 1 - k); },
+                                        [&](int a, int k) { return img.at(a, k); }, [&](int a, int k, glm::vec3 c) { put(a, k, c); },
+                                        b, T - b);
+                            join_border(T, b, [&](int a, int k) { return hstrip[std::size_t(s)].at(a, 2 * b - k); },
                                         [&](int a, int k) { return img.at(a, T - 1 - k); },
-                                        [&](int a, int k, glm::vec3 c) { put(a, T - 1 - k, c); });
+                                        [&](int a, int k, glm::vec3 c) { put(a, T - 1 - k, c); }, b, T - b);
+                            // Corners: each texel from the strip of the nearer edge, so every
+                            // side shows its own colour's strip almost to its ends.
+                            for (int y = 0; y < b; ++y)
+                                for (int x = 0; x < b; ++x) {
+                                    const bool vertical = x < y;  // nearer the west/east edge
+                                    img.at(x, y) = vertical ? vstrip[std::size_t(w)].at(2 * b + x, y) : hstrip[std::size_t(n)].at(x, 2 * b + y);
+                                    img.at(T - 1 - x, y) = vertical ? vstrip[std::size_t(e)].at(2 * b - x, y)
+                                                                    : hstrip[std::size_t(n)].at(T - 1 - x, 2 * b + y);
+                                    img.at(x, T - 1 - y) = vertical ? vstrip[std::size_t(w)].at(2 * b + x, T - 1 - y)
+                                                                    : hstrip[std::size_t(s)].at(x, 2 * b - y);
+                                    img.at(T - 1 - x, T - 1 - y) = vertical ? vstrip[std::size_t(e)].at(2 * b - x, T - 1 - y)
+                                                                            : hstrip[std::size_t(s)].at(T - 1 - x, 2 * b - y);
+                                }
                             if (pt == PolygonType::Hollow) add_hollow(img, b, rng);
                             if (pt == PolygonType::Crotch) add_crotch(img, b, rng);
                             tile.image = std::move(img);

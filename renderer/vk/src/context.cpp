@@ -205,6 +205,7 @@ std::unique_ptr<Context> Context::create(const ContextOptions& options) {
     info.tessellation = features.tessellationShader;
     info.pipeline_statistics = features.pipelineStatisticsQuery;
     info.multi_draw_indirect = features.multiDrawIndirect;
+    info.anisotropy = features.samplerAnisotropy;
     info.limits = props.limits;
     for (std::uint32_t h = 0; h < ctx->memory_.memoryHeapCount; ++h)
         if (ctx->memory_.memoryHeaps[h].flags & VK_MEMORY_HEAP_DEVICE_LOCAL_BIT)
@@ -229,6 +230,8 @@ std::unique_ptr<Context> Context::create(const ContextOptions& options) {
     qi.pQueuePriorities = &priority;
     VkPhysicalDeviceFeatures enabled{};
     enabled.tessellationShader = features.tessellationShader;
+    // gl_PrimitiveID in fragment shaders (the bark tile of a quad) needs the Geometry capability.
+    enabled.geometryShader = features.geometryShader;
     enabled.pipelineStatisticsQuery = features.pipelineStatisticsQuery;
     enabled.multiDrawIndirect = features.multiDrawIndirect;
     enabled.fillModeNonSolid = features.fillModeNonSolid;

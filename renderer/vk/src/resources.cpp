@@ -63,8 +63,8 @@ Image::Image(const Context& ctx, const ImageDesc& desc) : device_(ctx.device()),
     ii.imageType = VK_IMAGE_TYPE_2D;
     ii.format = desc.format;
     ii.extent = {desc.width, desc.height, 1};
-    ii.mipLevels = 1;
-    ii.arrayLayers = 1;
+    ii.mipLevels = desc.mips;
+    ii.arrayLayers = desc.layers;
     ii.samples = desc.samples;
     ii.tiling = VK_IMAGE_TILING_OPTIMAL;
     ii.usage = desc.usage;
@@ -77,9 +77,9 @@ Image::Image(const Context& ctx, const ImageDesc& desc) : device_(ctx.device()),
         check(vkBindImageMemory(device_, image_, memory_, 0), "vkBindImageMemory");
         VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
         vi.image = image_;
-        vi.viewType = VK_IMAGE_VIEW_TYPE_2D;
+        vi.viewType = desc.array ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D;
         vi.format = desc.format;
-        vi.subresourceRange = {desc.aspect, 0, 1, 0, 1};
+        vi.subresourceRange = {desc.aspect, 0, desc.mips, 0, desc.layers};
         check(vkCreateImageView(device_, &vi, nullptr, &view_), "vkCreateImageView");
     } catch (...) {
         release();

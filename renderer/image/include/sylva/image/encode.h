@@ -22,3 +22,18 @@ std::vector<unsigned char> encode_exr(const render::RenderedImage& img);
 std::vector<unsigned char> encode_gif(const std::vector<render::RenderedImage>& frames, float exposure, float fps);
 
 }  // namespace sylva::image
+
+#include <filesystem>
+
+#include "sylva/texture/bark_library.h"
+
+namespace sylva::image {
+
+// Every image OpenImageIO reads in `dir` (PNG, JPEG, EXR, TIFF, …) is a bark exemplar named
+// by its file stem; its Wang tiles come from `cache_dir` or are synthesized and stored
+// there (bounded to cache_bytes). Throws std::runtime_error naming a file it cannot read or
+// an exemplar smaller than a tile.
+texture::BarkLibrary load_bark_library(const std::filesystem::path& dir, const std::filesystem::path& cache_dir,
+                                       std::uint64_t cache_bytes, const texture::WangParams& params = {});
+
+}  // namespace sylva::image

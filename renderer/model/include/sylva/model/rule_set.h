@@ -62,7 +62,8 @@ struct RuleSet {
     float foliage_anchor_probability = 0.0f;
     float rest_bend_deg = 6.0f;    // rest-pose bend per joint, up to this (and the joint's limit)
     float rest_twist_deg = 20.0f;  // rest-pose twist about the joint's axis, ± this
-    glm::vec3 bark_colour{0.35f, 0.27f, 0.2f};  // linear RGB
+    glm::vec3 bark_colour{0.35f, 0.27f, 0.2f};  // linear RGB; tints the bark exemplar
+    std::string bark_exemplar = "furrowed";     // name of a bark exemplar (assets/bark/NAME.*)
     glm::vec3 leaf_colour{0.2f, 0.4f, 0.1f};    // linear RGB
     // rules[element][leaf face]; an element without rules grows nothing.
     std::vector<std::vector<FaceRule>> rules;

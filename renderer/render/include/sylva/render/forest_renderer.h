@@ -14,6 +14,7 @@
 #include "sylva/model/frame_instances.h"
 #include "sylva/model/rule_set.h"
 #include "sylva/model/tessellation.h"
+#include "sylva/texture/bark_library.h"
 #include "sylva/scene/forest_builder.h"
 #include "sylva/scene/scene.h"
 #include "sylva/vk/context.h"
@@ -77,7 +78,10 @@ model::TessellationParams default_tessellation(const vk::DeviceInfo& device);
 class ForestRenderer {
 public:
     // Uploads the element meshes, creates and warms every pipeline. Throws VulkanError.
-    ForestRenderer(vk::Context& ctx, const model::ElementSet& elements, const model::SpeciesLibrary& species);
+    // `bark` (may be null: plain species colours) is uploaded as one texture array of Wang
+    // tiles with mipmaps; every species' exemplar must be in it.
+    ForestRenderer(vk::Context& ctx, const model::ElementSet& elements, const model::SpeciesLibrary& species,
+                   const texture::BarkLibrary* bark = nullptr);
     ~ForestRenderer();
     ForestRenderer(const ForestRenderer&) = delete;
     ForestRenderer& operator=(const ForestRenderer&) = delete;

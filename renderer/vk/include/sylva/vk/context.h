@@ -24,6 +24,7 @@ struct DeviceInfo {
     bool tessellation = false;
     bool pipeline_statistics = false;
     bool multi_draw_indirect = false;
+    bool anisotropy = false;
     VkPhysicalDeviceLimits limits{};
     std::uint64_t heap_bytes = 0;  // largest device-local heap
 };

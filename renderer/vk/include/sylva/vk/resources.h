@@ -75,6 +75,9 @@ struct ImageDesc {
     VkImageUsageFlags usage = 0;
     VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
     VkImageAspectFlags aspect = VK_IMAGE_ASPECT_COLOR_BIT;
+    std::uint32_t mips = 1;
+    std::uint32_t layers = 1;
+    bool array = false;  // view as a 2D array (texture arrays)
 };
 
 class Image {

@@ -18,6 +18,7 @@
 #include "sylva/model/rule_set.h"
 #include "sylva/render/render_scene.h"
 #include "sylva/scene/scene.h"
+#include "sylva/texture/bark_library.h"
 
 namespace sylva::api {
 
@@ -33,6 +34,7 @@ struct RenderServiceOptions {
     std::string device;        // as vk::ContextOptions::device
     std::size_t queue = 8;     // jobs waiting (the one being rendered not counted)
     bool validation = false;
+    const texture::BarkLibrary* bark = nullptr;  // outlives the service
 };
 
 class RenderService {
