@@ -2,7 +2,6 @@
 // grows with strength and toward the crown, gusts that travel.
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -257,8 +256,6 @@ TEST(Animation, GustsTravelAcrossTheForest) {
         }
         return sab / std::sqrt(saa * sbb);
     };
-    if (std::getenv("SYLVA_DUMP_SWAY"))
-        for (int k = 0; k < 60; k += 2) std::printf("%d %.4f %.4f %.4f\n", k, sway[0][k], sway[1][k], sway[2][k]);
     const double near = corr(sway[0], sway[1], 0), far = corr(sway[0], sway[2], 0);
     EXPECT_GT(near, far + 0.2) << "near " << near << " far " << far;
     // Lag: the best-matching shift of the downwind neighbour.
