@@ -7,20 +7,15 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include "sylva/texture/colour.h"
 #include "sylva/texture/wang_tiles.h"
 
 namespace {
 
-unsigned char srgb(float c) {
-    c = std::clamp(c, 0.0f, 1.0f);
-    const float s = c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
-    return static_cast<unsigned char>(std::lround(s * 255.0f));
-}
-
 bool write(const std::string& file, const sylva::texture::Image& img) {
     std::vector<unsigned char> px(std::size_t(img.width) * std::size_t(img.height) * 3);
     for (std::size_t i = 0; i < img.pixels.size(); ++i)
-        for (int c = 0; c < 3; ++c) px[3 * i + std::size_t(c)] = srgb(img.pixels[i][c]);
+        for (int c = 0; c < 3; ++c) px[3 * i + std::size_t(c)] = sylva::texture::linear_to_srgb8(img.pixels[i][c]);
     auto out = OIIO::ImageOutput::create(file);
     if (!out) return false;
     OIIO::ImageSpec spec(img.width, img.height, 3, OIIO::TypeDesc::UINT8);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "sylva/texture/colour.h"
 #include "sylva/texture/tile_cache.h"
 
 #include <cmath>
@@ -20,11 +21,7 @@ namespace {
 // Filmic tone curve (Narkowicz's fit of ACES): keeps bright bark and sky from clipping.
 float tone(float x) { return x * (2.51f * x + 0.03f) / (x * (2.43f * x + 0.59f) + 0.14f); }
 
-std::uint8_t srgb8(float linear) {
-    const float c = std::clamp(tone(std::max(linear, 0.0f)), 0.0f, 1.0f);
-    const float s = c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
-    return static_cast<std::uint8_t>(std::lround(s * 255.0f));
-}
+std::uint8_t srgb8(float linear) { return texture::linear_to_srgb8(tone(std::max(linear, 0.0f))); }
 
 std::vector<unsigned char> write(const char* name, const OIIO::ImageSpec& spec, const void* data) {
     std::vector<unsigned char> bytes;
@@ -136,7 +133,7 @@ texture::BarkLibrary load_bark_library(const std::filesystem::path& dir, const s
         for (std::size_t i = 0; i < img.pixels.size(); ++i)
             for (int c = 0; c < 3; ++c) {
                 const float v = px[3 * i + std::size_t(c)];
-                img.pixels[i][c] = srgb ? (v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f)) : v;
+                img.pixels[i][c] = srgb ? texture::srgb_to_linear(v) : v;
             }
         if (img.width < params.tile_size || img.height < params.tile_size)
             throw std::runtime_error(f.string() + ": a bark exemplar must be at least " + std::to_string(params.tile_size) +

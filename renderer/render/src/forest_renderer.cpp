@@ -10,6 +10,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "shaders.h"
+#include "sylva/texture/colour.h"
 #include "sylva/vk/resources.h"
 
 namespace sylva::render {
@@ -275,10 +276,7 @@ struct ForestRenderer::Impl {
         }
         std::uint32_t mips = 1;
         while ((size >> mips) > 0) ++mips;
-        auto srgb = [](float c) {
-            c = std::clamp(c, 0.0f, 1.0f);
-            return static_cast<std::uint8_t>(std::lround((c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f) * 255.0f));
-        };
+        using texture::linear_to_srgb8;
         std::vector<std::uint8_t> bytes;
         std::vector<VkBufferImageCopy> regions;
         std::vector<glm::vec3> level, next;
@@ -308,7 +306,7 @@ struct ForestRenderer::Impl {
                     level.swap(next);
                     cur = h;
                 }
-                for (const auto& p : level) bytes.insert(bytes.end(), {srgb(p.x), srgb(p.y), srgb(p.z), 255});
+                for (const auto& p : level) bytes.insert(bytes.end(), {linear_to_srgb8(p.x), linear_to_srgb8(p.y), linear_to_srgb8(p.z), 255});
             }
         }
         bark_image = vk::Image(ctx, {VK_FORMAT_R8G8B8A8_SRGB, size, size, VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,

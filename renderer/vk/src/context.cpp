@@ -162,33 +162,24 @@ std::unique_ptr<Context> Context::create(const ContextOptions& options) {
     std::string selector = options.device;
     if (selector.empty())
         if (const char* env = std::getenv("SYLVA_DEVICE"); env) selector = env;
-    int chosen = -1;
+    // One pass: names for the error message, the selector's match, or the preferred type.
+    const bool numeric = !selector.empty() &&
+                         std::all_of(selector.begin(), selector.end(), [](char c) { return c >= '0' && c <= '9'; });
+    int chosen = -1, best = -1;
     std::string names;
     for (std::size_t i = 0; i < devs.size(); ++i) {
         VkPhysicalDeviceProperties p;
         vkGetPhysicalDeviceProperties(devs[i], &p);
         names += (names.empty() ? "" : ", ") + std::to_string(i) + ": " + p.deviceName;
-    }
-    if (!selector.empty()) {
-        const bool numeric = std::all_of(selector.begin(), selector.end(), [](char c) { return c >= '0' && c <= '9'; });
-        for (std::size_t i = 0; i < devs.size() && chosen < 0; ++i) {
-            VkPhysicalDeviceProperties p;
-            vkGetPhysicalDeviceProperties(devs[i], &p);
-            if (numeric ? std::to_string(i) == selector : std::string(p.deviceName).find(selector) != std::string::npos)
-                chosen = static_cast<int>(i);
-        }
-        if (chosen < 0) throw std::runtime_error("no Vulkan device matches '" + selector + "' (devices: " + names + ")");
-    } else {
-        int best = -1;
-        for (std::size_t i = 0; i < devs.size(); ++i) {
-            VkPhysicalDeviceProperties p;
-            vkGetPhysicalDeviceProperties(devs[i], &p);
-            if (preference(p.deviceType) > best) {
-                best = preference(p.deviceType);
-                chosen = static_cast<int>(i);
-            }
+        if (!selector.empty()) {
+            const bool match = numeric ? std::to_string(i) == selector : std::string(p.deviceName).find(selector) != std::string::npos;
+            if (match && chosen < 0) chosen = static_cast<int>(i);
+        } else if (preference(p.deviceType) > best) {
+            best = preference(p.deviceType);
+            chosen = static_cast<int>(i);
         }
     }
+    if (chosen < 0) throw std::runtime_error("no Vulkan device matches '" + selector + "' (devices: " + names + ")");
     ctx->physical_ = devs[static_cast<std::size_t>(chosen)];
 
     VkPhysicalDeviceProperties props;
