@@ -30,6 +30,8 @@ void main() {
     }
     vec3 c = shade(albedo, n, 0.9);
     out_colour = vec4(apply_haze(c, v_world), 1.0);
+    if (frame.bark_params.w == 2u) out_colour = vec4(quad_id_colour(v_meta.y), 1.0);
+    if (frame.bark_params.w == 3u || frame.bark_params.w == 4u) out_colour = vec4(albedo, 1.0);
 #ifdef SYLVA_AUX
     out_depth = length(v_world - frame.camera_pos.xyz);
     out_id = v_meta.x;

@@ -30,7 +30,7 @@ Assets load_assets(const std::filesystem::path& dir) {
     auto species = model::SpeciesLibrary::load(dir / "species", elements);
     texture::BarkLibrary bark;
     try {
-        bark = image::load_bark_library(dir / "bark", cache_dir() / "tiles", 256ull << 20);
+        bark = image::load_bark_library(dir / "bark", cache_dir() / "tiles", 256ull << 20, image::shipped_bark_configs());
     } catch (const std::exception& e) {
         throw model::AssetError(e.what());
     }

@@ -9,5 +9,5 @@ layout(set = 0, binding = 0, std140) uniform Frame {
     vec4 horizon_colour;  // rgb, w haze density per metre
     vec4 ground;          // rgb albedo, w half size of the ground quad
     vec4 bark[16];        // per species: rgb bark tint, w first texture layer of its exemplar
-    uvec4 bark_params;    // x edge colours, y variants, z 1 when bark tiles are loaded
+    uvec4 bark_params;    // x edge colours, y variants, z 1 when bark tiles are loaded, w diagnostic (BarkDiagnostic)
 } frame;

@@ -13,7 +13,8 @@ RenderEnv& env() {
         auto* r = new RenderEnv{model::ElementSet::load(std::filesystem::path(SYLVA_TEST_ASSETS) / "elements"), {}, {}, {}, {}};
         r->species = model::SpeciesLibrary::load(std::filesystem::path(SYLVA_TEST_ASSETS) / "species", r->elements);
         r->bark = image::load_bark_library(std::filesystem::path(SYLVA_TEST_ASSETS) / "bark",
-                                           std::filesystem::path(SYLVA_RENDER_OUT) / "tile-cache", 64ull << 20);
+                                           std::filesystem::path(SYLVA_RENDER_OUT) / "tile-cache", 256ull << 20,
+                                           image::shipped_bark_configs());
         r->ctx = vk::Context::create({"", true});
         r->renderer = std::make_unique<render::ForestRenderer>(*r->ctx, r->elements, r->species, &r->bark);
         return r;
@@ -48,6 +49,12 @@ void write_png(const std::filesystem::path& p, const Rgba8& img) {
     out->close();
 }
 }  // namespace
+
+void write_artifact(const std::string& name, const Rgba8& img) {
+    const std::filesystem::path out_dir = SYLVA_RENDER_OUT;
+    std::filesystem::create_directories(out_dir);
+    write_png(out_dir / (name + ".png"), img);
+}
 
 void expect_matches_golden(const std::string& name, const Rgba8& actual, int threshold, double allowed_bad_fraction) {
     const std::filesystem::path out_dir = SYLVA_RENDER_OUT;

@@ -35,6 +35,9 @@ struct Rgba8 {
 };
 Rgba8 to_rgba8(const render::RenderedImage& img, float exposure = 1.0f);
 
+// Writes out/NAME.png (a test artifact to look at).
+void write_artifact(const std::string& name, const Rgba8& img);
+
 // Golden-image check: a pixel is bad when a channel differs by more than `threshold`;
 // at most `allowed_bad_fraction` of the pixels may be bad. Always writes the actual image
 // to out/NAME.actual.png; on failure also out/NAME.diff.png. tests/render/approve.sh

@@ -110,9 +110,14 @@ std::vector<unsigned char> encode_gif(const std::vector<render::RenderedImage>& 
 }
 
 texture::BarkLibrary load_bark_library(const std::filesystem::path& dir, const std::filesystem::path& cache_dir,
-                                       std::uint64_t cache_bytes, const texture::WangParams& params) {
+                                       std::uint64_t cache_bytes, const std::vector<texture::WangParams>& configs) {
+    if (configs.empty()) throw std::invalid_argument("load_bark_library: no tile configuration");
     texture::BarkLibrary lib;
-    lib.params = params;
+    for (const auto& p : configs) {
+        texture::BarkConfig c;
+        c.params = p;
+        lib.configs.push_back(std::move(c));
+    }
     std::error_code ec;
     if (!std::filesystem::is_directory(dir, ec)) throw std::runtime_error(dir.string() + ": bark folder does not exist");
     std::vector<std::filesystem::path> files;
@@ -120,6 +125,8 @@ texture::BarkLibrary load_bark_library(const std::filesystem::path& dir, const s
         if (e.is_regular_file() && !e.path().filename().string().starts_with(".")) files.push_back(e.path());
     std::sort(files.begin(), files.end());
     texture::TileCache cache(cache_dir, cache_bytes);
+    int largest_tile = 0;
+    for (const auto& p : configs) largest_tile = std::max(largest_tile, p.tile_size);
     for (const auto& f : files) {
         auto in = OIIO::ImageInput::open(f.string());
         if (!in) throw std::runtime_error(f.string() + ": cannot be read as an image: " + OIIO::geterror());
@@ -135,15 +142,29 @@ texture::BarkLibrary load_bark_library(const std::filesystem::path& dir, const s
                 const float v = px[3 * i + std::size_t(c)];
                 img.pixels[i][c] = srgb ? texture::srgb_to_linear(v) : v;
             }
-        if (img.width < params.tile_size || img.height < params.tile_size)
-            throw std::runtime_error(f.string() + ": a bark exemplar must be at least " + std::to_string(params.tile_size) +
+        if (img.width < largest_tile || img.height < largest_tile)
+            throw std::runtime_error(f.string() + ": a bark exemplar must be at least " + std::to_string(largest_tile) +
                                      " pixels a side");
         lib.names.push_back(f.stem().string());
-        lib.sets.push_back(cache.get(img, params));
-        lib.content_hash = lib.content_hash * 0x100000001b3ull ^ texture::TileCache::key(img, params);
+        for (auto& c : lib.configs) {
+            cache.append(c, img);
+            lib.content_hash = lib.content_hash * 0x100000001b3ull ^ texture::TileCache::key(img, c.params);
+        }
     }
     if (lib.names.empty()) throw std::runtime_error(dir.string() + ": no bark exemplars");
     return lib;
+}
+
+std::vector<texture::WangParams> shipped_bark_configs() {
+    std::vector<texture::WangParams> out;
+    for (int size : texture::kBarkTileSizes)
+        for (int colours : texture::kBarkEdgeColours) {
+            texture::WangParams p;
+            p.tile_size = size;
+            p.colours = colours;
+            out.push_back(p);
+        }
+    return out;
 }
 
 }  // namespace sylva::image

@@ -38,7 +38,7 @@ struct FrameUniforms {
     glm::vec4 horizon_colour;
     glm::vec4 ground;
     glm::vec4 bark[16];       // rgb tint, w first texture layer of the species' exemplar
-    glm::uvec4 bark_params;   // x edge colours, y variants, z enabled
+    glm::uvec4 bark_params;   // x edge colours, y variants, z enabled, w BarkDiagnostic
 };
 
 // Per quad of every element mesh (shaders/include/bark.glsl): edge identities S, E, N, W
@@ -110,9 +110,22 @@ struct ForestRenderer::Impl {
     vk::Unique<VkQueryPool> stats_pool;  // pipeline statistics: clipping invocations, patches
     vk::Buffer quads;                    // QuadData of every element
     std::vector<std::uint32_t> quad_base;  // first quad of each element
-    vk::Image bark_image;                // the Wang tiles, one layer each, with mipmaps
+    // Per bark configuration (tile size × edge colours): the Wang tiles of every exemplar
+    // as one texture array with mipmaps, and the descriptor set (set 1) that binds it.
+    struct BarkArray {
+        vk::Image image;
+        glm::uvec4 params{2, 2, 0, 0};  // edge colours, variants, enabled
+        std::uint32_t layers_per_set = 0;
+        VkDescriptorSet set = VK_NULL_HANDLE;
+    };
+    vk::Unique<VkDescriptorSetLayout> bark_layout;
+    vk::Unique<VkDescriptorPool> bark_pool;
     vk::Unique<VkSampler> bark_sampler;
-    glm::uvec4 bark_params{2, 2, 0, 0};
+    std::vector<BarkArray> bark_arrays;
+    const texture::BarkLibrary* bark_library = nullptr;  // outlives the renderer
+    std::vector<int> species_exemplar;  // per species: its exemplar in the bark library
+    std::vector<std::string> bark_names;             // the library's exemplars
+    std::vector<texture::WangParams> bark_configs;   // the library's configurations
 
     explicit Impl(vk::Context& c) : ctx(c) {
         if (ctx.info().pipeline_statistics) {
@@ -176,50 +189,52 @@ struct ForestRenderer::Impl {
     }
 
     void create_layout() {
-        VkDescriptorSetLayoutBinding b[5]{};
-        b[0].binding = 0;
-        b[0].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
-        b[0].descriptorCount = 1;
-        b[0].stageFlags = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT |
-                          VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT;
-        b[1].binding = 1;
-        b[1].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-        b[1].descriptorCount = 1;
-        b[1].stageFlags = VK_SHADER_STAGE_VERTEX_BIT;
-        b[2].binding = 2;
-        b[2].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-        b[2].descriptorCount = 1;
-        b[2].stageFlags = VK_SHADER_STAGE_VERTEX_BIT;
-        b[3].binding = 3;
-        b[3].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-        b[3].descriptorCount = 1;
-        b[3].stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT;
-        b[4].binding = 4;
-        b[4].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-        b[4].descriptorCount = 1;
-        b[4].stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT;
+        VkDescriptorSetLayoutBinding b[4]{};
+        const VkDescriptorType types[4] = {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                           VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
+        const std::uint32_t bindings[4] = {0, 1, 2, 4};
+        const VkShaderStageFlags stages[4] = {
+            VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT |
+                VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT,
+            VK_SHADER_STAGE_VERTEX_BIT, VK_SHADER_STAGE_VERTEX_BIT, VK_SHADER_STAGE_FRAGMENT_BIT};
+        for (int i = 0; i < 4; ++i) {
+            b[i].binding = bindings[i];
+            b[i].descriptorType = types[i];
+            b[i].descriptorCount = 1;
+            b[i].stageFlags = stages[i];
+        }
         VkDescriptorSetLayoutCreateInfo li{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-        li.bindingCount = 5;
+        li.bindingCount = 4;
         li.pBindings = b;
         VkDescriptorSetLayout sl;
         vk::check(vkCreateDescriptorSetLayout(ctx.device(), &li, nullptr, &sl), "vkCreateDescriptorSetLayout");
         set_layout = {ctx.device(), sl, vkDestroyDescriptorSetLayout};
+        VkDescriptorSetLayoutBinding tb{};
+        tb.binding = 0;
+        tb.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+        tb.descriptorCount = 1;
+        tb.stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT;
+        li.bindingCount = 1;
+        li.pBindings = &tb;
+        VkDescriptorSetLayout bl;
+        vk::check(vkCreateDescriptorSetLayout(ctx.device(), &li, nullptr, &bl), "vkCreateDescriptorSetLayout");
+        bark_layout = {ctx.device(), bl, vkDestroyDescriptorSetLayout};
         VkPushConstantRange push[2] = {
             {VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT | VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, 0, sizeof(TessellationConstants)},
             {VK_SHADER_STAGE_FRAGMENT_BIT, 32, 8}};  // first quad of the element, primitives a quad
+        const VkDescriptorSetLayout set_layouts[2] = {sl, bl};
         VkPipelineLayoutCreateInfo pi{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-        pi.setLayoutCount = 1;
-        pi.pSetLayouts = &sl;
+        pi.setLayoutCount = 2;
+        pi.pSetLayouts = set_layouts;
         pi.pushConstantRangeCount = 2;
         pi.pPushConstantRanges = push;
         VkPipelineLayout pl;
         vk::check(vkCreatePipelineLayout(ctx.device(), &pi, nullptr, &pl), "vkCreatePipelineLayout");
         layout = {ctx.device(), pl, vkDestroyPipelineLayout};
-        VkDescriptorPoolSize sizes[3] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}, {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 3},
-                                         {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1}};
+        VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}, {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 3}};
         VkDescriptorPoolCreateInfo dp{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
         dp.maxSets = 1;
-        dp.poolSizeCount = 3;
+        dp.poolSizeCount = 2;
         dp.pPoolSizes = sizes;
         VkDescriptorPool p;
         vk::check(vkCreateDescriptorPool(ctx.device(), &dp, nullptr, &p), "vkCreateDescriptorPool");
@@ -231,6 +246,14 @@ struct ForestRenderer::Impl {
         vk::check(vkAllocateDescriptorSets(ctx.device(), &ai, &set), "vkAllocateDescriptorSets");
         uniforms = vk::Buffer(ctx, sizeof(FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
         ensure_buffers(1024, 4096);
+        VkDescriptorBufferInfo qb{quads.get(), 0, VK_WHOLE_SIZE};
+        VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+        w.dstSet = set;
+        w.dstBinding = 4;
+        w.descriptorCount = 1;
+        w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+        w.pBufferInfo = &qb;
+        vkUpdateDescriptorSets(ctx.device(), 1, &w, 0, nullptr);
     }
 
     // Grows the instance and palette buffers (capacity doubling, capped at one storage
@@ -265,64 +288,113 @@ struct ForestRenderer::Impl {
         vkUpdateDescriptorSets(ctx.device(), 3, w, 0, nullptr);
     }
 
-    // The Wang tiles as one sRGB texture array with box-filtered mipmaps; without a bark
-    // library one white layer, and the shaders use the species colour alone.
+    // Every bark configuration's Wang tiles as one sRGB texture array with box-filtered
+    // mipmaps, each with its descriptor set; without a bark library one white layer, and
+    // the shaders use the species colour alone.
     void upload_bark(const texture::BarkLibrary* lib) {
+        const bool have = lib && !lib->empty();
+        const std::size_t count = have ? lib->configs.size() : 1;
+        VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+        si.magFilter = si.minFilter = VK_FILTER_LINEAR;
+        si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_LINEAR;
+        si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+        si.maxLod = VK_LOD_CLAMP_NONE;
+        // Anisotropic filtering where the device has it (branches are seen at grazing
+        // angles); not on CPU devices, where it measured 3.6× the bark's cost.
+        si.anisotropyEnable = (ctx.info().anisotropy && !ctx.info().is_cpu) ? VK_TRUE : VK_FALSE;
+        si.maxAnisotropy = si.anisotropyEnable ? std::min(8.0f, ctx.info().limits.maxSamplerAnisotropy) : 1.0f;
+        VkSampler sampler;
+        vk::check(vkCreateSampler(ctx.device(), &si, nullptr, &sampler), "vkCreateSampler");
+        bark_sampler = {ctx.device(), sampler, vkDestroySampler};
+        VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, static_cast<std::uint32_t>(count)};
+        VkDescriptorPoolCreateInfo dp{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+        dp.maxSets = static_cast<std::uint32_t>(count);
+        dp.poolSizeCount = 1;
+        dp.pPoolSizes = &size;
+        VkDescriptorPool p;
+        vk::check(vkCreateDescriptorPool(ctx.device(), &dp, nullptr, &p), "vkCreateDescriptorPool");
+        bark_pool = {ctx.device(), p, vkDestroyDescriptorPool};
+        bark_arrays.resize(count);
+        bark_library = have ? lib : nullptr;
+        ensure_bark(0);
+    }
+
+    // Configurations go to the device on first use (or all at once: prepare_bark()).
+    BarkArray& ensure_bark(std::size_t c) {
+        BarkArray& a = bark_arrays[c];
+        if (!a.image.get()) upload_bark_array(a, bark_library ? &bark_library->configs[c] : nullptr);
+        return a;
+    }
+
+    void upload_bark_array(BarkArray& out, const texture::BarkConfig* config) {
         std::uint32_t size = 1, layers = 1;
-        if (lib && !lib->sets.empty()) {
-            size = static_cast<std::uint32_t>(lib->params.tile_size);
-            layers = static_cast<std::uint32_t>(lib->sets.size() * lib->sets[0].tiles.size());
-            bark_params = glm::uvec4(lib->params.colours, lib->params.variants, 1, 0);
+        if (config) {
+            size = static_cast<std::uint32_t>(config->params.tile_size);
+            out.layers_per_set = static_cast<std::uint32_t>(config->layers_per_set);
+            layers = static_cast<std::uint32_t>(config->texels.size() / config->tile_bytes());
+            out.params = glm::uvec4(config->params.colours, config->params.variants, 1, 0);
         }
         std::uint32_t mips = 1;
         while ((size >> mips) > 0) ++mips;
-        using texture::linear_to_srgb8;
-        std::vector<std::uint8_t> bytes;
+        // Level 0 as stored; each further level the 2×2 box filter of the one above, in
+        // linear light (decoded, averaged, encoded again), on the CPU: the same texels on
+        // every device.
+        static const texture::Srgb8Encoder srgb;
+        const std::uint8_t white[4] = {255, 255, 255, 255};
+        const std::size_t level0 = config ? config->texels.size() : 4;
+        std::size_t total = 0;
+        for (std::uint32_t m = 0; m < mips; ++m) total += std::size_t(std::max(1u, size >> m)) * std::max(1u, size >> m) * 4 * layers;
+        vk::Buffer staging(ctx, total, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true);
+        auto* dst = static_cast<std::uint8_t*>(staging.mapped());
+        std::memcpy(dst, config ? config->texels.data() : white, level0);
         std::vector<VkBufferImageCopy> regions;
         std::vector<glm::vec3> level, next;
+        std::size_t offset = 0;
         for (std::uint32_t m = 0; m < mips; ++m) {
-            VkBufferImageCopy r{};
-            r.bufferOffset = bytes.size();
-            r.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, m, 0, layers};
             const std::uint32_t s = std::max(1u, size >> m);
+            VkBufferImageCopy r{};
+            r.bufferOffset = offset;
+            r.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, m, 0, layers};
             r.imageExtent = {s, s, 1};
             regions.push_back(r);
-            for (std::uint32_t l = 0; l < layers; ++l) {
-                // Level m of layer l by repeated 2×2 box filtering of the linear texels.
-                if (lib && !lib->sets.empty()) {
-                    const auto& tiles = lib->sets[l / lib->sets[0].tiles.size()].tiles;
-                    level = tiles[l % tiles.size()].image.pixels;
-                } else {
-                    level.assign(1, glm::vec3(1.0f));
+            offset += std::size_t(s) * s * 4 * layers;
+        }
+        for (std::uint32_t l = 0; l < layers && mips > 1; ++l) {
+            const std::uint8_t* t = dst + std::size_t(l) * size * size * 4;
+            level.resize(std::size_t(size) * size);
+            for (std::size_t i = 0; i < level.size(); ++i)
+                level[i] = glm::vec3(srgb.decode(t[4 * i]), srgb.decode(t[4 * i + 1]), srgb.decode(t[4 * i + 2]));
+            std::uint32_t cur = size;
+            for (std::uint32_t m = 1; m < mips; ++m) {
+                const std::uint32_t h = cur / 2;
+                next.resize(std::size_t(h) * h);
+                for (std::uint32_t y = 0; y < h; ++y)
+                    for (std::uint32_t x = 0; x < h; ++x)
+                        next[y * h + x] = 0.25f * (level[(2 * y) * cur + 2 * x] + level[(2 * y) * cur + 2 * x + 1] +
+                                                   level[(2 * y + 1) * cur + 2 * x] + level[(2 * y + 1) * cur + 2 * x + 1]);
+                level.swap(next);
+                cur = h;
+                std::uint8_t* o = dst + regions[m].bufferOffset + std::size_t(l) * h * h * 4;
+                for (std::size_t i = 0; i < level.size(); ++i) {
+                    o[4 * i] = srgb(level[i].x);
+                    o[4 * i + 1] = srgb(level[i].y);
+                    o[4 * i + 2] = srgb(level[i].z);
+                    o[4 * i + 3] = 255;
                 }
-                std::uint32_t cur = size;
-                while (cur > s) {
-                    const std::uint32_t h = cur / 2;
-                    next.assign(std::size_t(h) * h, glm::vec3(0.0f));
-                    for (std::uint32_t y = 0; y < h; ++y)
-                        for (std::uint32_t x = 0; x < h; ++x)
-                            next[y * h + x] = 0.25f * (level[(2 * y) * cur + 2 * x] + level[(2 * y) * cur + 2 * x + 1] +
-                                                       level[(2 * y + 1) * cur + 2 * x] + level[(2 * y + 1) * cur + 2 * x + 1]);
-                    level.swap(next);
-                    cur = h;
-                }
-                for (const auto& p : level) bytes.insert(bytes.end(), {linear_to_srgb8(p.x), linear_to_srgb8(p.y), linear_to_srgb8(p.z), 255});
             }
         }
-        bark_image = vk::Image(ctx, {VK_FORMAT_R8G8B8A8_SRGB, size, size, VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
-                                     VK_SAMPLE_COUNT_1_BIT, VK_IMAGE_ASPECT_COLOR_BIT, mips, layers, true});
-        vk::Buffer staging(ctx, bytes.size(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true);
-        std::memcpy(staging.mapped(), bytes.data(), bytes.size());
+        out.image = vk::Image(ctx, {VK_FORMAT_R8G8B8A8_SRGB, size, size, VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
+                                    VK_SAMPLE_COUNT_1_BIT, VK_IMAGE_ASPECT_COLOR_BIT, mips, layers, true});
         ctx.submit_and_wait([&](VkCommandBuffer cmd) {
             VkImageMemoryBarrier b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
             b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-            b.image = bark_image.get();
+            b.image = out.image.get();
             b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, mips, 0, layers};
             b.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
             b.newLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
             b.dstAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
             vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0, nullptr, 0, nullptr, 1, &b);
-            vkCmdCopyBufferToImage(cmd, staging.get(), bark_image.get(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+            vkCmdCopyBufferToImage(cmd, staging.get(), out.image.get(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
                                    static_cast<std::uint32_t>(regions.size()), regions.data());
             b.oldLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
             b.newLayout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
@@ -330,31 +402,20 @@ struct ForestRenderer::Impl {
             b.dstAccessMask = VK_ACCESS_SHADER_READ_BIT;
             vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT, 0, 0, nullptr, 0, nullptr, 1, &b);
         });
-        VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
-        si.magFilter = si.minFilter = VK_FILTER_LINEAR;
-        si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_LINEAR;
-        si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
-        si.maxLod = static_cast<float>(mips);
-        // Anisotropic filtering where the device has it (branches are seen at grazing angles).
-        si.anisotropyEnable = (ctx.info().anisotropy && !ctx.info().is_cpu) ? VK_TRUE : VK_FALSE;
-        si.maxAnisotropy = si.anisotropyEnable ? std::min(8.0f, ctx.info().limits.maxSamplerAnisotropy) : 1.0f;
-        VkSampler sampler;
-        vk::check(vkCreateSampler(ctx.device(), &si, nullptr, &sampler), "vkCreateSampler");
-        bark_sampler = {ctx.device(), sampler, vkDestroySampler};
-        VkDescriptorImageInfo ii{sampler, bark_image.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-        VkDescriptorBufferInfo qb{quads.get(), 0, VK_WHOLE_SIZE};
-        VkWriteDescriptorSet w[2]{};
-        for (int i = 0; i < 2; ++i) {
-            w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-            w[i].dstSet = set;
-            w[i].dstBinding = 3 + static_cast<std::uint32_t>(i);
-            w[i].descriptorCount = 1;
-        }
-        w[0].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-        w[0].pImageInfo = &ii;
-        w[1].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-        w[1].pBufferInfo = &qb;
-        vkUpdateDescriptorSets(ctx.device(), 2, w, 0, nullptr);
+        VkDescriptorSetLayout bl = bark_layout.get();
+        VkDescriptorSetAllocateInfo ai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+        ai.descriptorPool = bark_pool.get();
+        ai.descriptorSetCount = 1;
+        ai.pSetLayouts = &bl;
+        vk::check(vkAllocateDescriptorSets(ctx.device(), &ai, &out.set), "vkAllocateDescriptorSets");
+        VkDescriptorImageInfo ii{bark_sampler.get(), out.image.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+        VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+        w.dstSet = out.set;
+        w.dstBinding = 0;
+        w.descriptorCount = 1;
+        w.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+        w.pImageInfo = &ii;
+        vkUpdateDescriptorSets(ctx.device(), 1, &w, 0, nullptr);
     }
 
     vk::Unique<VkRenderPass> make_pass(Config c) {
@@ -590,8 +651,15 @@ struct ForestRenderer::Impl {
         u.sky_colour = glm::vec4(p.light.sky_colour, p.light.ambient);
         u.horizon_colour = glm::vec4(p.light.horizon_colour, p.light.haze);
         u.ground = glm::vec4(p.light.ground_colour, p.far_m * 0.9f);
-        for (std::size_t i = 0; i < 16; ++i) u.bark[i] = bark[i];
-        u.bark_params = bark_params;
+        // Bark: the scene's configuration, and per species the first layer of its exemplar
+        // (or of the scene's exemplar for every species).
+        const BarkArray& ba = ensure_bark(std::size_t(p.bark_config));
+        for (std::size_t i = 0; i < 16; ++i) {
+            const int ex = p.bark_exemplar >= 0 ? p.bark_exemplar : (i < species_exemplar.size() ? species_exemplar[i] : 0);
+            u.bark[i] = glm::vec4(glm::vec3(bark[i]), static_cast<float>(std::uint32_t(std::max(ex, 0)) * ba.layers_per_set));
+        }
+        u.bark_params = ba.params;
+        u.bark_params.w = static_cast<std::uint32_t>(p.bark_diagnostic);
         std::memcpy(uniforms.mapped(), &u, sizeof u);
     }
 };
@@ -602,15 +670,19 @@ ForestRenderer::ForestRenderer(vk::Context& ctx, const model::ElementSet& elemen
     impl_->upload_meshes(elements);
     impl_->create_layout();
     impl_->upload_bark(bark);
+    if (bark && !bark->empty()) {
+        impl_->bark_names = bark->names;
+        for (const auto& c : bark->configs) impl_->bark_configs.push_back(c.params);
+    }
     for (std::size_t i = 0; i < species.species().size() && i < 16; ++i) {
         const auto& sp = species.species()[i];
-        int first_layer = 0;
-        if (bark && !bark->sets.empty()) {
-            const int ex = bark->find(sp.bark_exemplar);
-            if (ex < 0) throw std::invalid_argument("species '" + sp.name + "' names bark exemplar '" + sp.bark_exemplar + "', which is not loaded");
-            first_layer = ex * bark->layers_per_set();
+        int first_layer = 0;  // the exemplar's index
+        if (bark && !bark->empty()) {
+            first_layer = bark->find(sp.bark_exemplar);
+            if (first_layer < 0) throw std::invalid_argument("species '" + sp.name + "' names bark exemplar '" + sp.bark_exemplar + "', which is not loaded");
         }
-        impl_->bark[i] = glm::vec4(sp.bark_colour, static_cast<float>(first_layer));
+        impl_->bark[i] = glm::vec4(sp.bark_colour, 0.0f);
+        impl_->species_exemplar.push_back(first_layer);
     }
     // Create and warm every pipeline of both configurations with a real draw: lavapipe
     // compiles shaders on first use (~17 ms a pipeline), which must not land on a request.
@@ -669,6 +741,42 @@ model::TessellationParams default_tessellation(const vk::DeviceInfo& device) {
     return t;
 }
 
+void ForestRenderer::prepare_bark() {
+    for (std::size_t c = 0; c < impl_->bark_arrays.size(); ++c) impl_->ensure_bark(c);
+}
+
+void ForestRenderer::resolve_bark(const scene::SceneSpec::Bark& bark, FrameParams& p) const {
+    const Impl& m = *impl_;
+    p.bark_config = 0;
+    p.bark_exemplar = -1;
+    if (!bark.exemplar.empty()) {
+        const auto it = std::find(m.bark_names.begin(), m.bark_names.end(), bark.exemplar);
+        if (it == m.bark_names.end()) {
+            std::string known;
+            for (const auto& n : m.bark_names) known += (known.empty() ? "" : ", ") + n;
+            throw scene::SceneError("/bark/exemplar", "unknown bark exemplar '" + bark.exemplar + "' (loaded: " +
+                                                          (known.empty() ? "none" : known) + ")");
+        }
+        p.bark_exemplar = static_cast<int>(it - m.bark_names.begin());
+    }
+    if (bark.tile_size == 0 && bark.edge_colours == 0) return;
+    if (m.bark_configs.empty())
+        throw scene::SceneError(bark.tile_size ? "/bark/tile_size" : "/bark/edge_colors", "no bark tiles are loaded");
+    const int size = bark.tile_size ? bark.tile_size : m.bark_configs[0].tile_size;
+    const int colours = bark.edge_colours ? bark.edge_colours : m.bark_configs[0].colours;
+    for (std::size_t i = 0; i < m.bark_configs.size(); ++i)
+        if (m.bark_configs[i].tile_size == size && m.bark_configs[i].colours == colours) {
+            p.bark_config = static_cast<int>(i);
+            return;
+        }
+    std::string known;
+    for (const auto& c : m.bark_configs)
+        known += (known.empty() ? "" : ", ") + std::to_string(c.tile_size) + " px × " + std::to_string(c.colours);
+    throw scene::SceneError(bark.tile_size ? "/bark/tile_size" : "/bark/edge_colors",
+                            "no bark tiles of " + std::to_string(size) + " px with " + std::to_string(colours) +
+                                " edge colours are loaded (loaded: " + known + ")");
+}
+
 scene::Batching ForestRenderer::resolve(scene::Batching b) const {
     if (b != scene::Batching::Auto) return b;
     // Measured on lavapipe with Sylva's element meshes (1280×720, 1 sample): a 40-tree grove
@@ -682,6 +790,8 @@ RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const F
     if (p.width == 0 || p.height == 0 || p.width > kMaxImageSide || p.height > kMaxImageSide)
         throw std::invalid_argument("image size must be 1 to " + std::to_string(kMaxImageSide) + " pixels a side");
     if (p.msaa != 1 && p.msaa != 4) throw std::invalid_argument("msaa must be 1 or 4");
+    if (p.bark_config < 0 || std::size_t(p.bark_config) >= m.bark_arrays.size())
+        throw std::invalid_argument("bark configuration " + std::to_string(p.bark_config) + " is not loaded");
     const auto& inst = frame.instances();
     const auto& pal = frame.palette();
     if (inst.size() > kMaxInstancesPerFrame || pal.size() > kMaxJointsPerFrame)
@@ -750,7 +860,8 @@ RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const F
         VkRect2D sc{{0, 0}, {p.width, p.height}};
         vkCmdSetViewport(cmd, 0, 1, &vp);
         vkCmdSetScissor(cmd, 0, 1, &sc);
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.layout.get(), 0, 1, &m.set, 0, nullptr);
+        const VkDescriptorSet sets[2] = {m.set, m.bark_arrays[std::size_t(p.bark_config)].set};
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.layout.get(), 0, 2, sets, 0, nullptr);
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipes.sky.get());
         vkCmdDraw(cmd, 3, 1, 0, 0);
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipes.ground.get());

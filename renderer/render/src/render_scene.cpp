@@ -5,7 +5,8 @@
 namespace sylva::render {
 
 SceneResult render_scene(ForestRenderer& renderer, const model::ElementSet& elements,
-                         const model::SpeciesLibrary& species, const scene::SceneSpec& spec) {
+                         const model::SpeciesLibrary& species, const scene::SceneSpec& spec,
+                         BarkDiagnostic bark_diagnostic) {
     using Clock = std::chrono::steady_clock;
     SceneResult out;
     auto t0 = Clock::now();
@@ -39,6 +40,8 @@ SceneResult render_scene(ForestRenderer& renderer, const model::ElementSet& elem
     if (st.half_distance >= 0.0f) p.tess.half_distance = st.half_distance;
     if (st.lod_distance >= 0.0f) p.tess.lod_distance = st.lod_distance;
     p.tessellate = p.tess.max_level > 1.0f;
+    renderer.resolve_bark(spec.bark, p);
+    p.bark_diagnostic = bark_diagnostic;
     model::PoseInput input{forest.trees, forest.placements, forest.rest, {}, spec.time};
     input.wind.direction = spec.wind.direction;
     input.wind.strength = spec.wind.strength;

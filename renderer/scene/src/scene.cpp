@@ -164,6 +164,11 @@ SceneSpec parse_scene_json(const json& input) {
     s.tessellation.half_distance = opt("half_distance");
     s.tessellation.lod_distance = opt("lod_distance");
 
+    const auto& bk = j["bark"];
+    if (bk.contains("exemplar")) s.bark.exemplar = bk["exemplar"].get<std::string>();
+    if (bk.contains("tile_size")) s.bark.tile_size = bk["tile_size"].get<int>();
+    if (bk.contains("edge_colors")) s.bark.edge_colours = bk["edge_colors"].get<int>();
+
     if (!issues.empty()) throw SceneError(std::move(issues));
     s.canonical = j.dump();
     return s;

@@ -66,6 +66,7 @@ void RenderService::run() {
     try {
         ctx = vk::Context::create({options_.device, options_.validation});
         renderer = std::make_unique<render::ForestRenderer>(*ctx, elements_, species_, options_.bark);
+        renderer->prepare_bark();
         std::lock_guard<std::mutex> lock(mutex_);
         device_ = ctx->info().name;
         driver_ = ctx->info().driver;

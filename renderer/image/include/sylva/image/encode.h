@@ -30,10 +30,15 @@ std::vector<unsigned char> encode_gif(const std::vector<render::RenderedImage>& 
 namespace sylva::image {
 
 // Every image OpenImageIO reads in `dir` (PNG, JPEG, EXR, TIFF, …) is a bark exemplar named
-// by its file stem; its Wang tiles come from `cache_dir` or are synthesized and stored
-// there (bounded to cache_bytes). Throws std::runtime_error naming a file it cannot read or
-// an exemplar smaller than a tile.
+// by its file stem; its Wang tiles, one set per configuration in `configs` (the first is
+// the default), come from `cache_dir` or are synthesized and stored there (bounded to
+// cache_bytes). Throws std::runtime_error naming a file it cannot read or an exemplar
+// smaller than the largest tile.
 texture::BarkLibrary load_bark_library(const std::filesystem::path& dir, const std::filesystem::path& cache_dir,
-                                       std::uint64_t cache_bytes, const texture::WangParams& params = {});
+                                       std::uint64_t cache_bytes, const std::vector<texture::WangParams>& configs);
+
+// Every tile size × edge colour count a scene may ask for (texture::kBarkTileSizes ×
+// kBarkEdgeColours), the default first.
+std::vector<texture::WangParams> shipped_bark_configs();
 
 }  // namespace sylva::image

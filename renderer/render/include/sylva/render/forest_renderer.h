@@ -56,6 +56,12 @@ struct FrameStats {
     double readback_ms = 0.0;
 };
 
+// Diagnostics of the bark, for measuring its seams (tests/render): RandomTiles gives every
+// quad edge a colour of its own (the two quads at an edge disagree, as with unmatched
+// tiles); QuadIds writes each quad's identity as flat colour instead of shading; Albedo
+// writes the bark texels unlit; RandomAlbedo both.
+enum class BarkDiagnostic : std::uint32_t { None = 0, RandomTiles = 1, QuadIds = 2, Albedo = 3, RandomAlbedo = 4 };
+
 struct FrameParams {
     scene::CameraMatrices camera;
     scene::SceneSpec::Light light;
@@ -68,6 +74,11 @@ struct FrameParams {
     // with these parameters; far ones through the plain one.
     bool tessellate = false;
     model::TessellationParams tess;
+    // Bark: the tile configuration (an index into BarkLibrary::configs) and, when ≥ 0, one
+    // exemplar for every species instead of each species' own. See resolve_bark().
+    int bark_config = 0;
+    int bark_exemplar = -1;
+    BarkDiagnostic bark_diagnostic = BarkDiagnostic::None;
 };
 
 // The device's default tessellation: tessellation is costly on lavapipe (about 2·L² more
@@ -78,8 +89,9 @@ model::TessellationParams default_tessellation(const vk::DeviceInfo& device);
 class ForestRenderer {
 public:
     // Uploads the element meshes, creates and warms every pipeline. Throws VulkanError.
-    // `bark` (may be null: plain species colours) is uploaded as one texture array of Wang
-    // tiles with mipmaps; every species' exemplar must be in it.
+    // `bark` (may be null: plain species colours; else it must outlive the renderer) is
+    // uploaded as one texture array of Wang tiles with mipmaps per configuration; every
+    // species' exemplar must be in it.
     ForestRenderer(vk::Context& ctx, const model::ElementSet& elements, const model::SpeciesLibrary& species,
                    const texture::BarkLibrary* bark = nullptr);
     ~ForestRenderer();
@@ -89,6 +101,14 @@ public:
     // Draws one frame and reads it back. Throws VulkanError (device lost included) or
     // std::invalid_argument for frames over the documented limits.
     RenderedImage render(const model::FrameInstances& frame, const FrameParams& params, FrameStats& stats);
+
+    // Bark configurations are uploaded on first use; this uploads them all now (a server
+    // does at start-up, so no request pays for it).
+    void prepare_bark();
+
+    // The scene's `bark` choice as FrameParams fields; throws scene::SceneError naming the
+    // field when the exemplar or the tile configuration is not loaded.
+    void resolve_bark(const scene::SceneSpec::Bark& bark, FrameParams& params) const;
 
     // What `auto` batching means on this device.
     scene::Batching resolve(scene::Batching b) const;

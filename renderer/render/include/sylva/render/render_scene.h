@@ -23,6 +23,7 @@ struct SceneResult {
 // Throws scene::SceneError (unknown species, area too small, too many instances),
 // vk::VulkanError.
 SceneResult render_scene(ForestRenderer& renderer, const model::ElementSet& elements,
-                         const model::SpeciesLibrary& species, const scene::SceneSpec& spec);
+                         const model::SpeciesLibrary& species, const scene::SceneSpec& spec,
+                         BarkDiagnostic bark_diagnostic = BarkDiagnostic::None);
 
 }  // namespace sylva::render

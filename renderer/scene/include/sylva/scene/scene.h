@@ -80,6 +80,12 @@ struct SceneSpec {
         float lod_distance = -1.0f;
     } tessellation;
 
+    struct Bark {                // empty / 0: each species' own exemplar, the default tiles
+        std::string exemplar;    // a loaded exemplar's name (assets/bark/NAME.*) for every species
+        int tile_size = 0;       // texels a tile side
+        int edge_colours = 0;    // Wang edge colours per direction
+    } bark;
+
     // The request in canonical form (defaults applied, keys sorted): equal scenes give
     // equal text. Used for caching and ETags.
     std::string canonical;
