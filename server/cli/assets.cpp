@@ -11,6 +11,13 @@ namespace sylva::app {
 std::filesystem::path resolve_assets_dir(const std::string& flag) {
     if (!flag.empty()) return flag;
     if (const char* env = std::getenv("SYLVA_ASSETS"); env && *env) return env;
+    // An installed binary (PREFIX/bin/sylva) finds PREFIX/share/sylva/assets.
+    std::error_code ec;
+    const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+    if (!ec) {
+        const auto installed = exe.parent_path().parent_path() / "share" / "sylva" / "assets";
+        if (std::filesystem::is_directory(installed / "elements", ec)) return installed;
+    }
     return SYLVA_DEFAULT_ASSETS_DIR;
 }
 

@@ -1,5 +1,6 @@
 #pragma once
-// The asset folder a run uses: --assets, else $SYLVA_ASSETS, else the build's default.
+// The asset folder a run uses: --assets, else $SYLVA_ASSETS, else PREFIX/share/sylva/assets
+// beside an installed PREFIX/bin/sylva, else the build's default.
 #include <filesystem>
 #include <string>
 

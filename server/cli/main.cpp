@@ -1,5 +1,6 @@
 // sylva: grow, inspect and export procedural trees (later: render, serve, bench).
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <iostream>
 
@@ -57,14 +58,18 @@ int main(int argc, char** argv) {
     std::string health_host = "127.0.0.1";
     int health_port = 8080;
     health_cmd->add_option("--host", health_host)->capture_default_str();
-    health_cmd->add_option("--port", health_port)->capture_default_str();
+    health_cmd->add_option("--port", health_port, "port (default $SYLVA_PORT, else 8080)")->capture_default_str();
 
     bool schema_markdown = false;
     CLI::App* schema_cmd = app.add_subcommand("schema", "print the scene schema (JSON Schema), or its reference as Markdown");
     schema_cmd->add_flag("--markdown", schema_markdown, "the generated reference (docs/scene.md)");
 
     CLI11_PARSE(app, argc, argv);
-    if (health_cmd->parsed()) return sylva::app::cmd_health(health_host, health_port);
+    if (health_cmd->parsed()) {
+        if (!health_cmd->count("--port"))
+            if (const char* v = std::getenv("SYLVA_PORT"); v && *v) health_port = std::atoi(v);
+        return sylva::app::cmd_health(health_host, health_port);
+    }
     if (schema_cmd->parsed()) {
         if (schema_markdown) std::cout << sylva::scene::schema_markdown(sylva::scene::scene_schema());
         else std::cout << sylva::scene::scene_schema_text();
