@@ -70,8 +70,17 @@ as_user=(setpriv --reuid="$uid" --regid="$gid" --clear-groups env -i "${env_run[
 "${as_user[@]}" test -w "$prefix/share/sylva/assets" && fail "$prefix/share/sylva/assets is writable by $user"
 
 # --- start it: read-only root, writable cache, as the user ---------------------------------
+# A private mount namespace; in a chroot (where / is no mount point and cannot be made
+# private) one that keeps the propagation, when no visible mount is shared (so nothing
+# mounted here reaches the parent namespace).
 readonly_root=yes
-unshare --mount --propagation private true 2>/dev/null || readonly_root=no
+propagation=private
+if ! unshare --mount --propagation private true 2>/dev/null; then
+  propagation=unchanged
+  if grep -q ' shared:' /proc/self/mountinfo || ! unshare --mount --propagation unchanged true 2>/dev/null; then
+    readonly_root=no
+  fi
+fi
 if [ $readonly_root = yes ]; then
   # shellcheck disable=SC2016
   setup='for d in /*; do
@@ -82,7 +91,7 @@ if [ $readonly_root = yes ]; then
          mount --bind "$0" "$0" && mount -o remount,bind,rw "$0" || exit 91
          touch /tmp/.sylva-smoke-ro 2>/dev/null && exit 92
          exec "$@"'
-  unshare --mount --propagation private bash -c "$setup" "$state" \
+  unshare --mount --propagation $propagation bash -c "$setup" "$state" \
     "${as_user[@]}" "$here/docker-entrypoint.sh" "${image_cmd[@]}" >"$log" 2>&1 &
 else
   say "note: no mount namespace here (unshare failed): the root is not made read-only"
@@ -110,7 +119,7 @@ for _ in $(seq 1 600); do
   sleep 0.2
 done
 [ $ready = yes ] || fail "/readyz not 200 after 120 s"
-say "ready in $(( ($(date +%s%N) - t0) / 1000000 )) ms (read-only root: $readonly_root)"
+say "ready in $(( ($(date +%s%N) - t0) / 1000000 )) ms (read-only root: $readonly_root, mount propagation $propagation)"
 
 # --- checks ---------------------------------------------------------------------------------
 server_env=$(tr '\0' '\n' < "/proc/$pid/environ")
