@@ -32,6 +32,7 @@ set(SYLVA_ASSETS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets" CACHE PATH "Default as
 add_subdirectory(renderer)
 add_subdirectory(tools/elementgen)
 add_subdirectory(tools/barkgen)
+add_subdirectory(tools/foliagegen)
 add_subdirectory(server)
 
 if(SYLVA_BUILD_TESTS)

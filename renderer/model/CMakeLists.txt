@@ -12,6 +12,7 @@ add_library(sylva_model STATIC
   src/frame_instances.cpp
   src/animation.cpp
   src/tessellation.cpp
+  src/leaf_cloud.cpp
 )
 add_library(sylva::model ALIAS sylva_model)
 target_include_directories(sylva_model PUBLIC include PRIVATE src)

@@ -45,7 +45,15 @@ Assets load_assets(const std::filesystem::path& dir) {
         if (bark.find(s.bark_exemplar) < 0)
             throw model::AssetError("species '" + s.name + "': /appearance/bark_exemplar names '" + s.bark_exemplar +
                                     "', which is not in " + (dir / "bark").string());
-    return {std::move(elements), std::move(species), std::move(bark)};
+    model::Foliage foliage;
+    try {
+        foliage = image::load_foliage(dir / "foliage");
+    } catch (const model::AssetError&) {
+        throw;
+    } catch (const std::exception& e) {
+        throw model::AssetError(e.what());
+    }
+    return {std::move(elements), std::move(species), std::move(bark), std::move(foliage)};
 }
 
 }  // namespace sylva::app

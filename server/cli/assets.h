@@ -6,6 +6,7 @@
 
 #include "sylva/model/element_set.h"
 #include "sylva/model/rule_set.h"
+#include "sylva/model/leaf_cloud.h"
 #include "sylva/texture/bark_library.h"
 
 namespace sylva::app {
@@ -16,6 +17,7 @@ struct Assets {
     model::ElementSet elements;
     model::SpeciesLibrary species;
     texture::BarkLibrary bark;
+    model::Foliage foliage;
     // The asset set's identity (element files and species files together).
     std::uint64_t hash() const;
 };

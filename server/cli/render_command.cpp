@@ -74,7 +74,7 @@ int cmd_render(const Assets& assets, const RenderOptions& opt, std::ostream& out
                                     " frames: write a .gif, or a sequence such as -o frame_%04d" + ext);
 
     auto ctx = vk::Context::create({opt.device, opt.validation});
-    render::ForestRenderer renderer(*ctx, assets.elements, assets.species, &assets.bark);
+    render::ForestRenderer renderer(*ctx, assets.elements, assets.species, &assets.bark, &assets.foliage);
     const render::SceneResult r = render::render_scene(renderer, assets.elements, assets.species, spec);
     std::size_t total = 0;
     if (by_name == scene::OutputFormat::Gif) {

@@ -44,7 +44,7 @@ void apply_environment(http::ServerConfig& c, const std::vector<std::string>& gi
 }
 
 int cmd_serve(const Assets& assets, const http::ServerConfig& config) {
-    http::HttpServer server(assets.elements, assets.species, assets.hash(), config, &assets.bark);
+    http::HttpServer server(assets.elements, assets.species, assets.hash(), config, &assets.bark, &assets.foliage);
     const int port = server.bind();
     spdlog::info("sylva {} listening on http://{}:{}{}", SYLVA_VERSION, config.host, port,
                  server.metrics_port() >= 0 ? " (metrics on port " + std::to_string(server.metrics_port()) + ")" : "");

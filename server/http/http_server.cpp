@@ -71,10 +71,10 @@ const char* kIndexHtml = R"(<!doctype html>
 }  // namespace
 
 HttpServer::HttpServer(const model::ElementSet& elements, const model::SpeciesLibrary& species, std::uint64_t assets_hash,
-                       ServerConfig config, const texture::BarkLibrary* bark)
+                       ServerConfig config, const texture::BarkLibrary* bark, const model::Foliage* foliage)
     : elements_(elements), species_(species), assets_hash_(assets_hash), config_(std::move(config)) {
     service_ = std::make_unique<api::RenderService>(elements_, species_,
-                                                    api::RenderServiceOptions{config_.device, config_.queue, config_.validation, bark});
+                                                    api::RenderServiceOptions{config_.device, config_.queue, config_.validation, bark, foliage});
     server_ = std::make_unique<httplib::Server>();
     routes();
 }

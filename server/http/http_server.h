@@ -37,7 +37,7 @@ struct ServerConfig {
 class HttpServer {
 public:
     HttpServer(const model::ElementSet& elements, const model::SpeciesLibrary& species, std::uint64_t assets_hash,
-               ServerConfig config, const texture::BarkLibrary* bark = nullptr);
+               ServerConfig config, const texture::BarkLibrary* bark = nullptr, const model::Foliage* foliage = nullptr);
     ~HttpServer();
     HttpServer(const HttpServer&) = delete;
     HttpServer& operator=(const HttpServer&) = delete;

@@ -10,4 +10,8 @@ layout(set = 0, binding = 0, std140) uniform Frame {
     vec4 ground;          // rgb albedo, w half size of the ground quad
     vec4 bark[16];        // per species: rgb bark tint, w first texture layer of its exemplar
     uvec4 bark_params;    // x edge colours, y variants, z 1 when bark tiles are loaded, w diagnostic (BarkDiagnostic)
+    vec4 leaf[16];        // per species: rgb leaf colour (linear)
+    vec4 impostor_dirs[9];  // the bake directions (unit, world), one per impostor bucket
+    uvec4 impostor_params;  // x directions, y yaw variants, z 1 for flat billboards (no depth)
+    vec4 cloud;             // x the leaf cloud's radius (model units)
 } frame;

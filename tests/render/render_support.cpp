@@ -10,13 +10,14 @@ namespace sylva::test {
 
 RenderEnv& env() {
     static RenderEnv* e = [] {
-        auto* r = new RenderEnv{model::ElementSet::load(std::filesystem::path(SYLVA_TEST_ASSETS) / "elements"), {}, {}, {}, {}};
+        auto* r = new RenderEnv{model::ElementSet::load(std::filesystem::path(SYLVA_TEST_ASSETS) / "elements"), {}, {}, {}, {}, {}};
         r->species = model::SpeciesLibrary::load(std::filesystem::path(SYLVA_TEST_ASSETS) / "species", r->elements);
         r->bark = image::load_bark_library(std::filesystem::path(SYLVA_TEST_ASSETS) / "bark",
                                            std::filesystem::path(SYLVA_RENDER_OUT) / "tile-cache", 256ull << 20,
                                            image::shipped_bark_configs());
+        r->foliage = image::load_foliage(std::filesystem::path(SYLVA_TEST_ASSETS) / "foliage");
         r->ctx = vk::Context::create({"", true});
-        r->renderer = std::make_unique<render::ForestRenderer>(*r->ctx, r->elements, r->species, &r->bark);
+        r->renderer = std::make_unique<render::ForestRenderer>(*r->ctx, r->elements, r->species, &r->bark, &r->foliage);
         return r;
     }();
     return *e;

@@ -18,6 +18,7 @@ struct RenderEnv {
     model::ElementSet elements;
     model::SpeciesLibrary species;
     texture::BarkLibrary bark;
+    model::Foliage foliage;
     std::unique_ptr<vk::Context> ctx;
     std::unique_ptr<render::ForestRenderer> renderer;
 };

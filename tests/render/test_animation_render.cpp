@@ -66,6 +66,6 @@ TEST_F(RenderTest, BarkCloseUpOnAForkMatchesGolden) {
     const auto r = test::render_json(R"({"seed": 2, "forest": {"trees": 1, "species": [{"name": "oak"}]},
                                          "camera": {"position": [-1.9, 1.5, -1.9], "target": [0, 1.4, 0], "fov_deg": 40},
                                          "wind": {"strength": 0}, "image": {"width": 320, "height": 240},
-                                         "quality": {"tessellation": {"max_level": 4}}})");
+                                         "quality": {"tessellation": {"max_level": 4}, "foliage": "none"}})");
     test::expect_matches_golden("bark-fork-closeup", test::to_rgba8(r.image()));
 }

@@ -12,7 +12,7 @@ using test::RenderTest;
 constexpr const char* kForkCloseUp = R"({"seed": 2, "forest": {"trees": 1, "species": [{"name": "oak"}]},
     "camera": {"position": [-1.9, 1.5, -1.9], "target": [0, 1.4, 0], "fov_deg": 20},
     "wind": {"strength": 0}, "image": {"width": 640, "height": 480}, "light": {"haze": 0},
-    "quality": {"tessellation": {"max_level": 4}}})";
+    "quality": {"tessellation": {"max_level": 4}, "foliage": "none"}})";
 
 render::SceneResult render_with(const std::string& json, render::BarkDiagnostic d) {
     const auto spec = scene::parse_scene(json);

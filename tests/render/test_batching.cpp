@@ -10,7 +10,7 @@ TEST_F(RenderTest, InstancedDrawCallsAndMeshBuffersDoNotGrowWithTrees) {
     // A one-tree forest whose tree uses every element mesh, against a hundred trees.
     const std::size_t meshes = test::env().elements.size();
     const char* fmt = R"({"seed": %d, "forest": {"trees": %d, "species": [{"name": "birch"}]},
-                         "image": {"width": 160, "height": 90}, "quality": {"batching": "instanced"}})";
+                         "image": {"width": 160, "height": 90}, "quality": {"batching": "instanced", "foliage": "none"}})";
     char text[512];
     render::SceneResult one;
     for (int seed = 1; seed <= 50; ++seed) {
@@ -30,7 +30,7 @@ TEST_F(RenderTest, InstancedDrawCallsAndMeshBuffersDoNotGrowWithTrees) {
 }
 
 TEST_F(RenderTest, PerElementBatchingDrawsEachInstance) {
-    const auto r = test::render_json(R"({"forest": {"trees": 5}, "image": {"width": 160, "height": 90}, "quality": {"batching": "per_element"}})");
+    const auto r = test::render_json(R"({"forest": {"trees": 5}, "image": {"width": 160, "height": 90}, "quality": {"batching": "per_element", "foliage": "none"}})");
     EXPECT_EQ(r.stats.batching, "per_element");
     EXPECT_EQ(r.stats.draw_calls, r.stats.instances + 2);
 }

@@ -44,7 +44,12 @@ TEST_F(RenderTest, ExrHasColourDepthAndTreeIdChannels) {
     // The ids are exact integers (a half channel would collapse above 2048).
     EXPECT_EQ(id, r.image().id);
     std::uint32_t max_id = 0;
-    for (auto v : id) max_id = std::max(max_id, v);
+    std::size_t leaves = 0;
+    for (auto v : id) {
+        max_id = std::max(max_id, v & 0x7fffffffu);  // tree index + 1; bit 31 marks leaves
+        leaves += (v & 0x80000000u) != 0;
+    }
+    EXPECT_GT(leaves, 100u);
     EXPECT_GT(max_id, 10u);
     EXPECT_LE(max_id, 20u);
 

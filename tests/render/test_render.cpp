@@ -45,8 +45,8 @@ TEST_F(RenderTest, FrameShowsTreesSkyAndGround) {
             const std::size_t i = std::size_t(y) * w + x;
             if (img.id[i] == 0) continue;
             ++tree_px;
-            ids.insert(img.id[i]);
-            EXPECT_LE(img.id[i], 12u);
+            ids.insert(img.id[i] & 0x7fffffffu);  // bit 31 marks leaves
+            EXPECT_LE(img.id[i] & 0x7fffffffu, 12u);
             if (x > w / 3 && x < 2 * w / 3 && y > h / 4 && y < 3 * h / 4) ++centre_tree_px;
         }
     EXPECT_GT(tree_px, w * h / 100) << "trees cover under 1 % of the frame";
@@ -80,7 +80,7 @@ TEST_F(RenderTest, TreePixelsLookLikeBark) {
     double tree_g = 0, tree_r = 0;
     std::size_t n = 0;
     for (std::size_t i = 0; i < r.image().id.size(); ++i)
-        if (r.image().id[i]) {
+        if (r.image().id[i] && !(r.image().id[i] & 0x80000000u)) {  // wood, not leaves
             tree_r += rgb.pixels[4 * i];
             tree_g += rgb.pixels[4 * i + 1];
             ++n;

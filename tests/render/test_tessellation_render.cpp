@@ -160,7 +160,7 @@ TEST_F(RenderTest, NoBackgroundShowsThroughJoinsOfPosedTessellatedTrees) {
             auto spec = scene::parse_scene(R"({"seed": 8, "forest": {"trees": 1, "species": [{"name": "birch"}]},
                                              "wind": {"strength": 12, "gustiness": 0.8},
                                              "image": {"width": 320, "height": 240},
-                                             "quality": {"tessellation": {"max_level": 8, "full_detail_distance": 10, "lod_distance": 50}}})");
+                                             "quality": {"tessellation": {"max_level": 8, "full_detail_distance": 10, "lod_distance": 50}, "foliage": "none"}})");
             spec.time = t;
             spec.camera.automatic = false;
             spec.camera.position = glm::vec3(4.0f * std::cos(a), 3.5f, 4.0f * std::sin(a));

@@ -12,7 +12,7 @@ const app::Assets& assets() {
 TestServer::TestServer(http::ServerConfig config) {
     config.host = "127.0.0.1";
     config.port = 0;
-    server_ = std::make_unique<http::HttpServer>(assets().elements, assets().species, assets().hash(), config, &assets().bark);
+    server_ = std::make_unique<http::HttpServer>(assets().elements, assets().species, assets().hash(), config, &assets().bark, &assets().foliage);
     port_ = server_->bind();
     thread_ = std::thread([this] { server_->listen(); });
     if (!server_->service().wait_until_started(std::chrono::seconds(60)))

@@ -136,7 +136,9 @@ TEST(Http, MetricsParseAsPrometheusAndCountersMove) {
         return p == std::string::npos ? 0.0 : std::stod(text.substr(p + series.size() + 1));
     };
     const std::string before = scrape();
-    test::post_scene(c, kScene);
+    const auto rendered = test::post_scene(c, kScene);
+    ASSERT_TRUE(rendered);
+    ASSERT_EQ(rendered->status, 200) << rendered->body;
     const std::string after = scrape();
     std::istringstream lines(after);
     std::string line;
@@ -153,7 +155,8 @@ TEST(Http, MetricsParseAsPrometheusAndCountersMove) {
     }
     EXPECT_GT(samples, 20);
     const std::string series = "sylva_http_requests_total{route=\"POST /v1/render\",status=\"200\"}";
-    EXPECT_EQ(counter(after, series), counter(before, series) + 1);
+    // At least this request (an earlier test's abandoned request may finish meanwhile).
+    EXPECT_GE(counter(after, series), counter(before, series) + 1);
     EXPECT_GT(counter(after, "sylva_frame_seconds_count"), counter(before, "sylva_frame_seconds_count"));
     for (const char* g : {"sylva_render_queue_depth", "sylva_renders_in_flight", "sylva_ready", "sylva_device_info{"})
         EXPECT_NE(after.find(g), std::string::npos) << g;

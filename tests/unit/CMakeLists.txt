@@ -46,6 +46,11 @@ add_test(NAME bark_exemplars_are_generated
           -DCOMMITTED=${SYLVA_ASSETS_DIR}/bark -DWORK=${CMAKE_CURRENT_BINARY_DIR}/barkgen-check
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_generated.cmake)
 set_tests_properties(bark_exemplars_are_generated PROPERTIES LABELS fast)
+add_test(NAME foliage_is_generated
+  COMMAND ${CMAKE_COMMAND} -DGENERATOR=$<TARGET_FILE:sylva-foliagegen>
+          -DCOMMITTED=${SYLVA_ASSETS_DIR}/foliage -DWORK=${CMAKE_CURRENT_BINARY_DIR}/foliagegen-check
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_generated.cmake)
+set_tests_properties(foliage_is_generated PROPERTIES LABELS fast)
 
 # The CLI's commands load the whole asset set (bark through OpenImageIO, whose many shared
 # libraries take ~0.3 s to load): their own executable, so the other unit tests start fast.

@@ -155,6 +155,21 @@ texture::BarkLibrary load_bark_library(const std::filesystem::path& dir, const s
     return lib;
 }
 
+model::Foliage load_foliage(const std::filesystem::path& dir) {
+    model::Foliage f;
+    f.cloud = model::LeafCloud::load(dir / "leafcloud.gltf");
+    const auto file = (dir / "leaf.png").string();
+    auto in = OIIO::ImageInput::open(file);
+    if (!in) throw std::runtime_error(file + ": cannot be read as an image: " + OIIO::geterror());
+    const auto& spec = in->spec();
+    if (spec.width != spec.height || spec.width < 4 || spec.width > 2048 || spec.nchannels != 4)
+        throw std::runtime_error(file + ": the leaf texture must be square RGBA, 4 to 2048 pixels a side");
+    f.texture_size = static_cast<std::uint32_t>(spec.width);
+    f.texture_rgba8.resize(std::size_t(spec.width) * std::size_t(spec.height) * 4);
+    if (!in->read_image(0, 0, 0, 4, OIIO::TypeDesc::UINT8, f.texture_rgba8.data())) throw std::runtime_error(file + ": " + in->geterror());
+    return f;
+}
+
 std::vector<texture::WangParams> shipped_bark_configs() {
     std::vector<texture::WangParams> out;
     for (int size : texture::kBarkTileSizes)

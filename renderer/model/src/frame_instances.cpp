@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "sylva/model/geometry.h"
+#include "sylva/model/prng.h"
 
 namespace sylva::model {
 
@@ -45,10 +46,11 @@ void FrameInstances::pose(const ElementSet& elements, const PoseInput& in) {
     ranges_.assign(elements.size(), ElementRange{});
     cursor_.assign(elements.size(), 0);
     tree_base_.resize(trees.size());
-    std::size_t total = 0, joints = 0;
+    std::size_t total = 0, joints = 0, clouds = 0;
     for (std::size_t t = 0; t < trees.size(); ++t) {
         tree_base_[t] = static_cast<std::uint32_t>(total);
         total += trees[t].instances.size();
+        clouds += trees[t].foliage.size();
         for (const auto& i : trees[t].instances) {
             ++ranges_[i.element].count;
             joints += elements[i.element].joints.size();
@@ -64,6 +66,8 @@ void FrameInstances::pose(const ElementSet& elements, const PoseInput& in) {
     record_index_.resize(total);
     record_owner_.resize(total);
     palette_.resize(joints);
+    foliage_.resize(clouds);
+    std::size_t next_cloud = 0;
     trees_ = static_cast<std::uint32_t>(trees.size());
 
     const bool windy = in.wind.strength > 0.0f;
@@ -151,9 +155,34 @@ void FrameInstances::pose(const ElementSet& elements, const PoseInput& in) {
                 hi = glm::max(hi, wp);
             }
         }
+        // Leaf clouds at the anchors, posed with their element's joint.
+        for (std::size_t c = 0; c < tree.foliage.size(); ++c) {
+            const FoliageInstance& fi = tree.foliage[c];
+            const ElementInstance& inst = tree.instances[fi.instance];
+            const FoliageAnchor& a = elements[inst.element].foliage_anchors[fi.anchor];
+            const InstanceData& d = instances_[record_index_[tree_base_[t] + fi.instance]];
+            const RigidTransform joint = from_pose(palette_[d.palette + a.joint]);
+            const glm::vec4 p(joint.apply(glm::vec3(a.position.x, a.position.y * d.stretch, a.position.z)), 1.0f);
+            const glm::vec3 n = joint.rotate(glm::normalize(glm::vec3(a.normal.x, a.normal.y / d.stretch, a.normal.z)));
+            const glm::vec3 wp(glm::dot(d.rows[0], p), glm::dot(d.rows[1], p), glm::dot(d.rows[2], p));
+            const glm::vec3 wn = glm::normalize(glm::vec3(glm::dot(glm::vec3(d.rows[0]), n), glm::dot(glm::vec3(d.rows[1]), n),
+                                                          glm::dot(glm::vec3(d.rows[2]), n)));
+            const float radius = fi.size * metres;
+            const glm::vec3 centre = wp + wn * (0.5f * radius);
+            FoliageData& f = foliage_[next_cloud++];
+            f.centre_radius = glm::vec4(centre, radius);
+            f.tree_species = static_cast<std::uint32_t>(t + 1) | (static_cast<std::uint32_t>(tree.species) << 24);
+            const std::uint64_t h = splitmix64(inst.seed ^ (std::uint64_t(fi.anchor) << 40) ^ (std::uint64_t(c) * 0x9e3779b97f4a7c15ull));
+            f.seed = static_cast<std::uint32_t>(h);
+            f.variant = static_cast<std::uint32_t>(h >> 32) % kFoliageYawVariants;
+            f.tint = 0.85f + 0.3f * static_cast<float>((h >> 40) & 0xff) / 255.0f;
+            lo = glm::min(lo, centre - glm::vec3(radius));
+            hi = glm::max(hi, centre + glm::vec3(radius));
+        }
     }
     bounds_min_ = total ? lo : glm::vec3(0.0f);
     bounds_max_ = total ? hi : glm::vec3(0.0f);
+    (void)next_cloud;
     near_.assign(ranges_.size(), ElementRange{});
     far_ = ranges_;
 }

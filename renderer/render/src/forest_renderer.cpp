@@ -39,6 +39,10 @@ struct FrameUniforms {
     glm::vec4 ground;
     glm::vec4 bark[16];       // rgb tint, w first texture layer of the species' exemplar
     glm::uvec4 bark_params;   // x edge colours, y variants, z enabled, w BarkDiagnostic
+    glm::vec4 leaf[16];       // per species: rgb leaf colour
+    glm::vec4 impostor_dirs[9];
+    glm::uvec4 impostor_params;  // x directions, y yaw variants, z flat billboards
+    glm::vec4 cloud;             // x leaf cloud radius
 };
 
 // Per quad of every element mesh (shaders/include/bark.glsl): edge identities S, E, N, W
@@ -79,8 +83,19 @@ struct Config {
 
 struct Pipelines {
     vk::Unique<VkRenderPass> pass;
-    vk::Unique<VkPipeline> sky, ground, branch, branch_tess;
+    vk::Unique<VkPipeline> sky, ground, branch, branch_tess, leaves, impostor;
 };
+
+struct LeafVertex {
+    glm::vec3 position;
+    glm::vec3 normal;
+    glm::vec2 uv;
+};
+
+// The impostor bake (method §6): directions × yaw variants layers of RGBA16F (lit colour,
+// alpha the depth offset along the direction in cloud radii; 4 where no leaf is).
+constexpr VkFormat kImpostorFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
+constexpr std::uint32_t kMaxImpostorDirections = 9;
 
 struct Targets {
     std::uint32_t width = 0, height = 0;
@@ -124,6 +139,23 @@ struct ForestRenderer::Impl {
     std::vector<BarkArray> bark_arrays;
     const texture::BarkLibrary* bark_library = nullptr;  // outlives the renderer
     std::vector<int> species_exemplar;  // per species: its exemplar in the bark library
+    // Foliage: the leaf-cloud mesh and texture, the clouds of the frame, the impostor bake.
+    vk::Buffer leaf_vertices, leaf_indices;
+    std::uint32_t leaf_index_count = 0;
+    float cloud_radius = 1.0f;
+    vk::Image leaf_texture;
+    vk::Unique<VkSampler> leaf_sampler, impostor_sampler;
+    vk::Buffer clouds;  // FoliageData, host-visible, grown on demand
+    vk::Unique<VkDescriptorSetLayout> foliage_layout;
+    vk::Unique<VkDescriptorPool> foliage_pool;
+    VkDescriptorSet foliage_set = VK_NULL_HANDLE;
+    std::uint32_t impostor_size = 0, impostor_layers = 0;
+    vk::Image impostor_image, impostor_depth;
+    std::vector<vk::Unique<VkImageView>> impostor_views;
+    std::vector<vk::Unique<VkFramebuffer>> impostor_framebuffers;
+    vk::Unique<VkRenderPass> bake_pass;
+    vk::Unique<VkPipeline> bake_pipeline;
+    std::array<glm::vec4, 16> leaf{};
     std::vector<std::string> bark_names;             // the library's exemplars
     std::vector<texture::WangParams> bark_configs;   // the library's configurations
 
@@ -189,22 +221,23 @@ struct ForestRenderer::Impl {
     }
 
     void create_layout() {
-        VkDescriptorSetLayoutBinding b[4]{};
-        const VkDescriptorType types[4] = {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                                           VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
-        const std::uint32_t bindings[4] = {0, 1, 2, 4};
-        const VkShaderStageFlags stages[4] = {
+        VkDescriptorSetLayoutBinding b[5]{};
+        const VkDescriptorType types[5] = {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                           VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                           VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
+        const std::uint32_t bindings[5] = {0, 1, 2, 4, 5};
+        const VkShaderStageFlags stages[5] = {
             VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT |
                 VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT,
-            VK_SHADER_STAGE_VERTEX_BIT, VK_SHADER_STAGE_VERTEX_BIT, VK_SHADER_STAGE_FRAGMENT_BIT};
-        for (int i = 0; i < 4; ++i) {
+            VK_SHADER_STAGE_VERTEX_BIT, VK_SHADER_STAGE_VERTEX_BIT, VK_SHADER_STAGE_FRAGMENT_BIT, VK_SHADER_STAGE_VERTEX_BIT};
+        for (int i = 0; i < 5; ++i) {
             b[i].binding = bindings[i];
             b[i].descriptorType = types[i];
             b[i].descriptorCount = 1;
             b[i].stageFlags = stages[i];
         }
         VkDescriptorSetLayoutCreateInfo li{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-        li.bindingCount = 4;
+        li.bindingCount = 5;
         li.pBindings = b;
         VkDescriptorSetLayout sl;
         vk::check(vkCreateDescriptorSetLayout(ctx.device(), &li, nullptr, &sl), "vkCreateDescriptorSetLayout");
@@ -219,19 +252,33 @@ struct ForestRenderer::Impl {
         VkDescriptorSetLayout bl;
         vk::check(vkCreateDescriptorSetLayout(ctx.device(), &li, nullptr, &bl), "vkCreateDescriptorSetLayout");
         bark_layout = {ctx.device(), bl, vkDestroyDescriptorSetLayout};
-        VkPushConstantRange push[2] = {
+        // Set 2: the leaf texture and the impostor array.
+        VkDescriptorSetLayoutBinding fb[2]{};
+        for (std::uint32_t i = 0; i < 2; ++i) {
+            fb[i].binding = i;
+            fb[i].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+            fb[i].descriptorCount = 1;
+            fb[i].stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT;
+        }
+        li.bindingCount = 2;
+        li.pBindings = fb;
+        VkDescriptorSetLayout fl;
+        vk::check(vkCreateDescriptorSetLayout(ctx.device(), &li, nullptr, &fl), "vkCreateDescriptorSetLayout");
+        foliage_layout = {ctx.device(), fl, vkDestroyDescriptorSetLayout};
+        VkPushConstantRange push[3] = {
             {VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT | VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, 0, sizeof(TessellationConstants)},
-            {VK_SHADER_STAGE_FRAGMENT_BIT, 32, 8}};  // first quad of the element, primitives a quad
-        const VkDescriptorSetLayout set_layouts[2] = {sl, bl};
+            {VK_SHADER_STAGE_FRAGMENT_BIT, 32, 8},  // first quad of the element, primitives a quad
+            {VK_SHADER_STAGE_VERTEX_BIT, 48, 4}};   // impostor layer being baked
+        const VkDescriptorSetLayout set_layouts[3] = {sl, bl, fl};
         VkPipelineLayoutCreateInfo pi{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-        pi.setLayoutCount = 2;
+        pi.setLayoutCount = 3;
         pi.pSetLayouts = set_layouts;
-        pi.pushConstantRangeCount = 2;
+        pi.pushConstantRangeCount = 3;
         pi.pPushConstantRanges = push;
         VkPipelineLayout pl;
         vk::check(vkCreatePipelineLayout(ctx.device(), &pi, nullptr, &pl), "vkCreatePipelineLayout");
         layout = {ctx.device(), pl, vkDestroyPipelineLayout};
-        VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}, {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 3}};
+        VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}, {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4}};
         VkDescriptorPoolCreateInfo dp{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
         dp.maxSets = 1;
         dp.poolSizeCount = 2;
@@ -245,7 +292,7 @@ struct ForestRenderer::Impl {
         ai.pSetLayouts = &sl;
         vk::check(vkAllocateDescriptorSets(ctx.device(), &ai, &set), "vkAllocateDescriptorSets");
         uniforms = vk::Buffer(ctx, sizeof(FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
-        ensure_buffers(1024, 4096);
+        ensure_buffers(1024, 4096, 256);
         VkDescriptorBufferInfo qb{quads.get(), 0, VK_WHOLE_SIZE};
         VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
         w.dstSet = set;
@@ -258,7 +305,7 @@ struct ForestRenderer::Impl {
 
     // Grows the instance and palette buffers (capacity doubling, capped at one storage
     // buffer's range) and points the descriptor set at them.
-    void ensure_buffers(std::size_t instance_count, std::size_t joint_count) {
+    void ensure_buffers(std::size_t instance_count, std::size_t joint_count, std::size_t cloud_count) {
         auto grow = [&](vk::Buffer& buf, std::size_t count, std::size_t stride, std::size_t cap_count) {
             const VkDeviceSize need = std::max<std::size_t>(count, 1) * stride;
             if (buf.get() && buf.size() >= need) return false;
@@ -270,22 +317,94 @@ struct ForestRenderer::Impl {
         };
         const bool a = grow(instances, instance_count, sizeof(model::InstanceData), kMaxInstancesPerFrame);
         const bool b = grow(palette, joint_count, sizeof(model::JointPose), kMaxJointsPerFrame);
-        if (!a && !b) return;
-        VkDescriptorBufferInfo ub{uniforms.get(), 0, sizeof(FrameUniforms)};
-        VkDescriptorBufferInfo sb{instances.get(), 0, VK_WHOLE_SIZE};
-        VkDescriptorBufferInfo pb{palette.get(), 0, VK_WHOLE_SIZE};
-        VkWriteDescriptorSet w[3]{};
-        for (int i = 0; i < 3; ++i) {
+        const bool c = grow(clouds, cloud_count, sizeof(model::FoliageData), kMaxCloudsPerFrame);
+        if (!a && !b && !c) return;
+        VkDescriptorBufferInfo info[4] = {{uniforms.get(), 0, sizeof(FrameUniforms)},
+                                          {instances.get(), 0, VK_WHOLE_SIZE},
+                                          {palette.get(), 0, VK_WHOLE_SIZE},
+                                          {clouds.get(), 0, VK_WHOLE_SIZE}};
+        const std::uint32_t bindings[4] = {0, 1, 2, 5};
+        VkWriteDescriptorSet w[4]{};
+        for (int i = 0; i < 4; ++i) {
             w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
             w[i].dstSet = set;
-            w[i].dstBinding = static_cast<std::uint32_t>(i);
+            w[i].dstBinding = bindings[i];
             w[i].descriptorCount = 1;
             w[i].descriptorType = i == 0 ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+            w[i].pBufferInfo = &info[i];
         }
-        w[0].pBufferInfo = &ub;
-        w[1].pBufferInfo = &sb;
-        w[2].pBufferInfo = &pb;
-        vkUpdateDescriptorSets(ctx.device(), 3, w, 0, nullptr);
+        vkUpdateDescriptorSets(ctx.device(), 4, w, 0, nullptr);
+    }
+
+    // An sRGB RGBA8 texture (array) with mipmaps: level 0 as given (square, `size` a side,
+    // `layers` of them), each further level the 2×2 box filter of the one above in linear
+    // light (decoded, averaged, encoded again) on the CPU, so every device gets the same
+    // texels. Alpha is averaged as is.
+    vk::Image upload_srgb(const std::uint8_t* texels, std::uint32_t size, std::uint32_t layers, bool array) {
+        static const texture::Srgb8Encoder srgb;
+        std::uint32_t mips = 1;
+        while ((size >> mips) > 0) ++mips;
+        std::size_t total = 0;
+        for (std::uint32_t m = 0; m < mips; ++m) total += std::size_t(std::max(1u, size >> m)) * std::max(1u, size >> m) * 4 * layers;
+        vk::Buffer staging(ctx, total, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true);
+        auto* dst = static_cast<std::uint8_t*>(staging.mapped());
+        std::memcpy(dst, texels, std::size_t(size) * size * 4 * layers);
+        std::vector<VkBufferImageCopy> regions;
+        std::size_t offset = 0;
+        for (std::uint32_t m = 0; m < mips; ++m) {
+            const std::uint32_t s = std::max(1u, size >> m);
+            VkBufferImageCopy r{};
+            r.bufferOffset = offset;
+            r.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, m, 0, layers};
+            r.imageExtent = {s, s, 1};
+            regions.push_back(r);
+            offset += std::size_t(s) * s * 4 * layers;
+        }
+        std::vector<glm::vec4> level, next;
+        for (std::uint32_t l = 0; l < layers && mips > 1; ++l) {
+            const std::uint8_t* t = dst + std::size_t(l) * size * size * 4;
+            level.resize(std::size_t(size) * size);
+            for (std::size_t i = 0; i < level.size(); ++i)
+                level[i] = glm::vec4(srgb.decode(t[4 * i]), srgb.decode(t[4 * i + 1]), srgb.decode(t[4 * i + 2]), float(t[4 * i + 3]) / 255.0f);
+            std::uint32_t cur = size;
+            for (std::uint32_t m = 1; m < mips; ++m) {
+                const std::uint32_t h = cur / 2;
+                next.resize(std::size_t(h) * h);
+                for (std::uint32_t y = 0; y < h; ++y)
+                    for (std::uint32_t x = 0; x < h; ++x)
+                        next[y * h + x] = 0.25f * (level[(2 * y) * cur + 2 * x] + level[(2 * y) * cur + 2 * x + 1] +
+                                                   level[(2 * y + 1) * cur + 2 * x] + level[(2 * y + 1) * cur + 2 * x + 1]);
+                level.swap(next);
+                cur = h;
+                std::uint8_t* o = dst + regions[m].bufferOffset + std::size_t(l) * h * h * 4;
+                for (std::size_t i = 0; i < level.size(); ++i) {
+                    o[4 * i] = srgb(level[i].x);
+                    o[4 * i + 1] = srgb(level[i].y);
+                    o[4 * i + 2] = srgb(level[i].z);
+                    o[4 * i + 3] = static_cast<std::uint8_t>(std::lround(std::clamp(level[i].w, 0.0f, 1.0f) * 255.0f));
+                }
+            }
+        }
+        vk::Image image(ctx, {VK_FORMAT_R8G8B8A8_SRGB, size, size, VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
+                              VK_SAMPLE_COUNT_1_BIT, VK_IMAGE_ASPECT_COLOR_BIT, mips, layers, array});
+        ctx.submit_and_wait([&](VkCommandBuffer cmd) {
+            VkImageMemoryBarrier b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
+            b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+            b.image = image.get();
+            b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, mips, 0, layers};
+            b.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+            b.newLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+            b.dstAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+            vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0, nullptr, 0, nullptr, 1, &b);
+            vkCmdCopyBufferToImage(cmd, staging.get(), image.get(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                                   static_cast<std::uint32_t>(regions.size()), regions.data());
+            b.oldLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+            b.newLayout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+            b.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+            b.dstAccessMask = VK_ACCESS_SHADER_READ_BIT;
+            vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT, 0, 0, nullptr, 0, nullptr, 1, &b);
+        });
+        return image;
     }
 
     // Every bark configuration's Wang tiles as one sRGB texture array with box-filtered
@@ -327,6 +446,7 @@ struct ForestRenderer::Impl {
     }
 
     void upload_bark_array(BarkArray& out, const texture::BarkConfig* config) {
+        const std::uint8_t white[4] = {255, 255, 255, 255};
         std::uint32_t size = 1, layers = 1;
         if (config) {
             size = static_cast<std::uint32_t>(config->params.tile_size);
@@ -334,74 +454,7 @@ struct ForestRenderer::Impl {
             layers = static_cast<std::uint32_t>(config->texels.size() / config->tile_bytes());
             out.params = glm::uvec4(config->params.colours, config->params.variants, 1, 0);
         }
-        std::uint32_t mips = 1;
-        while ((size >> mips) > 0) ++mips;
-        // Level 0 as stored; each further level the 2×2 box filter of the one above, in
-        // linear light (decoded, averaged, encoded again), on the CPU: the same texels on
-        // every device.
-        static const texture::Srgb8Encoder srgb;
-        const std::uint8_t white[4] = {255, 255, 255, 255};
-        const std::size_t level0 = config ? config->texels.size() : 4;
-        std::size_t total = 0;
-        for (std::uint32_t m = 0; m < mips; ++m) total += std::size_t(std::max(1u, size >> m)) * std::max(1u, size >> m) * 4 * layers;
-        vk::Buffer staging(ctx, total, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true);
-        auto* dst = static_cast<std::uint8_t*>(staging.mapped());
-        std::memcpy(dst, config ? config->texels.data() : white, level0);
-        std::vector<VkBufferImageCopy> regions;
-        std::vector<glm::vec3> level, next;
-        std::size_t offset = 0;
-        for (std::uint32_t m = 0; m < mips; ++m) {
-            const std::uint32_t s = std::max(1u, size >> m);
-            VkBufferImageCopy r{};
-            r.bufferOffset = offset;
-            r.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, m, 0, layers};
-            r.imageExtent = {s, s, 1};
-            regions.push_back(r);
-            offset += std::size_t(s) * s * 4 * layers;
-        }
-        for (std::uint32_t l = 0; l < layers && mips > 1; ++l) {
-            const std::uint8_t* t = dst + std::size_t(l) * size * size * 4;
-            level.resize(std::size_t(size) * size);
-            for (std::size_t i = 0; i < level.size(); ++i)
-                level[i] = glm::vec3(srgb.decode(t[4 * i]), srgb.decode(t[4 * i + 1]), srgb.decode(t[4 * i + 2]));
-            std::uint32_t cur = size;
-            for (std::uint32_t m = 1; m < mips; ++m) {
-                const std::uint32_t h = cur / 2;
-                next.resize(std::size_t(h) * h);
-                for (std::uint32_t y = 0; y < h; ++y)
-                    for (std::uint32_t x = 0; x < h; ++x)
-                        next[y * h + x] = 0.25f * (level[(2 * y) * cur + 2 * x] + level[(2 * y) * cur + 2 * x + 1] +
-                                                   level[(2 * y + 1) * cur + 2 * x] + level[(2 * y + 1) * cur + 2 * x + 1]);
-                level.swap(next);
-                cur = h;
-                std::uint8_t* o = dst + regions[m].bufferOffset + std::size_t(l) * h * h * 4;
-                for (std::size_t i = 0; i < level.size(); ++i) {
-                    o[4 * i] = srgb(level[i].x);
-                    o[4 * i + 1] = srgb(level[i].y);
-                    o[4 * i + 2] = srgb(level[i].z);
-                    o[4 * i + 3] = 255;
-                }
-            }
-        }
-        out.image = vk::Image(ctx, {VK_FORMAT_R8G8B8A8_SRGB, size, size, VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
-                                    VK_SAMPLE_COUNT_1_BIT, VK_IMAGE_ASPECT_COLOR_BIT, mips, layers, true});
-        ctx.submit_and_wait([&](VkCommandBuffer cmd) {
-            VkImageMemoryBarrier b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
-            b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-            b.image = out.image.get();
-            b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, mips, 0, layers};
-            b.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-            b.newLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
-            b.dstAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
-            vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0, nullptr, 0, nullptr, 1, &b);
-            vkCmdCopyBufferToImage(cmd, staging.get(), out.image.get(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                                   static_cast<std::uint32_t>(regions.size()), regions.data());
-            b.oldLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
-            b.newLayout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
-            b.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
-            b.dstAccessMask = VK_ACCESS_SHADER_READ_BIT;
-            vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT, 0, 0, nullptr, 0, nullptr, 1, &b);
-        });
+        out.image = upload_srgb(config ? config->texels.data() : white, size, layers, true);
         VkDescriptorSetLayout bl = bark_layout.get();
         VkDescriptorSetAllocateInfo ai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
         ai.descriptorPool = bark_pool.get();
@@ -416,6 +469,157 @@ struct ForestRenderer::Impl {
         w.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
         w.pImageInfo = &ii;
         vkUpdateDescriptorSets(ctx.device(), 1, &w, 0, nullptr);
+    }
+
+    // The leaf cloud (vertex and index buffers), the leaf texture, the samplers, set 2.
+    void upload_foliage(const model::Foliage* f) {
+        VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+        si.magFilter = si.minFilter = VK_FILTER_LINEAR;
+        si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_LINEAR;
+        si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+        si.maxLod = VK_LOD_CLAMP_NONE;
+        VkSampler sampler;
+        vk::check(vkCreateSampler(ctx.device(), &si, nullptr, &sampler), "vkCreateSampler");
+        leaf_sampler = {ctx.device(), sampler, vkDestroySampler};
+        // Impostor texels hold depth offsets (and a "no leaf" marker): never blended.
+        si.magFilter = si.minFilter = VK_FILTER_NEAREST;
+        si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+        si.maxLod = 0.0f;
+        vk::check(vkCreateSampler(ctx.device(), &si, nullptr, &sampler), "vkCreateSampler");
+        impostor_sampler = {ctx.device(), sampler, vkDestroySampler};
+        if (!f || f->cloud.indices.empty()) return;
+        std::vector<LeafVertex> v;
+        for (std::size_t i = 0; i < f->cloud.positions.size(); ++i) v.push_back({f->cloud.positions[i], f->cloud.normals[i], f->cloud.uvs[i]});
+        leaf_vertices = vk::Buffer(ctx, v.size() * sizeof(LeafVertex), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, true);
+        std::memcpy(leaf_vertices.mapped(), v.data(), v.size() * sizeof(LeafVertex));
+        leaf_indices = vk::Buffer(ctx, f->cloud.indices.size() * 4, VK_BUFFER_USAGE_INDEX_BUFFER_BIT, true);
+        std::memcpy(leaf_indices.mapped(), f->cloud.indices.data(), f->cloud.indices.size() * 4);
+        leaf_index_count = static_cast<std::uint32_t>(f->cloud.indices.size());
+        cloud_radius = f->cloud.radius;
+        if (f->texture_rgba8.size() != std::size_t(f->texture_size) * f->texture_size * 4 || f->texture_size == 0)
+            throw std::invalid_argument("the leaf texture must be square RGBA");
+        leaf_texture = upload_srgb(f->texture_rgba8.data(), f->texture_size, 1, false);
+        VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 2};
+        VkDescriptorPoolCreateInfo dp{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+        dp.maxSets = 1;
+        dp.poolSizeCount = 1;
+        dp.pPoolSizes = &size;
+        VkDescriptorPool pool_handle;
+        vk::check(vkCreateDescriptorPool(ctx.device(), &dp, nullptr, &pool_handle), "vkCreateDescriptorPool");
+        foliage_pool = {ctx.device(), pool_handle, vkDestroyDescriptorPool};
+        VkDescriptorSetLayout fl = foliage_layout.get();
+        VkDescriptorSetAllocateInfo ai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+        ai.descriptorPool = pool_handle;
+        ai.descriptorSetCount = 1;
+        ai.pSetLayouts = &fl;
+        vk::check(vkAllocateDescriptorSets(ctx.device(), &ai, &foliage_set), "vkAllocateDescriptorSets");
+        bake_pass = make_bake_pass();
+        bake_pipeline = make_pipeline(bake_pass.get(), Config{1}, kLeavesBakeVert, kLeavesBakeVert_size, kLeavesBakeFrag,
+                                      kLeavesBakeFrag_size, Vertices::Leaf, true, false, 1);
+        ensure_impostors(128, kMaxImpostorDirections * model::kFoliageYawVariants);
+    }
+
+    vk::Unique<VkRenderPass> make_bake_pass() {
+        VkAttachmentDescription att[2]{};
+        att[0].format = kImpostorFormat;
+        att[0].samples = VK_SAMPLE_COUNT_1_BIT;
+        att[0].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+        att[0].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+        att[0].stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+        att[0].stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+        att[0].initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+        att[0].finalLayout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+        att[1] = att[0];
+        att[1].format = kDepthFormat;
+        att[1].storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+        att[1].finalLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
+        VkAttachmentReference colour_ref{0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
+        VkAttachmentReference depth_ref{1, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL};
+        VkSubpassDescription sp{};
+        sp.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
+        sp.colorAttachmentCount = 1;
+        sp.pColorAttachments = &colour_ref;
+        sp.pDepthStencilAttachment = &depth_ref;
+        VkSubpassDependency deps[2]{};
+        deps[0].srcSubpass = VK_SUBPASS_EXTERNAL;
+        deps[0].dstSubpass = 0;
+        deps[0].srcStageMask = VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
+        deps[0].dstStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT;
+        deps[0].srcAccessMask = VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
+        deps[0].dstAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
+        deps[1].srcSubpass = 0;
+        deps[1].dstSubpass = VK_SUBPASS_EXTERNAL;
+        deps[1].srcStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
+        deps[1].dstStageMask = VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT;
+        deps[1].srcAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
+        deps[1].dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_TRANSFER_READ_BIT;
+        VkRenderPassCreateInfo ri{VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO};
+        ri.attachmentCount = 2;
+        ri.pAttachments = att;
+        ri.subpassCount = 1;
+        ri.pSubpasses = &sp;
+        ri.dependencyCount = 2;
+        ri.pDependencies = deps;
+        VkRenderPass rp;
+        vk::check(vkCreateRenderPass(ctx.device(), &ri, nullptr, &rp), "vkCreateRenderPass");
+        return {ctx.device(), rp, vkDestroyRenderPass};
+    }
+
+    // The impostor array (size² × layers), one framebuffer a layer, and set 2 pointing at it.
+    void ensure_impostors(std::uint32_t size, std::uint32_t layers) {
+        if (impostor_image.get() && impostor_size == size && impostor_layers == layers) return;
+        impostor_framebuffers.clear();
+        impostor_views.clear();
+        impostor_size = size;
+        impostor_layers = layers;
+        impostor_image = vk::Image(ctx, {kImpostorFormat, size, size,
+                                         VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                                         VK_SAMPLE_COUNT_1_BIT, VK_IMAGE_ASPECT_COLOR_BIT, 1, layers, true});
+        impostor_depth = vk::Image(ctx, {kDepthFormat, size, size, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_SAMPLE_COUNT_1_BIT,
+                                         VK_IMAGE_ASPECT_DEPTH_BIT});
+        for (std::uint32_t l = 0; l < layers; ++l) {
+            VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+            vi.image = impostor_image.get();
+            vi.viewType = VK_IMAGE_VIEW_TYPE_2D;
+            vi.format = kImpostorFormat;
+            vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, l, 1};
+            VkImageView view;
+            vk::check(vkCreateImageView(ctx.device(), &vi, nullptr, &view), "vkCreateImageView");
+            impostor_views.emplace_back(ctx.device(), view, vkDestroyImageView);
+            const VkImageView att[2] = {view, impostor_depth.view()};
+            VkFramebufferCreateInfo fi{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
+            fi.renderPass = bake_pass.get();
+            fi.attachmentCount = 2;
+            fi.pAttachments = att;
+            fi.width = fi.height = size;
+            fi.layers = 1;
+            VkFramebuffer fb;
+            vk::check(vkCreateFramebuffer(ctx.device(), &fi, nullptr, &fb), "vkCreateFramebuffer");
+            impostor_framebuffers.emplace_back(ctx.device(), fb, vkDestroyFramebuffer);
+        }
+        // Until the first bake the array is undefined: clear it so set 2 is always valid.
+        ctx.submit_and_wait([&](VkCommandBuffer cmd) {
+            VkImageMemoryBarrier b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
+            b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+            b.image = impostor_image.get();
+            b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, layers};
+            b.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+            b.newLayout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+            b.dstAccessMask = VK_ACCESS_SHADER_READ_BIT;
+            vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT, 0, 0, nullptr, 0, nullptr, 1, &b);
+        });
+        VkDescriptorImageInfo ii[2] = {{leaf_sampler.get(), leaf_texture.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
+                                       {impostor_sampler.get(), impostor_image.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL}};
+        VkWriteDescriptorSet w[2]{};
+        for (std::uint32_t i = 0; i < 2; ++i) {
+            w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+            w[i].dstSet = foliage_set;
+            w[i].dstBinding = i;
+            w[i].descriptorCount = 1;
+            w[i].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+            w[i].pImageInfo = &ii[i];
+        }
+        vkUpdateDescriptorSets(ctx.device(), 2, w, 0, nullptr);
     }
 
     vk::Unique<VkRenderPass> make_pass(Config c) {
@@ -496,9 +700,11 @@ struct ForestRenderer::Impl {
         return {ctx.device(), rp, vkDestroyRenderPass};
     }
 
+    enum class Vertices { None, Element, Leaf };
     vk::Unique<VkPipeline> make_pipeline(VkRenderPass pass, Config c, const unsigned char* vs, std::size_t vs_size,
-                                         const unsigned char* fs, std::size_t fs_size, bool mesh, bool depth_test,
-                                         bool tessellated = false) {
+                                         const unsigned char* fs, std::size_t fs_size, Vertices layout_kind, bool depth_test,
+                                         bool tessellated = false, std::uint32_t colour_attachments = 0) {
+        const bool mesh = layout_kind != Vertices::None;
         auto vm = module(vs, vs_size), fm = module(fs, fs_size);
         vk::Unique<VkShaderModule> cm, em;
         if (tessellated) {
@@ -518,18 +724,22 @@ struct ForestRenderer::Impl {
         stages[2].module = cm.get();
         stages[3].stage = VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT;
         stages[3].module = em.get();
-        VkVertexInputBindingDescription binding{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX};
+        const bool leaf_mesh = layout_kind == Vertices::Leaf;
+        VkVertexInputBindingDescription binding{0, leaf_mesh ? std::uint32_t(sizeof(LeafVertex)) : std::uint32_t(sizeof(Vertex)),
+                                                VK_VERTEX_INPUT_RATE_VERTEX};
         VkVertexInputAttributeDescription attrs[5] = {
             {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
             {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)},
             {2, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)},
             {3, 0, VK_FORMAT_R16G16B16A16_UINT, offsetof(Vertex, joints)},
             {4, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(Vertex, weights)}};
+        static_assert(offsetof(LeafVertex, position) == offsetof(Vertex, position) && offsetof(LeafVertex, normal) == offsetof(Vertex, normal) &&
+                      offsetof(LeafVertex, uv) == offsetof(Vertex, uv));
         VkPipelineVertexInputStateCreateInfo vi{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
         if (mesh) {
             vi.vertexBindingDescriptionCount = 1;
             vi.pVertexBindingDescriptions = &binding;
-            vi.vertexAttributeDescriptionCount = 5;
+            vi.vertexAttributeDescriptionCount = leaf_mesh ? 3u : 5u;
             vi.pVertexAttributeDescriptions = attrs;
         }
         VkPipelineInputAssemblyStateCreateInfo ia{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
@@ -543,7 +753,7 @@ struct ForestRenderer::Impl {
         rs.polygonMode = VK_POLYGON_MODE_FILL;
         // Element quads are wound counter-clockwise seen from outside; the projection flips
         // y for Vulkan, which keeps that winding counter-clockwise on screen.
-        rs.cullMode = mesh ? VK_CULL_MODE_BACK_BIT : VK_CULL_MODE_NONE;
+        rs.cullMode = layout_kind == Vertices::Element ? VK_CULL_MODE_BACK_BIT : VK_CULL_MODE_NONE;  // leaves: both sides
         rs.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
         rs.lineWidth = 1.0f;
         VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
@@ -557,7 +767,7 @@ struct ForestRenderer::Impl {
         // the extra components.
         for (auto& b : blend) b.colorWriteMask = 0xf;
         VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
-        cb.attachmentCount = c.aux() ? 3u : 1u;
+        cb.attachmentCount = colour_attachments ? colour_attachments : (c.aux() ? 3u : 1u);
         cb.pAttachments = blend;
         VkDynamicState dyn[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
         VkPipelineDynamicStateCreateInfo dy{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
@@ -589,14 +799,20 @@ struct ForestRenderer::Impl {
         p.pass = make_pass(c);
         const bool a = c.aux();
         p.sky = make_pipeline(p.pass.get(), c, kSkyVert, kSkyVert_size, a ? kSkyFragAux : kSkyFrag,
-                              a ? kSkyFragAux_size : kSkyFrag_size, false, false);
+                              a ? kSkyFragAux_size : kSkyFrag_size, Vertices::None, false);
         p.ground = make_pipeline(p.pass.get(), c, kGroundVert, kGroundVert_size, a ? kGroundFragAux : kGroundFrag,
-                                 a ? kGroundFragAux_size : kGroundFrag_size, false, true);
+                                 a ? kGroundFragAux_size : kGroundFrag_size, Vertices::None, true);
         p.branch = make_pipeline(p.pass.get(), c, kBranchVert, kBranchVert_size, a ? kBranchFragAux : kBranchFrag,
-                                 a ? kBranchFragAux_size : kBranchFrag_size, true, true);
+                                 a ? kBranchFragAux_size : kBranchFrag_size, Vertices::Element, true);
         if (ctx.info().tessellation)
             p.branch_tess = make_pipeline(p.pass.get(), c, kBranchTessVert, kBranchTessVert_size, a ? kBranchFragAux : kBranchFrag,
-                                          a ? kBranchFragAux_size : kBranchFrag_size, true, true, true);
+                                          a ? kBranchFragAux_size : kBranchFrag_size, Vertices::Element, true, true);
+        if (leaf_index_count) {
+            p.leaves = make_pipeline(p.pass.get(), c, kLeavesVert, kLeavesVert_size, a ? kLeavesFragAux : kLeavesFrag,
+                                     a ? kLeavesFragAux_size : kLeavesFrag_size, Vertices::Leaf, true);
+            p.impostor = make_pipeline(p.pass.get(), c, kImpostorVert, kImpostorVert_size, a ? kImpostorFragAux : kImpostorFrag,
+                                       a ? kImpostorFragAux_size : kImpostorFrag_size, Vertices::None, true);
+        }
         return pipelines.emplace(c, std::move(p)).first->second;
     }
 
@@ -660,16 +876,28 @@ struct ForestRenderer::Impl {
         }
         u.bark_params = ba.params;
         u.bark_params.w = static_cast<std::uint32_t>(p.bark_diagnostic);
+        for (std::size_t i = 0; i < 16; ++i) u.leaf[i] = leaf[i];
+        // Impostor bake directions: the camera's central direction, or the directions through
+        // a 3×3 grid of points across the view (NDC ±2/3 and 0).
+        const std::uint32_t dirs = p.impostor_directions == 1 ? 1u : kMaxImpostorDirections;
+        for (std::uint32_t i = 0; i < dirs; ++i) {
+            const glm::vec2 ndc = dirs == 1 ? glm::vec2(0.0f) : glm::vec2(float(i % 3) - 1.0f, float(i / 3) - 1.0f) * (2.0f / 3.0f);
+            const glm::vec4 far_point = u.inv_view_proj * glm::vec4(ndc, 1.0f, 1.0f);
+            u.impostor_dirs[i] = glm::vec4(glm::normalize(glm::vec3(far_point) / far_point.w - p.camera.position), 0.0f);
+        }
+        u.impostor_params = glm::uvec4(dirs, model::kFoliageYawVariants, p.foliage == scene::FoliageMode::Billboard ? 1u : 0u, 0u);
+        u.cloud = glm::vec4(cloud_radius, 0.0f, 0.0f, 0.0f);
         std::memcpy(uniforms.mapped(), &u, sizeof u);
     }
 };
 
 ForestRenderer::ForestRenderer(vk::Context& ctx, const model::ElementSet& elements, const model::SpeciesLibrary& species,
-                               const texture::BarkLibrary* bark)
+                               const texture::BarkLibrary* bark, const model::Foliage* foliage)
     : ctx_(ctx), impl_(std::make_unique<Impl>(ctx)) {
     impl_->upload_meshes(elements);
     impl_->create_layout();
     impl_->upload_bark(bark);
+    impl_->upload_foliage(foliage);
     if (bark && !bark->empty()) {
         impl_->bark_names = bark->names;
         for (const auto& c : bark->configs) impl_->bark_configs.push_back(c.params);
@@ -682,6 +910,7 @@ ForestRenderer::ForestRenderer(vk::Context& ctx, const model::ElementSet& elemen
             if (first_layer < 0) throw std::invalid_argument("species '" + sp.name + "' names bark exemplar '" + sp.bark_exemplar + "', which is not loaded");
         }
         impl_->bark[i] = glm::vec4(sp.bark_colour, 0.0f);
+        impl_->leaf[i] = glm::vec4(sp.leaf_colour, 0.0f);
         impl_->species_exemplar.push_back(first_layer);
     }
     // Create and warm every pipeline of both configurations with a real draw: lavapipe
@@ -696,6 +925,11 @@ ForestRenderer::ForestRenderer(vk::Context& ctx, const model::ElementSet& elemen
         tree.instances.push_back(inst);
     }
     tree.trunk_radius_m = 0.1f;
+    for (std::uint32_t e = 0; e < elements.size(); ++e)
+        if (!elements[e].foliage_anchors.empty()) {
+            tree.foliage.push_back({e, 0, 1.0f});
+            break;
+        }
     const std::vector<model::Tree> trees{tree};
     model::FrameInstances warm;
     warm.pose(elements, {trees, placement, {}, {}, 0.0f});
@@ -709,6 +943,9 @@ ForestRenderer::ForestRenderer(vk::Context& ctx, const model::ElementSet& elemen
     for (std::uint32_t samples : {4u, 1u}) {
         p.msaa = samples;
         p.tessellate = false;
+        p.foliage = scene::FoliageMode::Geometry;
+        render(warm, p, s);
+        p.foliage = scene::FoliageMode::Impostor;
         render(warm, p, s);
         if (ctx_.info().tessellation) {
             p.tessellate = true;
@@ -739,6 +976,35 @@ model::TessellationParams default_tessellation(const vk::DeviceInfo& device) {
     t.max_level = std::min(t.max_level, static_cast<float>(device.limits.maxTessellationGenerationLevel));
     if (!device.tessellation) t.max_level = 1.0f;
     return t;
+}
+
+std::vector<std::uint16_t> ForestRenderer::read_impostor(std::uint32_t layer, std::uint32_t& size) {
+    Impl& m = *impl_;
+    size = m.impostor_size;
+    if (!m.impostor_image.get() || layer >= m.impostor_layers) throw std::invalid_argument("no such impostor layer");
+    vk::Buffer read(ctx_, VkDeviceSize(size) * size * 8, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+    ctx_.submit_and_wait([&](VkCommandBuffer cmd) {
+        VkImageMemoryBarrier b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
+        b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+        b.image = m.impostor_image.get();
+        b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, layer, 1};
+        b.oldLayout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+        b.newLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+        b.srcAccessMask = VK_ACCESS_SHADER_READ_BIT;
+        b.dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
+        vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0, nullptr, 0, nullptr, 1, &b);
+        VkBufferImageCopy r{};
+        r.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, layer, 1};
+        r.imageExtent = {size, size, 1};
+        vkCmdCopyImageToBuffer(cmd, m.impostor_image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, read.get(), 1, &r);
+        std::swap(b.oldLayout, b.newLayout);
+        b.srcAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
+        b.dstAccessMask = VK_ACCESS_SHADER_READ_BIT;
+        vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT, 0, 0, nullptr, 0, nullptr, 1, &b);
+    });
+    std::vector<std::uint16_t> out(std::size_t(size) * size * 4);
+    std::memcpy(out.data(), read.mapped(), out.size() * 2);
+    return out;
 }
 
 void ForestRenderer::prepare_bark() {
@@ -803,9 +1069,18 @@ RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const F
     m.ensure_targets(p.width, p.height, config, pipes.pass.get());
 
     auto t0 = Clock::now();
-    m.ensure_buffers(inst.size(), pal.size());
+    m.ensure_buffers(inst.size(), pal.size(), frame.foliage().size());
     if (!inst.empty()) std::memcpy(m.instances.mapped(), inst.data(), inst.size() * sizeof(model::InstanceData));
     if (!pal.empty()) std::memcpy(m.palette.mapped(), pal.data(), pal.size() * sizeof(model::JointPose));
+    const auto& clouds = frame.foliage();
+    const bool leaves = !clouds.empty() && m.leaf_index_count > 0 && p.foliage != scene::FoliageMode::None;
+    if (leaves) std::memcpy(m.clouds.mapped(), clouds.data(), clouds.size() * sizeof(model::FoliageData));
+    const bool impostors = leaves && p.foliage != scene::FoliageMode::Geometry;
+    const std::uint32_t bake_layers = (p.impostor_directions == 1 ? 1u : kMaxImpostorDirections) * model::kFoliageYawVariants;
+    if (impostors) {
+        if (p.impostor_size < 16 || p.impostor_size > 1024) throw std::invalid_argument("impostor size must be 16 to 1024 texels");
+        m.ensure_impostors(p.impostor_size, bake_layers);
+    }
     m.write_uniforms(p);
     stats.upload_ms = ms_since(t0);
 
@@ -820,6 +1095,10 @@ RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const F
     stats.triangles = 1 + 2;
     stats.tessellated_instances = 0;
     stats.patches = 0;
+    stats.foliage_clouds = leaves ? clouds.size() : 0;
+    stats.impostor_layers = impostors ? bake_layers : 0;
+    stats.foliage_triangles = !leaves ? 0 : impostors ? 2 * std::uint64_t(clouds.size()) : std::uint64_t(clouds.size()) * (m.leaf_index_count / 3);
+    if (leaves) stats.draw_calls += 1 + (impostors ? bake_layers : 0);
     const auto& plain = tessellate ? frame.far_ranges() : frame.ranges();
     const auto& near = frame.near_ranges();
     std::uint64_t plain_triangles = 0;
@@ -840,6 +1119,36 @@ RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const F
     t0 = Clock::now();
     ctx_.submit_and_wait([&](VkCommandBuffer cmd) {
         if (query) vkCmdResetQueryPool(cmd, m.stats_pool.get(), 0, 1);
+        const VkDescriptorSet sets[3] = {m.set, m.bark_arrays[std::size_t(p.bark_config)].set, m.foliage_set};
+        const std::uint32_t set_count = m.foliage_set ? 3u : 2u;
+        if (impostors) {
+            // Bake (method §6): the leaf cloud at the origin, once a direction and yaw variant.
+            VkClearValue bc[2]{};
+            bc[0].color = {{0.0f, 0.0f, 0.0f, 4.0f}};
+            bc[1].depthStencil = {1.0f, 0};
+            const VkViewport bv{0.0f, 0.0f, float(m.impostor_size), float(m.impostor_size), 0.0f, 1.0f};
+            const VkRect2D bs{{0, 0}, {m.impostor_size, m.impostor_size}};
+            VkDeviceSize zero_offset = 0;
+            VkBuffer lvb = m.leaf_vertices.get();
+            for (std::uint32_t l = 0; l < bake_layers; ++l) {
+                VkRenderPassBeginInfo bb{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
+                bb.renderPass = m.bake_pass.get();
+                bb.framebuffer = m.impostor_framebuffers[l].get();
+                bb.renderArea = bs;
+                bb.clearValueCount = 2;
+                bb.pClearValues = bc;
+                vkCmdBeginRenderPass(cmd, &bb, VK_SUBPASS_CONTENTS_INLINE);
+                vkCmdSetViewport(cmd, 0, 1, &bv);
+                vkCmdSetScissor(cmd, 0, 1, &bs);
+                vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.bake_pipeline.get());
+                vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.layout.get(), 0, set_count, sets, 0, nullptr);
+                vkCmdPushConstants(cmd, m.layout.get(), VK_SHADER_STAGE_VERTEX_BIT, 48, 4, &l);
+                vkCmdBindVertexBuffers(cmd, 0, 1, &lvb, &zero_offset);
+                vkCmdBindIndexBuffer(cmd, m.leaf_indices.get(), 0, VK_INDEX_TYPE_UINT32);
+                vkCmdDrawIndexed(cmd, m.leaf_index_count, 1, 0, 0, 0);
+                vkCmdEndRenderPass(cmd);
+            }
+        }
         VkClearValue clears[5]{};
         std::uint32_t n = 0;
         clears[n++].color = {{0.0f, 0.0f, 0.0f, 1.0f}};
@@ -860,8 +1169,7 @@ RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const F
         VkRect2D sc{{0, 0}, {p.width, p.height}};
         vkCmdSetViewport(cmd, 0, 1, &vp);
         vkCmdSetScissor(cmd, 0, 1, &sc);
-        const VkDescriptorSet sets[2] = {m.set, m.bark_arrays[std::size_t(p.bark_config)].set};
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.layout.get(), 0, 2, sets, 0, nullptr);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.layout.get(), 0, set_count, sets, 0, nullptr);
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipes.sky.get());
         vkCmdDraw(cmd, 3, 1, 0, 0);
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipes.ground.get());
@@ -897,6 +1205,19 @@ RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const F
             draw(near, true);
         }
         if (query) vkCmdEndQuery(cmd, m.stats_pool.get(), 0);
+        const auto cloud_count = static_cast<std::uint32_t>(clouds.size());
+        if (leaves && !impostors) {
+            // The reference: the leaf-cloud mesh at every anchor, one instanced draw.
+            VkBuffer lvb = m.leaf_vertices.get();
+            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipes.leaves.get());
+            vkCmdBindVertexBuffers(cmd, 0, 1, &lvb, &zero);
+            vkCmdBindIndexBuffer(cmd, m.leaf_indices.get(), 0, VK_INDEX_TYPE_UINT32);
+            vkCmdDrawIndexed(cmd, m.leaf_index_count, cloud_count, 0, 0, 0);
+        } else if (impostors) {
+            // One camera-facing quad a cloud, one draw.
+            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipes.impostor.get());
+            vkCmdDraw(cmd, 6, cloud_count, 0, 0);
+        }
         vkCmdEndRenderPass(cmd);
         VkBufferImageCopy region{};
         region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};

@@ -42,6 +42,7 @@ SceneResult render_scene(ForestRenderer& renderer, const model::ElementSet& elem
     p.tessellate = p.tess.max_level > 1.0f;
     renderer.resolve_bark(spec.bark, p);
     p.bark_diagnostic = bark_diagnostic;
+    p.foliage = spec.foliage;
     model::PoseInput input{forest.trees, forest.placements, forest.rest, {}, spec.time};
     input.wind.direction = spec.wind.direction;
     input.wind.strength = spec.wind.strength;

@@ -156,6 +156,9 @@ SceneSpec parse_scene_json(const json& input) {
 
     const std::string b = j["quality"]["batching"];
     s.batching = b == "instanced" ? Batching::Instanced : b == "per_element" ? Batching::PerElement : Batching::Auto;
+    const std::string fm = j["quality"]["foliage"];
+    s.foliage = fm == "geometry" ? FoliageMode::Geometry : fm == "billboard" ? FoliageMode::Billboard
+              : fm == "none"     ? FoliageMode::None     : FoliageMode::Impostor;
     const auto& t = j["quality"]["tessellation"];
     auto opt = [&](const char* k) { return t.contains(k) ? t[k].get<float>() : -1.0f; };
     s.tessellation.max_level = opt("max_level");

@@ -65,7 +65,7 @@ void RenderService::run() {
     std::unique_ptr<render::ForestRenderer> renderer;
     try {
         ctx = vk::Context::create({options_.device, options_.validation});
-        renderer = std::make_unique<render::ForestRenderer>(*ctx, elements_, species_, options_.bark);
+        renderer = std::make_unique<render::ForestRenderer>(*ctx, elements_, species_, options_.bark, options_.foliage);
         renderer->prepare_bark();
         std::lock_guard<std::mutex> lock(mutex_);
         device_ = ctx->info().name;

@@ -25,6 +25,7 @@ std::vector<unsigned char> encode_gif(const std::vector<render::RenderedImage>& 
 
 #include <filesystem>
 
+#include "sylva/model/leaf_cloud.h"
 #include "sylva/texture/bark_library.h"
 
 namespace sylva::image {
@@ -36,6 +37,10 @@ namespace sylva::image {
 // smaller than the largest tile.
 texture::BarkLibrary load_bark_library(const std::filesystem::path& dir, const std::filesystem::path& cache_dir,
                                        std::uint64_t cache_bytes, const std::vector<texture::WangParams>& configs);
+
+// The leaf cloud (dir/leafcloud.gltf) and its texture (dir/leaf.png, RGBA, square). Throws
+// model::AssetError / std::runtime_error naming the file.
+model::Foliage load_foliage(const std::filesystem::path& dir);
 
 // Every tile size × edge colour count a scene may ask for (texture::kBarkTileSizes ×
 // kBarkEdgeColours), the default first.

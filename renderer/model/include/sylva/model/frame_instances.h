@@ -40,6 +40,17 @@ struct JointPose {
 };
 static_assert(sizeof(JointPose) == 32);
 
+// One leaf cloud at a foliage anchor, 32 bytes, std430 (shaders/include/foliage.glsl).
+struct FoliageData {
+    glm::vec4 centre_radius{0.0f};   // world centre (xyz) and radius in metres (w)
+    std::uint32_t tree_species = 0;  // like InstanceData::tree_species
+    std::uint32_t seed = 0;          // per-cloud variety seed
+    std::uint32_t variant = 0;       // yaw variant: the cloud turned by variant · 90° about +y
+    float tint = 1.0f;               // leaf colour multiplier
+};
+static_assert(sizeof(FoliageData) == 32);
+inline constexpr std::uint32_t kFoliageYawVariants = 4;
+
 struct ElementRange {
     std::uint32_t first = 0;
     std::uint32_t count = 0;
@@ -60,6 +71,10 @@ public:
     const std::vector<InstanceData>& instances() const { return instances_; }
     const std::vector<JointPose>& palette() const { return palette_; }
     const std::vector<ElementRange>& ranges() const { return ranges_; }  // one per element
+    // Leaf clouds at the trees' foliage anchors, following the pose: each anchor moves with
+    // its element's joint, the cloud's centre pushed out along the anchor normal by half
+    // its radius (clouds hang on the branch, not around its core).
+    const std::vector<FoliageData>& foliage() const { return foliage_; }
     // Level of detail: reorders each element's run into near instances (any part nearer
     // than lod_distance to the camera: the tessellation pipeline) and far ones (the plain
     // pipeline). No allocation once the buffers have grown. lod_distance ≤ 0: all far.
@@ -80,6 +95,7 @@ private:
     std::vector<InstanceData> instances_;
     std::vector<JointPose> palette_;
     std::vector<ElementRange> ranges_;
+    std::vector<FoliageData> foliage_;
     std::vector<std::uint32_t> cursor_;
     std::vector<std::uint32_t> record_index_;
     std::vector<std::uint32_t> record_owner_;  // record → tree_base + instance

@@ -12,6 +12,7 @@
 
 #include "sylva/model/element_set.h"
 #include "sylva/model/frame_instances.h"
+#include "sylva/model/leaf_cloud.h"
 #include "sylva/model/rule_set.h"
 #include "sylva/model/tessellation.h"
 #include "sylva/texture/bark_library.h"
@@ -29,6 +30,9 @@ inline constexpr std::uint32_t kMaxImageSide = 4096;
 inline constexpr std::size_t kMaxInstancesPerFrame = (128u << 20) / sizeof(model::InstanceData);
 // The joint palette likewise: 32-byte joint poses, 4 194 304 joints per frame.
 inline constexpr std::size_t kMaxJointsPerFrame = (128u << 20) / sizeof(model::JointPose);
+
+// Leaf clouds likewise: 32-byte records, 4 194 304 a frame.
+inline constexpr std::size_t kMaxCloudsPerFrame = (128u << 20) / sizeof(model::FoliageData);
 
 struct RenderedImage {
     std::uint32_t width = 0;
@@ -54,6 +58,9 @@ struct FrameStats {
     double upload_ms = 0.0;
     double gpu_ms = 0.0;        // submit to fence (record included)
     double readback_ms = 0.0;
+    std::uint64_t foliage_clouds = 0;     // leaf clouds drawn
+    std::uint64_t foliage_triangles = 0;  // of the clouds in the frame (impostors: 2 a cloud)
+    std::uint32_t impostor_layers = 0;    // impostor textures baked this frame
 };
 
 // Diagnostics of the bark, for measuring its seams (tests/render): RandomTiles gives every
@@ -79,6 +86,12 @@ struct FrameParams {
     int bark_config = 0;
     int bark_exemplar = -1;
     BarkDiagnostic bark_diagnostic = BarkDiagnostic::None;
+    // Foliage (method §6). Impostors are baked each frame along `impostor_directions` view
+    // directions (1: the camera's central direction, as the method; 9: a 3×3 grid across
+    // the view, each cloud taking the nearest) × 4 yaw variants, `impostor_size` texels a side.
+    scene::FoliageMode foliage = scene::FoliageMode::Impostor;
+    std::uint32_t impostor_directions = 9;
+    std::uint32_t impostor_size = 128;
 };
 
 // The device's default tessellation: tessellation is costly on lavapipe (about 2·L² more
@@ -92,8 +105,10 @@ public:
     // `bark` (may be null: plain species colours; else it must outlive the renderer) is
     // uploaded as one texture array of Wang tiles with mipmaps per configuration; every
     // species' exemplar must be in it.
+    // `foliage` (may be null: no leaves drawn; else it must outlive the renderer) is the
+    // leaf-cloud mesh and leaf texture.
     ForestRenderer(vk::Context& ctx, const model::ElementSet& elements, const model::SpeciesLibrary& species,
-                   const texture::BarkLibrary* bark = nullptr);
+                   const texture::BarkLibrary* bark = nullptr, const model::Foliage* foliage = nullptr);
     ~ForestRenderer();
     ForestRenderer(const ForestRenderer&) = delete;
     ForestRenderer& operator=(const ForestRenderer&) = delete;
@@ -109,6 +124,10 @@ public:
     // The scene's `bark` choice as FrameParams fields; throws scene::SceneError naming the
     // field when the exemplar or the tile configuration is not loaded.
     void resolve_bark(const scene::SceneSpec::Bark& bark, FrameParams& params) const;
+
+    // The impostor texture of one layer (direction × 4 + yaw variant) as baked by the last
+    // frame: RGBA half floats (rgb lit colour, a depth offset; 4 where no leaf), for tests.
+    std::vector<std::uint16_t> read_impostor(std::uint32_t layer, std::uint32_t& size);
 
     // What `auto` batching means on this device.
     scene::Batching resolve(scene::Batching b) const;

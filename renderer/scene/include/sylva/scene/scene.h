@@ -20,6 +20,9 @@ inline constexpr std::uint64_t kMaxAnimationPixels = 120ull * 1280ull * 720ull;
 
 enum class OutputFormat : std::uint8_t { Unset, Png, Exr, Gif };
 enum class Batching : std::uint8_t { Instanced, PerElement, Auto };
+// How leaf clouds are drawn (method §6): depth impostors baked each view, the leaf-cloud mesh
+// itself at every anchor (the reference), flat billboards without depth, or not at all.
+enum class FoliageMode : std::uint8_t { Impostor, Geometry, Billboard, None };
 
 struct SpeciesShare {
     std::string name;
@@ -72,6 +75,7 @@ struct SceneSpec {
     std::uint32_t frames = 1;
     float fps = 12.0f;
     Batching batching = Batching::Auto;
+    FoliageMode foliage = FoliageMode::Impostor;
     struct Tessellation {  // negative: the device's default
         float max_level = -1.0f;
         float alpha = 0.75f;

@@ -35,6 +35,7 @@ struct RenderServiceOptions {
     std::size_t queue = 8;     // jobs waiting (the one being rendered not counted)
     bool validation = false;
     const texture::BarkLibrary* bark = nullptr;  // outlives the service
+    const model::Foliage* foliage = nullptr;     // outlives the service
 };
 
 class RenderService {

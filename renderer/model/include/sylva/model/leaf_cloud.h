@@ -1,0 +1,33 @@
+#pragma once
+// The leaf cloud (method §6): one modelled cluster of alpha-tested leaf quads, drawn at every
+// foliage anchor (geometry mode) or baked into depth impostors each view. Unit sized: the
+// leaves lie within a sphere of radius ~1 around the origin; an anchor scales it to metres.
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace sylva::model {
+
+struct LeafCloud {
+    std::vector<glm::vec3> positions;
+    std::vector<glm::vec3> normals;
+    std::vector<glm::vec2> uvs;        // into the leaf texture, v = 0 at the stem
+    std::vector<std::uint32_t> indices;  // triangles
+    float radius = 1.0f;                 // largest distance of a vertex from the origin
+
+    // Reads a glTF leaf cloud (one triangle mesh with normals and TEXCOORD_0) through
+    // Assimp. Throws AssetError naming the file and what is wrong.
+    static LeafCloud load(const std::filesystem::path& file);
+};
+
+// The foliage assets a renderer needs: the cloud and its leaf texture (8-bit sRGB RGBA,
+// straight alpha, square).
+struct Foliage {
+    LeafCloud cloud;
+    std::uint32_t texture_size = 0;
+    std::vector<std::uint8_t> texture_rgba8;
+};
+
+}  // namespace sylva::model

@@ -1,0 +1,39 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// The impostor texel: coverage (alpha test), lit colour × species leaf colour × tint, and
+// the stored depth offset moves the fragment off the billboard plane along the bake
+// direction, so clouds and branches hide each other as the geometry would. With flat
+// billboards (impostor_params.z) the plane's own depth is kept.
+#include "include/frame.glsl"
+#include "include/lighting.glsl"
+#include "include/foliage.glsl"
+
+layout(set = 2, binding = 1) uniform sampler2DArray impostors;
+
+layout(location = 0) in vec3 v_world;
+layout(location = 1) in vec2 v_uv;
+layout(location = 2) flat in uvec3 v_meta;
+layout(location = 3) flat in float v_tint;
+layout(location = 4) flat in uint v_layer;
+layout(location = 5) flat in vec4 v_dir;
+
+layout(location = 0) out vec4 out_colour;
+#ifdef SYLVA_AUX
+layout(location = 1) out float out_depth;
+layout(location = 2) out uint out_id;
+#endif
+
+void main() {
+    vec4 t = texture(impostors, vec3(v_uv, float(v_layer)));
+    if (t.a > 2.0) discard;  // no leaf there (cleared to 4)
+    vec3 world = v_world;
+    if (frame.impostor_params.z == 0u) world += v_dir.xyz * (t.a * v_dir.w);
+    vec4 clip = frame.view_proj * vec4(world, 1.0);
+    gl_FragDepth = clip.z / clip.w;
+    vec3 c = t.rgb * frame.leaf[min(v_meta.z, 15u)].rgb * v_tint;
+    out_colour = vec4(apply_haze(c, world), 1.0);
+#ifdef SYLVA_AUX
+    out_depth = length(world - frame.camera_pos.xyz);
+    out_id = v_meta.x | 0x80000000u;
+#endif
+}

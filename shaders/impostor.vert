@@ -1,0 +1,41 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// 2.5D impostors (method §6): one camera-facing quad per leaf cloud, all in one draw (6
+// vertices an instance). Each cloud takes the bake direction nearest to the direction from
+// the eye to it (beyond the method: a wide view sees clouds from different directions), and
+// its quad lies across that direction.
+#include "include/frame.glsl"
+#include "include/lighting.glsl"
+#include "include/foliage.glsl"
+
+layout(location = 0) out vec3 v_world;       // on the billboard plane
+layout(location = 1) out vec2 v_uv;
+layout(location = 2) flat out uvec3 v_meta;  // tree, seed, species
+layout(location = 3) flat out float v_tint;
+layout(location = 4) flat out uint v_layer;
+layout(location = 5) flat out vec4 v_dir;    // xyz bake direction, w metres per offset unit
+
+void main() {
+    Cloud c = clouds[gl_InstanceIndex];
+    vec3 to_cloud = normalize(c.centre_radius.xyz - frame.camera_pos.xyz);
+    uint best = 0u;
+    float best_dot = -2.0;
+    for (uint i = 0u; i < frame.impostor_params.x; ++i) {
+        float k = dot(frame.impostor_dirs[i].xyz, to_cloud);
+        if (k > best_dot) { best_dot = k; best = i; }
+    }
+    vec3 d = frame.impostor_dirs[best].xyz;
+    vec3 right, up;
+    impostor_basis(d, right, up);
+    const vec2 corners[6] = vec2[](vec2(-1, -1), vec2(1, -1), vec2(1, 1), vec2(-1, -1), vec2(1, 1), vec2(-1, 1));
+    vec2 k = corners[gl_VertexIndex];
+    float half_size = c.centre_radius.w * frame.cloud.x;
+    v_world = c.centre_radius.xyz + (k.x * right + k.y * up) * half_size;
+    v_uv = k * 0.5 + 0.5;
+    v_uv.y = 1.0 - v_uv.y;  // texture row 0 is the top (bake y up → framebuffer row 0)
+    v_meta = uvec3(c.meta.x & 0xffffffu, c.meta.y, c.meta.x >> 24);
+    v_tint = uintBitsToFloat(c.meta.w);
+    v_layer = best * frame.impostor_params.y + c.meta.z;
+    v_dir = vec4(d, half_size);
+    gl_Position = frame.view_proj * vec4(v_world, 1.0);
+}

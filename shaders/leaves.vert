@@ -1,0 +1,54 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// The leaf-cloud mesh instanced at every foliage anchor (quality.foliage = geometry), and
+// the same mesh at the origin for the impostor bake (SYLVA_BAKE: orthographic, along one
+// bucket direction, turned by one yaw variant; push constant = layer).
+#include "include/frame.glsl"
+#include "include/lighting.glsl"
+#include "include/foliage.glsl"
+
+layout(location = 0) in vec3 in_pos;
+layout(location = 1) in vec3 in_normal;
+layout(location = 2) in vec2 in_uv;
+
+layout(location = 0) out vec3 v_world;
+layout(location = 1) out vec3 v_normal;
+layout(location = 2) out vec2 v_uv;
+layout(location = 3) flat out uvec3 v_meta;  // tree, seed, species
+layout(location = 4) flat out float v_tint;
+layout(location = 5) out float v_offset;     // bake: depth along the bake direction, in cloud radii
+layout(location = 6) flat out vec3 v_dir;    // bake: the bake direction
+
+#ifdef SYLVA_BAKE
+layout(push_constant) uniform Bake { layout(offset = 48) uint layer; } bake;
+#endif
+
+void main() {
+#ifdef SYLVA_BAKE
+    uint variant = bake.layer % frame.impostor_params.y;
+    vec3 d = frame.impostor_dirs[bake.layer / frame.impostor_params.y].xyz;
+    vec3 right, up;
+    impostor_basis(d, right, up);
+    vec3 p = rotate_y(in_pos, float(variant) * kYawStep);
+    float R = frame.cloud.x;
+    v_world = p;
+    v_normal = rotate_y(in_normal, float(variant) * kYawStep);
+    v_offset = dot(p, d) / R;
+    // Orthographic: x right, y up (Vulkan's y points down), depth across [−R, R] along d.
+    gl_Position = vec4(dot(p, right) / R, -dot(p, up) / R, 0.5 + 0.5 * v_offset, 1.0);
+    v_meta = uvec3(0u);
+    v_tint = 1.0;
+    v_dir = d;
+#else
+    Cloud c = clouds[gl_InstanceIndex];
+    vec3 p = rotate_y(in_pos, float(c.meta.z) * kYawStep);
+    v_world = c.centre_radius.xyz + p * c.centre_radius.w;
+    v_normal = rotate_y(in_normal, float(c.meta.z) * kYawStep);
+    v_meta = uvec3(c.meta.x & 0xffffffu, c.meta.y, c.meta.x >> 24);
+    v_tint = uintBitsToFloat(c.meta.w);
+    v_offset = 0.0;
+    v_dir = vec3(0.0);
+    gl_Position = frame.view_proj * vec4(v_world, 1.0);
+#endif
+    v_uv = in_uv;
+}
