@@ -98,6 +98,8 @@ int cmd_render(const Assets& assets, const RenderOptions& opt, std::ostream& out
         << "batching    " << s.batching << ", " << s.draw_calls << " draw calls, " << s.triangles << " triangles\n"
         << "tessellated " << s.tessellated_instances << " instances, " << s.patches << " patches, " << s.primitives
         << " primitives" << (s.primitives_measured ? " (pipeline statistics)" : " (CPU estimate)") << "\n"
+        << "foliage     " << s.foliage_clouds << " leaf clouds, " << s.foliage_triangles << " triangles, "
+        << s.impostor_layers << " impostor layers baked\n"
         << "time        grow " << r.timings.grow_ms << " ms, pose " << r.timings.pose_ms << " ms, upload "
         << s.upload_ms << " ms, render " << s.gpu_ms << " ms, readback " << s.readback_ms << " ms\n"
         << "frame       " << r.timings.frame_ms << " ms (pose + upload + draw, mean)\n";

@@ -233,6 +233,8 @@ void HttpServer::routes() {
                   {"draw_calls", r.stats.draw_calls}, {"triangles", r.stats.triangles},
                   {"tessellated_instances", r.stats.tessellated_instances}, {"patches", r.stats.patches},
                   {"primitives", r.stats.primitives}, {"primitives_measured", r.stats.primitives_measured},
+                  {"foliage_clouds", r.stats.foliage_clouds}, {"foliage_triangles", r.stats.foliage_triangles},
+                  {"impostor_layers", r.stats.impostor_layers},
                   {"frame_ms", frame_ms}, {"fps", frame_ms > 0 ? 1000.0 / frame_ms : 0.0}, {"frames", r.frames.size()},
                   {"timings_ms", {{"parse", ms(t0, t_parsed)}, {"queue", out.queue_ms}, {"grow", r.timings.grow_ms},
                                   {"pose", r.timings.pose_ms}, {"upload", r.stats.upload_ms}, {"render", r.stats.gpu_ms},

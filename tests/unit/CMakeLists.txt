@@ -6,6 +6,7 @@ add_executable(sylva_unit_tests
   test_element_rules.cpp
   test_rule_set.cpp
   test_growth.cpp
+  test_foliage.cpp
   test_forest.cpp
   test_export.cpp
   test_scene.cpp

@@ -159,3 +159,25 @@ TEST(Scene, AutomaticCameraLooksAtTheForest) {
     EXPECT_GT(p.z / p.w, 0.0f);
     EXPECT_LT(p.z / p.w, 1.0f);
 }
+
+TEST(Scene, FoliageModeAndBarkChoice) {
+    const auto d = scene::parse_scene("{}");
+    EXPECT_EQ(d.foliage, scene::FoliageMode::Impostor);
+    EXPECT_TRUE(d.bark.exemplar.empty());
+    EXPECT_EQ(d.bark.tile_size, 0);
+    EXPECT_EQ(d.bark.edge_colours, 0);
+    EXPECT_EQ(scene::parse_scene(R"({"quality": {"foliage": "geometry"}})").foliage, scene::FoliageMode::Geometry);
+    EXPECT_EQ(scene::parse_scene(R"({"quality": {"foliage": "billboard"}})").foliage, scene::FoliageMode::Billboard);
+    EXPECT_EQ(scene::parse_scene(R"({"quality": {"foliage": "none"}})").foliage, scene::FoliageMode::None);
+    expect_refused(R"({"quality": {"foliage": "sprites"}})", "/quality/foliage", "impostor");
+    const auto b = scene::parse_scene(R"({"bark": {"exemplar": "plated", "tile_size": 128, "edge_colors": 3}})");
+    EXPECT_EQ(b.bark.exemplar, "plated");
+    EXPECT_EQ(b.bark.tile_size, 128);
+    EXPECT_EQ(b.bark.edge_colours, 3);
+    // Names only: nothing that could leave the assets folder.
+    expect_refused(R"({"bark": {"exemplar": "../../etc/passwd"}})", "/bark/exemplar", "");
+    expect_refused(R"({"bark": {"exemplar": "/tmp/x"}})", "/bark/exemplar", "");
+    expect_refused(R"({"bark": {"tile_size": 100}})", "/bark/tile_size", "32");
+    expect_refused(R"({"bark": {"edge_colors": 5}})", "/bark/edge_colors", "");
+    expect_refused(R"({"bark": {"exemplar": "plated", "size": 3}})", "/bark/size", "");
+}
