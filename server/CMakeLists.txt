@@ -18,9 +18,9 @@ target_compile_definitions(sylva_http PRIVATE SYLVA_VERSION="${PROJECT_VERSION}"
 sylva_target_defaults(sylva_http)
 
 # The `sylva` executable: subcommands over the plain functions of the libraries.
-add_library(sylva_app STATIC cli/assets.cpp cli/commands.cpp cli/render_command.cpp cli/serve_command.cpp)
+add_library(sylva_app STATIC cli/assets.cpp cli/commands.cpp cli/render_command.cpp cli/serve_command.cpp cli/bench_command.cpp)
 target_include_directories(sylva_app PUBLIC cli)
-target_link_libraries(sylva_app PUBLIC sylva::model sylva::scene sylva::render sylva::image sylva_http
+target_link_libraries(sylva_app PUBLIC sylva::model sylva::scene sylva::render sylva::image sylva::bench sylva_http
   PRIVATE spdlog::spdlog)
 target_compile_definitions(sylva_app PRIVATE SYLVA_DEFAULT_ASSETS_DIR="${SYLVA_ASSETS_DIR}"
   PUBLIC SYLVA_VERSION="${PROJECT_VERSION}")

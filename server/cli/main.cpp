@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "assets.h"
+#include "bench_command.h"
 #include "commands.h"
 #include "render_command.h"
 #include "serve_command.h"
@@ -60,6 +61,22 @@ int main(int argc, char** argv) {
     health_cmd->add_option("--host", health_host)->capture_default_str();
     health_cmd->add_option("--port", health_port, "port (default $SYLVA_PORT, else 8080)")->capture_default_str();
 
+    sylva::app::BenchCommandOptions bench;
+    CLI::App* bench_cmd = app.add_subcommand("bench", "measure FPS against tree count (the paper's table) on this device");
+    bench_cmd->add_option("--counts", bench.counts, "tree counts, one row each")->capture_default_str()->delimiter(',');
+    bench_cmd->add_option("--frames", bench.frames, "timed frames a row")->capture_default_str();
+    bench_cmd->add_option("--width", bench.width)->capture_default_str();
+    bench_cmd->add_option("--height", bench.height)->capture_default_str();
+    bench_cmd->add_option("--foliage", bench.foliage, "impostor, geometry, billboard or none")->capture_default_str();
+    bench_cmd->add_option("--batching", bench.batching, "auto, instanced or per_element")->capture_default_str();
+    bench_cmd->add_flag("--ablations", bench.ablations, "also per_element, instanced, no_lod and foliage_geometry, with ratios");
+    bench_cmd->add_option("--no-lod-max-trees", bench.no_lod_max_trees, "largest count the no-LOD rows and the SSIM check run at (default 10 on CPU devices, 1000 on GPUs)");
+    bench_cmd->add_option("--time-budget", bench.time_budget_s, "seconds; rows not started in time are reported as not reached")->capture_default_str();
+    bench_cmd->add_option("--json", bench.json, "write the JSON report here (- for standard output)");
+    bench_cmd->add_option("--markdown", bench.markdown, "write the markdown table here");
+    bench_cmd->add_option("--svg", bench.svg, "write the FPS plot here");
+    bench_cmd->add_option("--device", bench.device, "Vulkan device: name substring or index");
+
     bool schema_markdown = false;
     CLI::App* schema_cmd = app.add_subcommand("schema", "print the scene schema (JSON Schema), or its reference as Markdown");
     schema_cmd->add_flag("--markdown", schema_markdown, "the generated reference (docs/scene.md)");
@@ -81,6 +98,7 @@ int main(int argc, char** argv) {
         if (export_cmd->parsed()) return sylva::app::cmd_export(assets, grow, out_file, std::cout);
         if (species_cmd->parsed()) return sylva::app::cmd_species(assets, std::cout);
         if (render_cmd->parsed()) return sylva::app::cmd_render(assets, render, std::cout);
+        if (bench_cmd->parsed()) return sylva::app::cmd_bench(assets, bench, std::cout);
         if (serve_cmd->parsed()) {
             std::vector<std::string> given;
             for (const char* f : {"--host", "--port", "--metrics-port", "--workers", "--queue", "--max-body", "--request-timeout"})

@@ -123,6 +123,7 @@ struct ForestRenderer::Impl {
     Targets targets;
     std::array<glm::vec4, 16> bark{};
     vk::Unique<VkQueryPool> stats_pool;  // pipeline statistics: clipping invocations, patches
+    vk::Unique<VkQueryPool> time_pool;   // timestamps: frame start, after the bake, frame end
     vk::Buffer quads;                    // QuadData of every element
     std::vector<std::uint32_t> quad_base;  // first quad of each element
     // Per bark configuration (tile size × edge colours): the Wang tiles of every exemplar
@@ -169,6 +170,14 @@ struct ForestRenderer::Impl {
             VkQueryPool pool_handle;
             vk::check(vkCreateQueryPool(ctx.device(), &qi, nullptr, &pool_handle), "vkCreateQueryPool");
             stats_pool = {ctx.device(), pool_handle, vkDestroyQueryPool};
+        }
+        if (ctx.info().limits.timestampComputeAndGraphics) {
+            VkQueryPoolCreateInfo qi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+            qi.queryType = VK_QUERY_TYPE_TIMESTAMP;
+            qi.queryCount = 3;
+            VkQueryPool pool_handle;
+            vk::check(vkCreateQueryPool(ctx.device(), &qi, nullptr, &pool_handle), "vkCreateQueryPool");
+            time_pool = {ctx.device(), pool_handle, vkDestroyQueryPool};
         }
     }
 
@@ -1117,8 +1126,15 @@ RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const F
 
     Targets& t = m.targets;
     t0 = Clock::now();
+    const bool timed = static_cast<bool>(m.time_pool);
+    double record_ms = 0.0;
     ctx_.submit_and_wait([&](VkCommandBuffer cmd) {
+        const auto record_start = Clock::now();
         if (query) vkCmdResetQueryPool(cmd, m.stats_pool.get(), 0, 1);
+        if (timed) {
+            vkCmdResetQueryPool(cmd, m.time_pool.get(), 0, 3);
+            vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, m.time_pool.get(), 0);
+        }
         const VkDescriptorSet sets[3] = {m.set, m.bark_arrays[std::size_t(p.bark_config)].set, m.foliage_set};
         const std::uint32_t set_count = m.foliage_set ? 3u : 2u;
         if (impostors) {
@@ -1149,6 +1165,7 @@ RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const F
                 vkCmdEndRenderPass(cmd);
             }
         }
+        if (timed) vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, m.time_pool.get(), 1);
         VkClearValue clears[5]{};
         std::uint32_t n = 0;
         clears[n++].color = {{0.0f, 0.0f, 0.0f, 1.0f}};
@@ -1219,21 +1236,37 @@ RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const F
             vkCmdDraw(cmd, 6, cloud_count, 0, 0);
         }
         vkCmdEndRenderPass(cmd);
-        VkBufferImageCopy region{};
-        region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-        region.imageExtent = {p.width, p.height, 1};
-        vkCmdCopyImageToBuffer(cmd, config.aux() ? t.colour.get() : t.resolve.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                               t.colour_read.get(), 1, &region);
-        if (config.aux()) {
-            vkCmdCopyImageToBuffer(cmd, t.distance.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, t.distance_read.get(), 1, &region);
-            vkCmdCopyImageToBuffer(cmd, t.id.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, t.id_read.get(), 1, &region);
+        if (p.readback) {
+            VkBufferImageCopy region{};
+            region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+            region.imageExtent = {p.width, p.height, 1};
+            vkCmdCopyImageToBuffer(cmd, config.aux() ? t.colour.get() : t.resolve.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                                   t.colour_read.get(), 1, &region);
+            if (config.aux()) {
+                vkCmdCopyImageToBuffer(cmd, t.distance.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, t.distance_read.get(), 1, &region);
+                vkCmdCopyImageToBuffer(cmd, t.id.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, t.id_read.get(), 1, &region);
+            }
+            VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+            mb.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+            mb.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+            vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
         }
-        VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
-        mb.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
-        mb.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
-        vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
+        if (timed) vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, m.time_pool.get(), 2);
+        record_ms = ms_since(record_start);
     });
     stats.gpu_ms = ms_since(t0);
+    stats.record_ms = record_ms;
+    stats.wait_ms = stats.gpu_ms - record_ms;
+    stats.device_ms = stats.bake_device_ms = -1.0;
+    if (timed) {
+        std::uint64_t ts[3] = {0, 0, 0};
+        if (vkGetQueryPoolResults(ctx_.device(), m.time_pool.get(), 0, 3, sizeof ts, ts, sizeof(std::uint64_t),
+                                  VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT) == VK_SUCCESS) {
+            const double period_ms = double(ctx_.info().limits.timestampPeriod) * 1e-6;
+            stats.device_ms = double(ts[2] - ts[0]) * period_ms;
+            stats.bake_device_ms = double(ts[1] - ts[0]) * period_ms;
+        }
+    }
     if (query) {
         std::uint64_t results[2] = {0, 0};
         const std::uint32_t n = ctx_.info().tessellation ? 2u : 1u;
@@ -1253,6 +1286,10 @@ RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const F
 
     t0 = Clock::now();
     RenderedImage img;
+    if (!p.readback) {
+        stats.readback_ms = 0.0;
+        return img;
+    }
     img.width = p.width;
     img.height = p.height;
     const std::size_t px = std::size_t(p.width) * p.height;

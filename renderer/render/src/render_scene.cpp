@@ -4,19 +4,7 @@
 
 namespace sylva::render {
 
-SceneResult render_scene(ForestRenderer& renderer, const model::ElementSet& elements,
-                         const model::SpeciesLibrary& species, const scene::SceneSpec& spec,
-                         BarkDiagnostic bark_diagnostic) {
-    using Clock = std::chrono::steady_clock;
-    SceneResult out;
-    auto t0 = Clock::now();
-    const scene::Forest forest = scene::build_forest(spec, elements, species);
-    out.timings.grow_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-    if (forest.elements > kMaxInstancesPerFrame || forest.joints > kMaxJointsPerFrame)
-        throw scene::SceneError("/forest/trees", "the forest has " + std::to_string(forest.elements) + " elements and " +
-                                                     std::to_string(forest.joints) + " joints, more than the " +
-                                                     std::to_string(kMaxInstancesPerFrame) + " and " +
-                                                     std::to_string(kMaxJointsPerFrame) + " one frame can draw; plant fewer trees");
+FrameParams frame_params(const ForestRenderer& renderer, const scene::SceneSpec& spec) {
     FrameParams p;
     p.light = spec.light;
     p.width = spec.image.width;
@@ -41,8 +29,25 @@ SceneResult render_scene(ForestRenderer& renderer, const model::ElementSet& elem
     if (st.lod_distance >= 0.0f) p.tess.lod_distance = st.lod_distance;
     p.tessellate = p.tess.max_level > 1.0f;
     renderer.resolve_bark(spec.bark, p);
-    p.bark_diagnostic = bark_diagnostic;
     p.foliage = spec.foliage;
+    return p;
+}
+
+SceneResult render_scene(ForestRenderer& renderer, const model::ElementSet& elements,
+                         const model::SpeciesLibrary& species, const scene::SceneSpec& spec,
+                         BarkDiagnostic bark_diagnostic) {
+    using Clock = std::chrono::steady_clock;
+    SceneResult out;
+    auto t0 = Clock::now();
+    const scene::Forest forest = scene::build_forest(spec, elements, species);
+    out.timings.grow_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    if (forest.elements > kMaxInstancesPerFrame || forest.joints > kMaxJointsPerFrame)
+        throw scene::SceneError("/forest/trees", "the forest has " + std::to_string(forest.elements) + " elements and " +
+                                                     std::to_string(forest.joints) + " joints, more than the " +
+                                                     std::to_string(kMaxInstancesPerFrame) + " and " +
+                                                     std::to_string(kMaxJointsPerFrame) + " one frame can draw; plant fewer trees");
+    FrameParams p = frame_params(renderer, spec);
+    p.bark_diagnostic = bark_diagnostic;
     model::PoseInput input{forest.trees, forest.placements, forest.rest, {}, spec.time};
     input.wind.direction = spec.wind.direction;
     input.wind.strength = spec.wind.strength;

@@ -57,6 +57,10 @@ struct FrameStats {
     std::uint64_t mesh_bytes = 0;      // vertex + index buffers of the element meshes
     double upload_ms = 0.0;
     double gpu_ms = 0.0;        // submit to fence (record included)
+    double record_ms = 0.0;     // recording the command buffer (CPU)
+    double wait_ms = 0.0;       // submit and fence wait (CPU wall)
+    double device_ms = -1.0;    // the frame's commands on the device (timestamp queries); −1 unsupported
+    double bake_device_ms = -1.0;  // of which the impostor bake
     double readback_ms = 0.0;
     std::uint64_t foliage_clouds = 0;     // leaf clouds drawn
     std::uint64_t foliage_triangles = 0;  // of the clouds in the frame (impostors: 2 a cloud)
@@ -92,6 +96,9 @@ struct FrameParams {
     scene::FoliageMode foliage = scene::FoliageMode::Impostor;
     std::uint32_t impostor_directions = 9;
     std::uint32_t impostor_size = 128;
+    // Copy the frame back into RenderedImage (off in a benchmark's steady-state loop: the
+    // image then stays on the device and render() returns an empty image).
+    bool readback = true;
 };
 
 // The device's default tessellation: tessellation is costly on lavapipe (about 2·L² more
@@ -132,6 +139,7 @@ public:
     // What `auto` batching means on this device.
     scene::Batching resolve(scene::Batching b) const;
     vk::Context& context() { return ctx_; }
+    const vk::Context& context() const { return ctx_; }
 
 private:
     struct Impl;

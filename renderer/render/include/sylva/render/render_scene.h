@@ -20,6 +20,11 @@ struct SceneResult {
     std::uint64_t elements = 0;
 };
 
+// The frame parameters of a scene (size, light, batching, tessellation over the device's
+// defaults, bark, foliage); the camera is set per forest. Throws scene::SceneError for a
+// tessellation level over the device's limit or bark that is not loaded.
+FrameParams frame_params(const ForestRenderer& renderer, const scene::SceneSpec& spec);
+
 // Throws scene::SceneError (unknown species, area too small, too many instances),
 // vk::VulkanError.
 SceneResult render_scene(ForestRenderer& renderer, const model::ElementSet& elements,

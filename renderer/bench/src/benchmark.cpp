@@ -1,0 +1,269 @@
+#include "sylva/bench/benchmark.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+
+#include "sylva/image/encode.h"
+#include "sylva/model/frame_instances.h"
+#include "sylva/render/render_scene.h"
+#include "sylva/scene/forest_builder.h"
+
+#ifndef SYLVA_BUILD_TYPE
+#define SYLVA_BUILD_TYPE "unknown"
+#endif
+
+namespace sylva::bench {
+
+const char* revision();  // generated at build time (cmake/SylvaRevision.cmake)
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+
+std::string cpu_model() {
+    std::ifstream in("/proc/cpuinfo");
+    std::string line;
+    while (std::getline(in, line))
+        if (line.rfind("model name", 0) == 0) {
+            const auto p = line.find(':');
+            return p == std::string::npos ? line : line.substr(p + 2);
+        }
+    return "unknown";
+}
+
+double percentile(std::vector<double> v, double q) {
+    if (v.empty()) return 0.0;
+    std::sort(v.begin(), v.end());
+    const double pos = q * double(v.size() - 1);
+    const auto lo = static_cast<std::size_t>(std::floor(pos));
+    const auto hi = std::min(v.size() - 1, lo + 1);
+    return v[lo] + (v[hi] - v[lo]) * (pos - double(lo));
+}
+
+// The row's scene: the documented fixed rule (benchmark.h).
+scene::SceneSpec row_scene(std::uint32_t trees, const Options& o, const Variant& v) {
+    scene::SceneSpec s = scene::parse_scene("{}");
+    s.seed = 1;
+    s.forest.trees = trees;
+    s.forest.spacing_m = 5.0f;
+    // A square of 1.6 · √N · 5 m a side (at least 20 m): Poisson-disk planting at 5 m fills
+    // about 40 % of it.
+    s.forest.has_area = true;
+    s.forest.width_m = s.forest.depth_m = std::max(20.0f, 1.6f * std::sqrt(float(trees)) * 5.0f);
+    s.wind.strength = 4.0f;
+    s.wind.gustiness = 0.5f;
+    s.image.width = o.width;
+    s.image.height = o.height;
+    s.image.msaa = 1;
+    s.batching = v.batching;
+    s.foliage = v.foliage;
+    return s;
+}
+
+}  // namespace
+
+Report run(render::ForestRenderer& renderer, const model::ElementSet& elements, const model::SpeciesLibrary& species,
+           const Options& o, const std::function<void(const VariantResult&, const Row&)>& progress) {
+    const auto start = Clock::now();
+    const auto& info = renderer.context().info();
+    Report rep;
+    rep.device = info.name;
+    rep.driver = info.driver;
+    rep.device_type = info.type;
+    rep.cpu = cpu_model();
+    const char* lp = std::getenv("LP_NUM_THREADS");
+    rep.lp_num_threads = lp ? lp : "";
+    rep.build_type = SYLVA_BUILD_TYPE;
+    rep.revision = revision();
+    rep.width = o.width;
+    rep.height = o.height;
+    rep.frames = o.frames;
+    rep.time_budget_s = o.time_budget_s;
+    rep.auto_batching = renderer.resolve(scene::Batching::Auto) == scene::Batching::Instanced ? "instanced" : "per_element";
+    const std::uint32_t no_lod_max = o.no_lod_max_trees ? o.no_lod_max_trees : (info.is_cpu ? 10u : 1000u);
+
+    std::vector<Variant> variants;
+    Variant def;
+    def.batching = o.batching;
+    def.foliage = o.foliage;
+    variants.push_back(def);
+    if (o.ablations) {
+        Variant v = def;
+        v.name = "per_element";
+        v.batching = scene::Batching::PerElement;
+        variants.push_back(v);
+        v.name = "instanced";
+        v.batching = scene::Batching::Instanced;
+        variants.push_back(v);
+        v = def;
+        v.name = "no_lod";
+        v.no_lod = true;
+        variants.push_back(v);
+        v = def;
+        v.name = "foliage_geometry";
+        v.foliage = scene::FoliageMode::Geometry;
+        variants.push_back(v);
+    }
+    const double budget_ms = o.time_budget_s * 1000.0;
+    auto out_of_time = [&] { return ms(start, Clock::now()) > budget_ms; };
+
+    // Rows in order of tree count, variants interleaved, so a short budget still measures
+    // every variant on the small counts.
+    rep.variants.resize(variants.size());
+    for (std::size_t vi = 0; vi < variants.size(); ++vi) rep.variants[vi].variant = variants[vi];
+    model::FrameInstances frame;
+    for (const std::uint32_t trees : o.counts) {
+        for (std::size_t vi = 0; vi < variants.size(); ++vi) {
+            const Variant& v = variants[vi];
+            Row row;
+            row.trees = trees;
+            if (v.no_lod && trees > no_lod_max) continue;  // not measured: minutes a frame
+            if (out_of_time()) {
+                rep.variants[vi].rows.push_back(row);
+                if (progress) progress(rep.variants[vi], row);
+                continue;
+            }
+            const scene::SceneSpec spec = row_scene(trees, o, v);
+            const scene::Forest forest = scene::build_forest(spec, elements, species);
+            render::FrameParams p = render::frame_params(renderer, spec);
+            if (v.no_lod) {
+                p.tess = render::default_tessellation(info);
+                p.tess.full_detail_distance = 1e9f;
+                p.tess.lod_distance = 1e9f;
+                p.tessellate = p.tess.max_level > 1.0f;
+            }
+            model::PoseInput input{forest.trees, forest.placements, forest.rest, {}, 0.0f};
+            input.wind.direction = spec.wind.direction;
+            input.wind.strength = spec.wind.strength;
+            input.wind.gustiness = spec.wind.gustiness;
+            input.wind.turbulence = spec.wind.turbulence;
+            frame.pose(elements, input);
+            p.camera = scene::resolve_camera(spec, frame.bounds_min(), frame.bounds_max());
+            p.readback = false;
+            render::FrameStats stats;
+            std::vector<double> frame_ms;
+            frame_ms.reserve(o.frames);
+            double pose = 0, upload = 0, record = 0, wait = 0, device = 0, bake = 0;
+            bool have_device = true;
+            const std::uint32_t warmup = 2;
+            Clock::time_point loop_start;
+            std::uint32_t timed = 0;
+            for (std::uint32_t f = 0; f < warmup + o.frames; ++f) {
+                if (f == warmup) loop_start = Clock::now();
+                const auto t0 = Clock::now();
+                input.time = float(f) / 30.0f;
+                frame.pose(elements, input);
+                if (p.tessellate) frame.split_lod(elements, p.camera.position, p.tess.lod_distance);
+                const auto t1 = Clock::now();
+                renderer.render(frame, p, stats);
+                const auto t2 = Clock::now();
+                if (f < warmup) continue;
+                ++timed;
+                frame_ms.push_back(ms(t0, t2));
+                pose += ms(t0, t1);
+                upload += stats.upload_ms;
+                record += stats.record_ms;
+                wait += stats.wait_ms;
+                if (stats.device_ms < 0) have_device = false;
+                device += stats.device_ms;
+                bake += stats.bake_device_ms;
+                if (out_of_time()) break;  // keep what was measured, at least one frame
+            }
+            const double loop_ms = ms(loop_start, Clock::now());
+            row.reached = true;
+            row.frames = timed;
+            row.elements = forest.elements;
+            row.instances = stats.instances;
+            row.draw_calls = stats.draw_calls;
+            row.patches = stats.patches;
+            row.primitives = stats.primitives;
+            row.clouds = stats.foliage_clouds;
+            row.foliage_triangles = stats.foliage_triangles;
+            row.fps = loop_ms > 0 ? 1000.0 * timed / loop_ms : 0.0;
+            double sum = 0;
+            for (double x : frame_ms) sum += x;
+            row.frame_ms_mean = timed ? sum / timed : 0;
+            row.frame_ms_p50 = percentile(frame_ms, 0.5);
+            row.frame_ms_p95 = percentile(frame_ms, 0.95);
+            const double n = timed ? double(timed) : 1.0;
+            row.pose_ms = pose / n;
+            row.upload_ms = upload / n;
+            row.record_ms = record / n;
+            row.wait_ms = wait / n;
+            row.device_ms = have_device ? device / n : -1.0;
+            row.bake_device_ms = have_device ? bake / n : -1.0;
+            // Readback and encode, once, apart from the loop; and the image-quality check
+            // of the default against the no-LOD frame of the same forest at t = 0.
+            input.time = 0.0f;
+            frame.pose(elements, input);
+            if (p.tessellate) frame.split_lod(elements, p.camera.position, p.tess.lod_distance);
+            p.readback = true;
+            const auto t0 = Clock::now();
+            const auto img = renderer.render(frame, p, stats);
+            row.readback_ms = stats.readback_ms;
+            const auto t1 = Clock::now();
+            (void)image::encode_png(img, spec.image.exposure);
+            row.encode_ms = ms(t1, Clock::now());
+            (void)t0;
+            if (vi == 0 && trees <= no_lod_max && !out_of_time()) {
+                render::FrameParams q = p;
+                q.tess = render::default_tessellation(info);
+                q.tess.full_detail_distance = 1e9f;
+                q.tess.lod_distance = 1e9f;
+                q.tessellate = q.tess.max_level > 1.0f;
+                frame.pose(elements, input);
+                if (q.tessellate) frame.split_lod(elements, q.camera.position, q.tess.lod_distance);
+                const auto full = renderer.render(frame, q, stats);
+                row.ssim = ssim(image::to_srgb8(img, spec.image.exposure), image::to_srgb8(full, spec.image.exposure), img.width,
+                                img.height);
+            }
+            rep.variants[vi].rows.push_back(row);
+            if (progress) progress(rep.variants[vi], row);
+        }
+    }
+    rep.elapsed_s = ms(start, Clock::now()) / 1000.0;
+    return rep;
+}
+
+double ssim(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b, std::uint32_t w, std::uint32_t h) {
+    auto luma = [&](const std::vector<std::uint8_t>& img, std::size_t i) {
+        return (0.2126 * img[4 * i] + 0.7152 * img[4 * i + 1] + 0.0722 * img[4 * i + 2]) / 255.0;
+    };
+    constexpr double c1 = 0.01 * 0.01, c2 = 0.03 * 0.03;
+    constexpr std::uint32_t k = 8;
+    double total = 0.0;
+    std::size_t windows = 0;
+    for (std::uint32_t y0 = 0; y0 + k <= h; y0 += k / 2)
+        for (std::uint32_t x0 = 0; x0 + k <= w; x0 += k / 2) {
+            double ma = 0, mb = 0;
+            for (std::uint32_t y = y0; y < y0 + k; ++y)
+                for (std::uint32_t x = x0; x < x0 + k; ++x) {
+                    const std::size_t i = std::size_t(y) * w + x;
+                    ma += luma(a, i);
+                    mb += luma(b, i);
+                }
+            ma /= k * k;
+            mb /= k * k;
+            double va = 0, vb = 0, cov = 0;
+            for (std::uint32_t y = y0; y < y0 + k; ++y)
+                for (std::uint32_t x = x0; x < x0 + k; ++x) {
+                    const std::size_t i = std::size_t(y) * w + x;
+                    const double da = luma(a, i) - ma, db = luma(b, i) - mb;
+                    va += da * da;
+                    vb += db * db;
+                    cov += da * db;
+                }
+            va /= k * k - 1;
+            vb /= k * k - 1;
+            cov /= k * k - 1;
+            total += ((2 * ma * mb + c1) * (2 * cov + c2)) / ((ma * ma + mb * mb + c1) * (va + vb + c2));
+            ++windows;
+        }
+    return windows ? total / double(windows) : 1.0;
+}
+
+}  // namespace sylva::bench

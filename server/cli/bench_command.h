@@ -1,0 +1,26 @@
+#pragma once
+// `sylva bench`: the benchmark table (sylva::bench) on this machine's device.
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "assets.h"
+
+namespace sylva::app {
+
+struct BenchCommandOptions {
+    std::vector<std::uint32_t> counts{1, 10, 50, 100, 250, 500, 1000};
+    std::uint32_t frames = 20;
+    std::uint32_t width = 1280, height = 720;
+    std::string foliage = "impostor";
+    std::string batching = "auto";
+    bool ablations = false;
+    std::uint32_t no_lod_max_trees = 0;
+    double time_budget_s = 600.0;
+    std::string json, markdown, svg;  // output files ("" none, "-" standard output for json)
+    std::string device;
+};
+
+int cmd_bench(const Assets& assets, const BenchCommandOptions& options, std::ostream& out);
+
+}  // namespace sylva::app
