@@ -73,6 +73,7 @@ int cmd_render(const Assets& assets, const RenderOptions& opt, std::ostream& out
         throw std::invalid_argument("the scene has " + std::to_string(spec.frames) +
                                     " frames: write a .gif, or a sequence such as -o frame_%04d" + ext);
 
+    spec.need_aux = by_name == scene::OutputFormat::Exr;
     auto ctx = vk::Context::create({opt.device, opt.validation});
     render::ForestRenderer renderer(*ctx, assets.elements, assets.species, &assets.bark, &assets.foliage);
     const render::SceneResult r = render::render_scene(renderer, assets.elements, assets.species, spec);

@@ -184,6 +184,7 @@ void HttpServer::routes() {
             return;
         }
         const auto t_parsed = Clock::now();
+        spec.need_aux = *rep == api::Representation::Exr;
         auto future = service_->submit(spec, deadline);
         if (!future) {
             res.set_header("Retry-After", "1");

@@ -61,6 +61,7 @@ scene::SceneSpec row_scene(std::uint32_t trees, const Options& o, const Variant&
     s.image.msaa = 1;
     s.batching = v.batching;
     s.foliage = v.foliage;
+    s.need_aux = false;
     return s;
 }
 

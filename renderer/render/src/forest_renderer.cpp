@@ -77,8 +77,9 @@ struct TessellationConstants {
 // needs), or 4× MSAA colour only (resolved).
 struct Config {
     std::uint32_t samples = 1;
-    bool aux() const { return samples == 1; }
-    bool operator<(const Config& o) const { return samples < o.samples; }
+    bool aux = true;  // the depth and id outputs (1 sample only)
+    bool resolves() const { return samples > 1; }
+    bool operator<(const Config& o) const { return samples != o.samples ? samples < o.samples : aux < o.aux; }
 };
 
 struct Pipelines {
@@ -157,6 +158,16 @@ struct ForestRenderer::Impl {
     vk::Unique<VkRenderPass> bake_pass;
     vk::Unique<VkPipeline> bake_pipeline;
     std::array<glm::vec4, 16> leaf{};
+    // What the last bake depended on (directions, light, layers): the bake is redone only
+    // when the view direction or the light changes (method §6), not for every frame.
+    struct BakeKey {
+        glm::vec4 dirs[9];
+        glm::vec4 sun_dir, sun_colour, sky_colour, ground;
+        glm::uvec4 params;
+        bool operator==(const BakeKey& o) const { return std::memcmp(this, &o, sizeof *this) == 0; }
+    };
+    BakeKey last_bake{}, bake_key{};
+    bool bake_valid = false;
     std::vector<std::string> bark_names;             // the library's exemplars
     std::vector<texture::WangParams> bark_configs;   // the library's configurations
 
@@ -523,7 +534,7 @@ struct ForestRenderer::Impl {
         ai.pSetLayouts = &fl;
         vk::check(vkAllocateDescriptorSets(ctx.device(), &ai, &foliage_set), "vkAllocateDescriptorSets");
         bake_pass = make_bake_pass();
-        bake_pipeline = make_pipeline(bake_pass.get(), Config{1}, kLeavesBakeVert, kLeavesBakeVert_size, kLeavesBakeFrag,
+        bake_pipeline = make_pipeline(bake_pass.get(), Config{1, false}, kLeavesBakeVert, kLeavesBakeVert_size, kLeavesBakeFrag,
                                       kLeavesBakeFrag_size, Vertices::Leaf, true, false, 1);
         ensure_impostors(128, kMaxImpostorDirections * model::kFoliageYawVariants);
     }
@@ -581,6 +592,7 @@ struct ForestRenderer::Impl {
         impostor_views.clear();
         impostor_size = size;
         impostor_layers = layers;
+        bake_valid = false;
         impostor_image = vk::Image(ctx, {kImpostorFormat, size, size,
                                          VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
                                          VK_SAMPLE_COUNT_1_BIT, VK_IMAGE_ASPECT_COLOR_BIT, 1, layers, true});
@@ -648,8 +660,8 @@ struct ForestRenderer::Impl {
             colour_refs.push_back({static_cast<std::uint32_t>(att.size()), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL});
             att.push_back(a);
         };
-        colour(kColourFormat, c.aux());
-        if (c.aux()) {
+        colour(kColourFormat, !c.resolves());
+        if (c.aux) {
             colour(kDistanceFormat, true);
             colour(kIdFormat, true);
         }
@@ -665,7 +677,7 @@ struct ForestRenderer::Impl {
         VkAttachmentReference depth_ref{static_cast<std::uint32_t>(att.size()), VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL};
         att.push_back(d);
         VkAttachmentReference resolve_ref{};
-        if (!c.aux()) {
+        if (c.resolves()) {
             VkAttachmentDescription r{};
             r.format = kColourFormat;
             r.samples = VK_SAMPLE_COUNT_1_BIT;
@@ -682,7 +694,7 @@ struct ForestRenderer::Impl {
         sp.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
         sp.colorAttachmentCount = static_cast<std::uint32_t>(colour_refs.size());
         sp.pColorAttachments = colour_refs.data();
-        sp.pResolveAttachments = c.aux() ? nullptr : &resolve_ref;
+        sp.pResolveAttachments = c.resolves() ? &resolve_ref : nullptr;
         sp.pDepthStencilAttachment = &depth_ref;
         VkSubpassDependency deps[2]{};
         deps[0].srcSubpass = VK_SUBPASS_EXTERNAL;
@@ -776,7 +788,7 @@ struct ForestRenderer::Impl {
         // the extra components.
         for (auto& b : blend) b.colorWriteMask = 0xf;
         VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
-        cb.attachmentCount = colour_attachments ? colour_attachments : (c.aux() ? 3u : 1u);
+        cb.attachmentCount = colour_attachments ? colour_attachments : (c.aux ? 3u : 1u);
         cb.pAttachments = blend;
         VkDynamicState dyn[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
         VkPipelineDynamicStateCreateInfo dy{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
@@ -806,7 +818,7 @@ struct ForestRenderer::Impl {
         if (it != pipelines.end()) return it->second;
         Pipelines p;
         p.pass = make_pass(c);
-        const bool a = c.aux();
+        const bool a = c.aux;
         p.sky = make_pipeline(p.pass.get(), c, kSkyVert, kSkyVert_size, a ? kSkyFragAux : kSkyFrag,
                               a ? kSkyFragAux_size : kSkyFrag_size, Vertices::None, false);
         p.ground = make_pipeline(p.pass.get(), c, kGroundVert, kGroundVert_size, a ? kGroundFragAux : kGroundFrag,
@@ -826,7 +838,9 @@ struct ForestRenderer::Impl {
     }
 
     void ensure_targets(std::uint32_t w, std::uint32_t h, Config c, VkRenderPass pass) {
-        if (targets.framebuffer && targets.width == w && targets.height == h && targets.config.samples == c.samples) return;
+        if (targets.framebuffer && targets.width == w && targets.height == h && targets.config.samples == c.samples &&
+            targets.config.aux == c.aux)
+            return;
         targets = Targets{};
         targets.width = w;
         targets.height = h;
@@ -834,9 +848,9 @@ struct ForestRenderer::Impl {
         const auto s = static_cast<VkSampleCountFlagBits>(c.samples);
         const VkImageUsageFlags attach = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
         std::vector<VkImageView> views;
-        targets.colour = vk::Image(ctx, {kColourFormat, w, h, attach | (c.aux() ? VkImageUsageFlags(VK_IMAGE_USAGE_TRANSFER_SRC_BIT) : VkImageUsageFlags(0)), s});
+        targets.colour = vk::Image(ctx, {kColourFormat, w, h, attach | (c.resolves() ? VkImageUsageFlags(0) : VkImageUsageFlags(VK_IMAGE_USAGE_TRANSFER_SRC_BIT)), s});
         views.push_back(targets.colour.view());
-        if (c.aux()) {
+        if (c.aux) {
             targets.distance = vk::Image(ctx, {kDistanceFormat, w, h, attach | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, s});
             targets.id = vk::Image(ctx, {kIdFormat, w, h, attach | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, s});
             views.push_back(targets.distance.view());
@@ -844,7 +858,7 @@ struct ForestRenderer::Impl {
         }
         targets.depth = vk::Image(ctx, {kDepthFormat, w, h, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, s, VK_IMAGE_ASPECT_DEPTH_BIT});
         views.push_back(targets.depth.view());
-        if (!c.aux()) {
+        if (c.resolves()) {
             targets.resolve = vk::Image(ctx, {kColourFormat, w, h, attach | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, VK_SAMPLE_COUNT_1_BIT});
             views.push_back(targets.resolve.view());
         }
@@ -860,7 +874,7 @@ struct ForestRenderer::Impl {
         targets.framebuffer = {ctx.device(), fb, vkDestroyFramebuffer};
         const VkDeviceSize px = VkDeviceSize(w) * h;
         targets.colour_read = vk::Buffer(ctx, px * 8, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
-        if (c.aux()) {
+        if (c.aux) {
             targets.distance_read = vk::Buffer(ctx, px * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
             targets.id_read = vk::Buffer(ctx, px * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
         }
@@ -896,6 +910,13 @@ struct ForestRenderer::Impl {
         }
         u.impostor_params = glm::uvec4(dirs, model::kFoliageYawVariants, p.foliage == scene::FoliageMode::Billboard ? 1u : 0u, 0u);
         u.cloud = glm::vec4(cloud_radius, 0.0f, 0.0f, 0.0f);
+        std::memset(&bake_key, 0, sizeof bake_key);
+        for (std::size_t i = 0; i < 9; ++i) bake_key.dirs[i] = u.impostor_dirs[i];
+        bake_key.sun_dir = u.sun_dir;
+        bake_key.sun_colour = u.sun_colour;
+        bake_key.sky_colour = u.sky_colour;
+        bake_key.ground = u.ground;
+        bake_key.params = glm::uvec4(u.impostor_params.x, u.impostor_params.y, impostor_size, impostor_layers);
         std::memcpy(uniforms.mapped(), &u, sizeof u);
     }
 };
@@ -949,8 +970,9 @@ ForestRenderer::ForestRenderer(vk::Context& ctx, const model::ElementSet& elemen
     p.camera.proj = glm::perspective(1.0f, 1.0f, 0.05f, 100.0f);
     p.light.sun_direction = glm::vec3(0, 1, 0);
     FrameStats s;
-    for (std::uint32_t samples : {4u, 1u}) {
-        p.msaa = samples;
+    for (const Config c : {Config{4, false}, Config{1, true}, Config{1, false}}) {
+        p.msaa = c.samples;
+        p.aux = c.aux;
         p.tessellate = false;
         p.foliage = scene::FoliageMode::Geometry;
         render(warm, p, s);
@@ -1073,7 +1095,7 @@ RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const F
         throw std::invalid_argument("the frame has " + std::to_string(inst.size()) + " element instances and " +
                                     std::to_string(pal.size()) + " joints, more than the " + std::to_string(kMaxInstancesPerFrame) +
                                     " and " + std::to_string(kMaxJointsPerFrame) + " one frame can hold");
-    const Config config{p.msaa};
+    const Config config{p.msaa, p.aux && p.msaa == 1};
     Pipelines& pipes = m.pipelines_for(config);
     m.ensure_targets(p.width, p.height, config, pipes.pass.get());
 
@@ -1085,12 +1107,18 @@ RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const F
     const bool leaves = !clouds.empty() && m.leaf_index_count > 0 && p.foliage != scene::FoliageMode::None;
     if (leaves) std::memcpy(m.clouds.mapped(), clouds.data(), clouds.size() * sizeof(model::FoliageData));
     const bool impostors = leaves && p.foliage != scene::FoliageMode::Geometry;
+    bool bake = false;
     const std::uint32_t bake_layers = (p.impostor_directions == 1 ? 1u : kMaxImpostorDirections) * model::kFoliageYawVariants;
     if (impostors) {
         if (p.impostor_size < 16 || p.impostor_size > 1024) throw std::invalid_argument("impostor size must be 16 to 1024 texels");
         m.ensure_impostors(p.impostor_size, bake_layers);
     }
     m.write_uniforms(p);
+    if (impostors) {
+        bake = !(m.bake_valid && m.bake_key == m.last_bake);
+        m.last_bake = m.bake_key;
+        m.bake_valid = true;
+    }
     stats.upload_ms = ms_since(t0);
 
     const scene::Batching batching = resolve(p.batching);
@@ -1105,9 +1133,9 @@ RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const F
     stats.tessellated_instances = 0;
     stats.patches = 0;
     stats.foliage_clouds = leaves ? clouds.size() : 0;
-    stats.impostor_layers = impostors ? bake_layers : 0;
+    stats.impostor_layers = bake ? bake_layers : 0;
     stats.foliage_triangles = !leaves ? 0 : impostors ? 2 * std::uint64_t(clouds.size()) : std::uint64_t(clouds.size()) * (m.leaf_index_count / 3);
-    if (leaves) stats.draw_calls += 1 + (impostors ? bake_layers : 0);
+    if (leaves) stats.draw_calls += 1 + (bake ? bake_layers : 0);
     const auto& plain = tessellate ? frame.far_ranges() : frame.ranges();
     const auto& near = frame.near_ranges();
     std::uint64_t plain_triangles = 0;
@@ -1137,7 +1165,7 @@ RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const F
         }
         const VkDescriptorSet sets[3] = {m.set, m.bark_arrays[std::size_t(p.bark_config)].set, m.foliage_set};
         const std::uint32_t set_count = m.foliage_set ? 3u : 2u;
-        if (impostors) {
+        if (bake) {
             // Bake (method §6): the leaf cloud at the origin, once a direction and yaw variant.
             VkClearValue bc[2]{};
             bc[0].color = {{0.0f, 0.0f, 0.0f, 4.0f}};
@@ -1169,12 +1197,12 @@ RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const F
         VkClearValue clears[5]{};
         std::uint32_t n = 0;
         clears[n++].color = {{0.0f, 0.0f, 0.0f, 1.0f}};
-        if (config.aux()) {
+        if (config.aux) {
             clears[n++].color.float32[0] = std::numeric_limits<float>::infinity();
             clears[n++].color.uint32[0] = 0;
         }
         clears[n++].depthStencil = {1.0f, 0};
-        if (!config.aux()) clears[n++].color = {{0.0f, 0.0f, 0.0f, 1.0f}};
+        if (config.resolves()) clears[n++].color = {{0.0f, 0.0f, 0.0f, 1.0f}};
         VkRenderPassBeginInfo bi{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
         bi.renderPass = pipes.pass.get();
         bi.framebuffer = t.framebuffer.get();
@@ -1240,9 +1268,9 @@ RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const F
             VkBufferImageCopy region{};
             region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
             region.imageExtent = {p.width, p.height, 1};
-            vkCmdCopyImageToBuffer(cmd, config.aux() ? t.colour.get() : t.resolve.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+            vkCmdCopyImageToBuffer(cmd, config.resolves() ? t.resolve.get() : t.colour.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                                    t.colour_read.get(), 1, &region);
-            if (config.aux()) {
+            if (config.aux) {
                 vkCmdCopyImageToBuffer(cmd, t.distance.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, t.distance_read.get(), 1, &region);
                 vkCmdCopyImageToBuffer(cmd, t.id.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, t.id_read.get(), 1, &region);
             }
@@ -1295,7 +1323,7 @@ RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const F
     const std::size_t px = std::size_t(p.width) * p.height;
     img.rgba_half.resize(px * 4);
     std::memcpy(img.rgba_half.data(), t.colour_read.mapped(), px * 8);
-    img.has_aux = config.aux();
+    img.has_aux = config.aux;
     if (img.has_aux) {
         img.depth.resize(px);
         img.id.resize(px);

@@ -30,6 +30,7 @@ FrameParams frame_params(const ForestRenderer& renderer, const scene::SceneSpec&
     p.tessellate = p.tess.max_level > 1.0f;
     renderer.resolve_bark(spec.bark, p);
     p.foliage = spec.foliage;
+    p.aux = spec.need_aux;
     return p;
 }
 

@@ -99,6 +99,9 @@ struct FrameParams {
     // Copy the frame back into RenderedImage (off in a benchmark's steady-state loop: the
     // image then stays on the device and render() returns an empty image).
     bool readback = true;
+    // The depth and tree-id outputs (EXR, tests; 1 sample only). Without them a frame
+    // writes one colour target instead of three.
+    bool aux = true;
 };
 
 // The device's default tessellation: tessellation is costly on lavapipe (about 2·L² more

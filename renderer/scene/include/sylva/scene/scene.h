@@ -90,6 +90,10 @@ struct SceneSpec {
         int edge_colours = 0;    // Wang edge colours per direction
     } bark;
 
+    // Not a scene field: whether the caller needs the depth and tree-id outputs (EXR, tests);
+    // PNG and GIF callers clear it, and their frames write one colour target, not three.
+    bool need_aux = true;
+
     // The request in canonical form (defaults applied, keys sorted): equal scenes give
     // equal text. Used for caching and ETags.
     std::string canonical;
