@@ -18,6 +18,6 @@ add_library(sylva::model ALIAS sylva_model)
 target_include_directories(sylva_model PUBLIC include PRIVATE src)
 target_link_libraries(sylva_model
   PUBLIC glm::glm
-  PRIVATE assimp::assimp nlohmann_json::nlohmann_json PkgConfig::XXHASH)
+  PRIVATE assimp::assimp nlohmann_json::nlohmann_json PkgConfig::XXHASH meshoptimizer::meshoptimizer OpenMP::OpenMP_CXX)
 target_compile_definitions(sylva_model PUBLIC GLM_FORCE_XYZW_ONLY GLM_ENABLE_EXPERIMENTAL)
 sylva_target_defaults(sylva_model MODEL)

@@ -12,6 +12,11 @@ int cmd_bench(const Assets& assets, const BenchCommandOptions& c, std::ostream& 
     nlohmann::json body{{"counts", c.counts}, {"frames", c.frames}, {"width", c.width}, {"height", c.height},
                         {"foliage", c.foliage}, {"batching", c.batching}, {"ablations", c.ablations},
                         {"time_budget_s", c.time_budget_s}};
+    try {
+        body["quality"] = nlohmann::json::parse(c.quality);
+    } catch (const nlohmann::json::parse_error& e) {
+        throw scene::SceneError("/quality", std::string("--quality is not JSON: ") + e.what());
+    }
     bench::Options o = bench::parse_options(body, 3600.0);
     o.no_lod_max_trees = c.no_lod_max_trees;
     auto ctx = vk::Context::create({c.device, false});

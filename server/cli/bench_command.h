@@ -15,6 +15,7 @@ struct BenchCommandOptions {
     std::string foliage = "impostor";
     std::string batching = "auto";
     bool ablations = false;
+    std::string quality = "{}";  // JSON: a scene's quality object
     std::uint32_t no_lod_max_trees = 0;
     double time_budget_s = 600.0;
     std::string json, markdown, svg;  // output files ("" none, "-" standard output for json)

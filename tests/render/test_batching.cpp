@@ -1,5 +1,8 @@
 // Instancing: the number of draw calls does not grow with the number of trees.
+#include <cmath>
 #include <cstdio>
+
+#include <glm/gtc/packing.hpp>
 
 #include "render_support.h"
 
@@ -10,7 +13,8 @@ TEST_F(RenderTest, InstancedDrawCallsAndMeshBuffersDoNotGrowWithTrees) {
     // A one-tree forest whose tree uses every element mesh, against a hundred trees.
     const std::size_t meshes = test::env().elements.size();
     const char* fmt = R"({"seed": %d, "forest": {"trees": %d, "species": [{"name": "birch"}]},
-                         "image": {"width": 160, "height": 90}, "quality": {"batching": "instanced", "foliage": "none"}})";
+                         "image": {"width": 160, "height": 90}, "quality": {"batching": "instanced", "foliage": "none",
+                                                                    "lod": {"coarse_px": 0, "cull_px": 0, "frustum_cull": false}}})";
     char text[512];
     render::SceneResult one;
     for (int seed = 1; seed <= 50; ++seed) {
@@ -30,7 +34,7 @@ TEST_F(RenderTest, InstancedDrawCallsAndMeshBuffersDoNotGrowWithTrees) {
 }
 
 TEST_F(RenderTest, PerElementBatchingDrawsEachInstance) {
-    const auto r = test::render_json(R"({"forest": {"trees": 5}, "image": {"width": 160, "height": 90}, "quality": {"batching": "per_element", "foliage": "none"}})");
+    const auto r = test::render_json(R"({"forest": {"trees": 5}, "image": {"width": 160, "height": 90}, "quality": {"batching": "per_element", "foliage": "none", "lod": {"coarse_px": 0, "cull_px": 0, "frustum_cull": false}}})");
     EXPECT_EQ(r.stats.batching, "per_element");
     EXPECT_EQ(r.stats.draw_calls, r.stats.instances + 2);
 }
@@ -48,4 +52,41 @@ TEST_F(RenderTest, BatchingDoesNotChangeThePicture) {
 TEST_F(RenderTest, AutoBatchingFollowsTheDevice) {
     const auto r = test::render_json(R"({"forest": {"trees": 2}, "image": {"width": 64, "height": 64}})");
     EXPECT_EQ(r.stats.batching, "instanced");
+}
+
+// Element LOD (quality.lod): a forest far enough away draws many elements with their coarse
+// mesh and culls the thinnest, with far fewer triangles and nearly the same picture; draw
+// calls stay one per element mesh and level.
+TEST_F(RenderTest, ElementLodCutsTrianglesNotThePicture) {
+    const char* base = R"({"seed": 4, "forest": {"trees": 40, "spacing": 5}, "image": {"width": 480, "height": 270},
+                          "quality": {"foliage": "none", "lod": %s}})";
+    char a[512], b[512];
+    std::snprintf(a, sizeof a, base, "{}");
+    std::snprintf(b, sizeof b, base, R"({"coarse_px": 0, "cull_px": 0, "frustum_cull": false})");
+    const auto lod = test::render_json(a), full = test::render_json(b);
+    EXPECT_GT(lod.stats.coarse_instances, 0u);
+    EXPECT_GT(lod.stats.coarse_instances + lod.stats.culled_instances, lod.stats.instances / 2);
+    EXPECT_GT(lod.stats.culled_instances, 0u);
+    EXPECT_EQ(full.stats.coarse_instances + full.stats.culled_instances, 0u);
+    EXPECT_LT(2 * lod.stats.triangles, full.stats.triangles);
+    EXPECT_LE(lod.stats.draw_calls, 2 + 2 * test::env().elements.size());
+    const auto& x = lod.image().rgba_half;
+    const auto& y = full.image().rgba_half;
+    ASSERT_EQ(x.size(), y.size());
+    // Mean absolute difference of linear colour, and the share of pixels that changed at all.
+    double diff = 0.0;
+    std::size_t changed = 0;
+    for (std::size_t i = 0; i < x.size(); i += 4) {
+        double d = 0.0;
+        for (int c = 0; c < 3; ++c) d += std::abs(double(glm::unpackHalf1x16(x[i + c])) - double(glm::unpackHalf1x16(y[i + c])));
+        diff += d / 3.0;
+        changed += d > 0.02;
+    }
+    const double px = double(x.size() / 4);
+    std::printf("lod: %llu of %llu instances coarse, %llu culled, %llu → %llu triangles; mean |Δ| %.4f, %.2f %% of pixels changed\n",
+                (unsigned long long)lod.stats.coarse_instances, (unsigned long long)lod.stats.instances,
+                (unsigned long long)lod.stats.culled_instances, (unsigned long long)full.stats.triangles,
+                (unsigned long long)lod.stats.triangles, diff / px, 100.0 * double(changed) / px);
+    EXPECT_LT(diff / px, 0.01);
+    EXPECT_LT(double(changed) / px, 0.03);
 }

@@ -1,5 +1,8 @@
 // The shipped element set: it loads, and has the structure method §1–§5 asks for.
+#include <cmath>
+#include <cstdio>
 #include <map>
+#include <set>
 #include <tuple>
 
 #include <gtest/gtest.h>
@@ -99,5 +102,48 @@ TEST(ElementSet, MissingFolderIsAClearError) {
         FAIL();
     } catch (const model::AssetError& e) {
         EXPECT_NE(std::string(e.what()).find("does not exist"), std::string::npos);
+    }
+}
+
+// The coarse level of detail: far fewer triangles, every vertex one of the full mesh's,
+// and its open edges (by welded position) exactly the attachment rings' edges, so a coarse
+// element joins a full, coarse or tessellated neighbour without a crack.
+TEST(ElementSet, CoarseMeshKeepsTheAttachmentRingsAndHalvesTheTriangles) {
+    const auto& set = default_elements();
+    for (const auto& e : set.elements()) {
+        SCOPED_TRACE(e.name);
+        const std::size_t full = e.mesh.quads.size() * 2, coarse = e.coarse_triangles.size() / 3;
+        ASSERT_EQ(e.coarse_triangles.size() % 3, 0u);
+        ASSERT_GT(coarse, 0u);
+        EXPECT_LE(2 * coarse, full) << coarse << " of " << full;
+        std::printf("  %-4s %3zu → %3zu triangles\n", e.name.c_str(), full, coarse);
+        auto key = [&](std::uint32_t v) {
+            const auto& p = e.mesh.positions[v];
+            return std::make_tuple(std::lround(p.x * 1e4), std::lround(p.y * 1e4), std::lround(p.z * 1e4));
+        };
+        using Key = std::tuple<long, long, long>;
+        std::map<std::pair<Key, Key>, int> edges;  // undirected edge → net use (a→b +1, b→a −1)
+        for (std::size_t t = 0; t < e.coarse_triangles.size(); t += 3)
+            for (int k = 0; k < 3; ++k) {
+                const std::uint32_t a = e.coarse_triangles[t + k], b = e.coarse_triangles[t + (k + 1) % 3];
+                ASSERT_LT(a, e.mesh.positions.size());
+                const Key ka = key(a), kb = key(b);
+                if (ka < kb) ++edges[{ka, kb}];
+                else --edges[{kb, ka}];
+            }
+        std::set<std::pair<Key, Key>> open;
+        for (const auto& [edge, n] : edges)
+            if (n != 0) open.insert(edge);
+        std::set<std::pair<Key, Key>> rings;
+        auto ring = [&](const model::AttachmentFace& f) {
+            for (int i = 0; i < 6; ++i) {
+                Key a = key(f.vertices[std::size_t(i)]), b = key(f.vertices[std::size_t((i + 1) % 6)]);
+                if (b < a) std::swap(a, b);
+                rings.insert({a, b});
+            }
+        };
+        ring(e.root_face);
+        for (const auto& f : e.leaf_faces) ring(f);
+        EXPECT_EQ(open, rings);
     }
 }

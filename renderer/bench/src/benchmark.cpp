@@ -46,7 +46,7 @@ double percentile(std::vector<double> v, double q) {
 
 // The row's scene: the documented fixed rule (benchmark.h).
 scene::SceneSpec row_scene(std::uint32_t trees, const Options& o, const Variant& v) {
-    scene::SceneSpec s = scene::parse_scene("{}");
+    scene::SceneSpec s = scene::parse_scene(nlohmann::json{{"quality", o.quality}}.dump());
     s.seed = 1;
     s.forest.trees = trees;
     s.forest.spacing_m = 5.0f;
@@ -136,6 +136,7 @@ Report run(render::ForestRenderer& renderer, const model::ElementSet& elements, 
                 p.tess.full_detail_distance = 1e9f;
                 p.tess.lod_distance = 1e9f;
                 p.tessellate = p.tess.max_level > 1.0f;
+                p.lod = {0.0f, 0.0f, false};  // every element, full mesh
             }
             model::PoseInput input{forest.trees, forest.placements, forest.rest, {}, 0.0f};
             input.wind.direction = spec.wind.direction;
@@ -158,7 +159,7 @@ Report run(render::ForestRenderer& renderer, const model::ElementSet& elements, 
                 const auto t0 = Clock::now();
                 input.time = float(f) / 30.0f;
                 frame.pose(elements, input);
-                if (p.tessellate) frame.split_lod(elements, p.camera.position, p.tess.lod_distance);
+                frame.cull(elements, render::lod_view(p));
                 const auto t1 = Clock::now();
                 renderer.render(frame, p, stats);
                 const auto t2 = Clock::now();
@@ -182,6 +183,9 @@ Report run(render::ForestRenderer& renderer, const model::ElementSet& elements, 
             row.draw_calls = stats.draw_calls;
             row.patches = stats.patches;
             row.primitives = stats.primitives;
+            row.tessellated = stats.tessellated_instances;
+            row.coarse = stats.coarse_instances;
+            row.culled = stats.culled_instances;
             row.clouds = stats.foliage_clouds;
             row.foliage_triangles = stats.foliage_triangles;
             row.fps = loop_ms > 0 ? 1000.0 * timed / loop_ms : 0.0;
@@ -201,7 +205,7 @@ Report run(render::ForestRenderer& renderer, const model::ElementSet& elements, 
             // of the default against the no-LOD frame of the same forest at t = 0.
             input.time = 0.0f;
             frame.pose(elements, input);
-            if (p.tessellate) frame.split_lod(elements, p.camera.position, p.tess.lod_distance);
+            frame.cull(elements, render::lod_view(p));
             p.readback = true;
             const auto t0 = Clock::now();
             const auto img = renderer.render(frame, p, stats);
@@ -216,8 +220,9 @@ Report run(render::ForestRenderer& renderer, const model::ElementSet& elements, 
                 q.tess.full_detail_distance = 1e9f;
                 q.tess.lod_distance = 1e9f;
                 q.tessellate = q.tess.max_level > 1.0f;
+                q.lod = {0.0f, 0.0f, false};  // every element, full mesh
                 frame.pose(elements, input);
-                if (q.tessellate) frame.split_lod(elements, q.camera.position, q.tess.lod_distance);
+                frame.cull(elements, render::lod_view(q));
                 const auto full = renderer.render(frame, q, stats);
                 row.ssim = ssim(image::to_srgb8(img, spec.image.exposure), image::to_srgb8(full, spec.image.exposure), img.width,
                                 img.height);

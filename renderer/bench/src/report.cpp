@@ -71,6 +71,7 @@ nlohmann::json to_json(const Report& r) {
                 jr["draw_calls"] = row.draw_calls;
                 jr["patches"] = row.patches;
                 jr["primitives"] = row.primitives;
+                jr["lod"] = {{"tessellated", row.tessellated}, {"coarse", row.coarse}, {"culled", row.culled}};
                 jr["clouds"] = row.clouds;
                 jr["foliage_triangles"] = row.foliage_triangles;
                 jr["fps"] = round3(row.fps);
@@ -208,6 +209,8 @@ Options parse_options(const nlohmann::json& body, double max_budget_s) {
               : f == "none"     ? scene::FoliageMode::None     : scene::FoliageMode::Impostor;
     o.batching = b == "instanced" ? scene::Batching::Instanced : b == "per_element" ? scene::Batching::PerElement : scene::Batching::Auto;
     o.ablations = j["ablations"].get<bool>();
+    o.quality = j["quality"];
+    (void)scene::parse_scene(nlohmann::json{{"quality", o.quality}}.dump());  // names the field of a bad quality
     o.time_budget_s = j["time_budget_s"].get<double>();
     if (o.time_budget_s > max_budget_s)
         throw scene::SceneError("/time_budget_s", "must be at most " + fmt("%.0f", max_budget_s) +

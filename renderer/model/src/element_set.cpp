@@ -1,5 +1,7 @@
 #include "sylva/model/element_set.h"
 
+
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -9,6 +11,7 @@
 
 #include <assimp/Importer.hpp>
 #include <assimp/scene.h>
+#include <meshoptimizer.h>
 #include <xxhash.h>
 
 #include "json_reader.h"
@@ -324,9 +327,25 @@ void derive(Element& e) {
     }
 }
 
+// The coarse mesh: as few triangles as the simplifier reaches within kCoarseError of the
+// mesh's extent, with the open borders (the attachment rings) locked.
+constexpr float kCoarseError = 0.15f;
+
+void derive_coarse(Element& e) {
+    std::vector<std::uint32_t> tris;
+    tris.reserve(e.mesh.quads.size() * 6);
+    for (const auto& q : e.mesh.quads) tris.insert(tris.end(), {q[0], q[1], q[2], q[0], q[2], q[3]});
+    e.coarse_triangles.resize(tris.size());
+    const std::size_t n = meshopt_simplify(e.coarse_triangles.data(), tris.data(), tris.size(), &e.mesh.positions[0].x,
+                                           e.mesh.positions.size(), sizeof(glm::vec3), 0, kCoarseError,
+                                           meshopt_SimplifyLockBorder, nullptr);
+    e.coarse_triangles.resize(n);
+}
+
 void finalize_element(Element& e, std::string_view origin) {
     validate_element(e, origin);
     derive(e);
+    derive_coarse(e);
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <omp.h>
+
 #include "sylva/model/geometry.h"
 #include "sylva/model/prng.h"
 
@@ -43,175 +45,236 @@ float reach(const Element& e, std::size_t j) {
 
 void FrameInstances::pose(const ElementSet& elements, const PoseInput& in) {
     const auto& trees = in.trees;
-    ranges_.assign(elements.size(), ElementRange{});
-    cursor_.assign(elements.size(), 0);
+    const std::size_t E = elements.size();
+    ranges_.assign(E, ElementRange{});
     tree_base_.resize(trees.size());
-    std::size_t total = 0, joints = 0, clouds = 0;
+    joint_base_.resize(trees.size());
+    cloud_base_.resize(trees.size());
+    tree_cursor_.assign(trees.size() * E, 0);
+    std::size_t total = 0, joints = 0, clouds = 0, largest = 0;
     for (std::size_t t = 0; t < trees.size(); ++t) {
+        largest = std::max(largest, trees[t].instances.size());
         tree_base_[t] = static_cast<std::uint32_t>(total);
+        joint_base_[t] = static_cast<std::uint32_t>(joints);
+        cloud_base_[t] = static_cast<std::uint32_t>(clouds);
         total += trees[t].instances.size();
         clouds += trees[t].foliage.size();
         for (const auto& i : trees[t].instances) {
-            ++ranges_[i.element].count;
+            ++tree_cursor_[t * E + i.element];
             joints += elements[i.element].joints.size();
         }
     }
+    // Records are grouped by element, trees in order within each group: tree t's first
+    // record of element e follows every earlier tree's.
     std::uint32_t first = 0;
-    for (std::size_t e = 0; e < ranges_.size(); ++e) {
+    for (std::size_t e = 0; e < E; ++e) {
         ranges_[e].first = first;
-        cursor_[e] = first;
-        first += ranges_[e].count;
+        for (std::size_t t = 0; t < trees.size(); ++t) {
+            const std::uint32_t n = tree_cursor_[t * E + e];
+            tree_cursor_[t * E + e] = first;
+            first += n;
+            ranges_[e].count += n;
+        }
     }
     instances_.resize(total);
     record_index_.resize(total);
     record_owner_.resize(total);
     palette_.resize(joints);
     foliage_.resize(clouds);
-    std::size_t next_cloud = 0;
     trees_ = static_cast<std::uint32_t>(trees.size());
 
-    const bool windy = in.wind.strength > 0.0f;
-    const glm::vec3 wind_dir(in.wind.direction.x, 0.0f, in.wind.direction.y);
-    const glm::vec3 bend_axis = windy ? glm::normalize(glm::cross(kGrowthAxis, wind_dir)) : glm::vec3(1, 0, 0);
-
+    // Trees are independent: posed in parallel (OpenMP; its threads persist, so no
+    // allocation after the first frame), each thread with its own scratch and bounds.
+    const int threads = trees.size() >= 16 ? std::max(1, omp_get_max_threads()) : 1;
+    if (scratch_threads_.size() < std::size_t(threads)) scratch_threads_.resize(std::size_t(threads));
+    for (auto& sc : scratch_threads_) {
+        if (sc.frames.size() < largest) sc.frames.resize(largest);
+        sc.lo = glm::vec3(std::numeric_limits<float>::max());
+        sc.hi = glm::vec3(std::numeric_limits<float>::lowest());
+    }
+    const auto tree_count = static_cast<std::int64_t>(trees.size());
+#pragma omp parallel for schedule(dynamic, 4) num_threads(threads) if (threads > 1)
+    for (std::int64_t t = 0; t < tree_count; ++t)
+        pose_tree(elements, in, std::size_t(t), scratch_threads_[std::size_t(omp_get_thread_num())]);
     glm::vec3 lo(std::numeric_limits<float>::max()), hi(std::numeric_limits<float>::lowest());
-    std::uint32_t next_joint = 0;
-    for (std::size_t t = 0; t < trees.size(); ++t) {
-        const Tree& tree = trees[t];
-        const glm::mat4 m = model_transform(in.placements[t], tree);
-        const float metres = in.placements[t].scale * tree.trunk_radius_m;
-        const RestPose* rest = in.rest.empty() ? nullptr : &in.rest[t];
-        frames_.resize(tree.instances.size());
-        for (std::size_t i = 0; i < tree.instances.size(); ++i) {
-            const ElementInstance& inst = tree.instances[i];
-            const Element& e = elements[inst.element];
-            glm::mat4 f(1.0f);
-            if (inst.parent >= 0) {
-                const auto p = static_cast<std::size_t>(inst.parent);
-                const ElementInstance& pi = tree.instances[p];
-                const Element& pe = elements[pi.element];
-                const std::uint32_t jk = pe.leaf_faces[inst.parent_face].joint;
-                const InstanceData& prec = instances_[record_index_[tree_base_[t] + p]];
-                const RigidTransform a = from_pose(palette_[prec.palette + jk]);
-                const glm::mat4 b = growth_stretch(pi.stretch) * pe.building_transforms[inst.parent_face] *
-                                    growth_stretch(1.0f / pi.stretch);
-                f = frames_[p] * a.matrix() * b * root_face_rotation(inst.rotation);
-            }
-            frames_[i] = f;
-            const glm::mat4 w = m * f;
-            const glm::quat w_rot = rotation_of(w);
-            const float radius_m = metres * glm::length(glm::vec3(f[0]));
-
-            // Joint palette: A_j = A_parent · (J'_j R_j J'_j⁻¹) in the stretched space.
-            const std::uint32_t base = next_joint;
-            next_joint += static_cast<std::uint32_t>(e.joints.size());
-            for (std::size_t j = 0; j < e.joints.size(); ++j) {
-                const Joint& joint = e.joints[j];
-                glm::quat r = rest ? rest->rotations[rest->joint_base[i] + j] : glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
-                const glm::vec3 pj(joint.joint_transform[3].x, joint.joint_transform[3].y * inst.stretch,
-                                   joint.joint_transform[3].z);
-                const glm::quat rj = rotation_of(joint.joint_transform);
-                if (windy && joint.parent >= 0 && joint.max_bend_deg > 0.0f) {
-                    const glm::vec3 world_pos = glm::vec3(w * glm::vec4(pj, 1.0f));
-                    const float segment_m = reach(e, j) * inst.stretch * metres * glm::length(glm::vec3(f[0]));
-                    float angle = wind_angle(in.wind, in.time, glm::radians(joint.max_bend_deg), radius_m, segment_m,
-                                             static_cast<std::uint32_t>(inst.seed >> 7) + static_cast<std::uint32_t>(j) * 0x9e3779b9u,
-                                             world_pos);
-                    // The push falls off as the branch turns into the wind (drag torque ∝ sin φ
-                    // between branch and wind), and no joint turns it past the wind: chains of
-                    // many joints lean over, they never curl.
-                    const glm::quat parent_rot =
-                        joint.parent >= 0 ? glm::quat(palette_[base + joint.parent].rotation.w, palette_[base + joint.parent].rotation.x,
-                                                      palette_[base + joint.parent].rotation.y, palette_[base + joint.parent].rotation.z)
-                                          : glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
-                    const glm::vec3 axis_world = glm::normalize(w_rot * (parent_rot * (rj * (r * kGrowthAxis))));
-                    const float phi = std::acos(std::clamp(glm::dot(axis_world, wind_dir), -1.0f, 1.0f));
-                    angle = std::clamp(angle * std::sin(phi), -0.5f * phi, 0.5f * phi);
-                    const glm::vec3 axis_joint = glm::inverse(w_rot * rj) * bend_axis;
-                    r = r * glm::angleAxis(angle, axis_joint);
-                }
-                const glm::quat q = rj * r * glm::inverse(rj);
-                const RigidTransform local{q, pj - q * pj};
-                const RigidTransform a = joint.parent >= 0 ? from_pose(palette_[base + static_cast<std::uint32_t>(joint.parent)]) * local
-                                                           : local;
-                palette_[base + j] = to_pose(a);
-            }
-
-            const std::uint32_t rec = cursor_[inst.element]++;
-            record_index_[tree_base_[t] + i] = rec;
-            record_owner_[rec] = tree_base_[t] + static_cast<std::uint32_t>(i);
-            InstanceData& d = instances_[rec];
-            for (int row = 0; row < 3; ++row) d.rows[row] = glm::vec4(w[0][row], w[1][row], w[2][row], w[3][row]);
-            d.tree_species = static_cast<std::uint32_t>(t + 1) | (static_cast<std::uint32_t>(tree.species) << 24);
-            d.seed = static_cast<std::uint32_t>(inst.seed ^ (inst.seed >> 32));
-            d.palette = base;
-            d.stretch = inst.stretch;
-            const glm::mat4 ws = w * growth_stretch(inst.stretch);
-            for (int c = 0; c < 8; ++c) {
-                const glm::vec3 p((c & 1) ? e.bounds_max.x : e.bounds_min.x, (c & 2) ? e.bounds_max.y : e.bounds_min.y,
-                                  (c & 4) ? e.bounds_max.z : e.bounds_min.z);
-                const glm::vec3 wp = glm::vec3(ws * glm::vec4(p, 1.0f));
-                lo = glm::min(lo, wp);
-                hi = glm::max(hi, wp);
-            }
-        }
-        // Leaf clouds at the anchors, posed with their element's joint.
-        for (std::size_t c = 0; c < tree.foliage.size(); ++c) {
-            const FoliageInstance& fi = tree.foliage[c];
-            const ElementInstance& inst = tree.instances[fi.instance];
-            const FoliageAnchor& a = elements[inst.element].foliage_anchors[fi.anchor];
-            const InstanceData& d = instances_[record_index_[tree_base_[t] + fi.instance]];
-            const RigidTransform joint = from_pose(palette_[d.palette + a.joint]);
-            const glm::vec4 p(joint.apply(glm::vec3(a.position.x, a.position.y * d.stretch, a.position.z)), 1.0f);
-            const glm::vec3 n = joint.rotate(glm::normalize(glm::vec3(a.normal.x, a.normal.y / d.stretch, a.normal.z)));
-            const glm::vec3 wp(glm::dot(d.rows[0], p), glm::dot(d.rows[1], p), glm::dot(d.rows[2], p));
-            const glm::vec3 wn = glm::normalize(glm::vec3(glm::dot(glm::vec3(d.rows[0]), n), glm::dot(glm::vec3(d.rows[1]), n),
-                                                          glm::dot(glm::vec3(d.rows[2]), n)));
-            const float radius = fi.size * metres;
-            const glm::vec3 centre = wp + wn * (0.5f * radius);
-            FoliageData& f = foliage_[next_cloud++];
-            f.centre_radius = glm::vec4(centre, radius);
-            f.tree_species = static_cast<std::uint32_t>(t + 1) | (static_cast<std::uint32_t>(tree.species) << 24);
-            const std::uint64_t h = splitmix64(inst.seed ^ (std::uint64_t(fi.anchor) << 40) ^ (std::uint64_t(c) * 0x9e3779b97f4a7c15ull));
-            f.seed = static_cast<std::uint32_t>(h);
-            f.variant = static_cast<std::uint32_t>(h >> 32) % kFoliageYawVariants;
-            f.tint = 0.85f + 0.3f * static_cast<float>((h >> 40) & 0xff) / 255.0f;
-            lo = glm::min(lo, centre - glm::vec3(radius));
-            hi = glm::max(hi, centre + glm::vec3(radius));
-        }
+    for (const auto& sc : scratch_threads_) {
+        lo = glm::min(lo, sc.lo);
+        hi = glm::max(hi, sc.hi);
     }
     bounds_min_ = total ? lo : glm::vec3(0.0f);
     bounds_max_ = total ? hi : glm::vec3(0.0f);
-    (void)next_cloud;
     near_.assign(ranges_.size(), ElementRange{});
     far_ = ranges_;
+    coarse_.assign(ranges_.size(), ElementRange{});
+    culled_ = 0;
 }
 
-void FrameInstances::split_lod(const ElementSet& elements, const glm::vec3& camera, float lod_distance) {
+void FrameInstances::pose_tree(const ElementSet& elements, const PoseInput& in, std::size_t t, PoseScratch& scratch) {
+    const auto& trees = in.trees;
+    std::uint32_t* cursor = &tree_cursor_[t * elements.size()];
+    std::uint32_t next_joint = joint_base_[t];
+    std::size_t next_cloud = cloud_base_[t];
+    glm::vec3& lo = scratch.lo;
+    glm::vec3& hi = scratch.hi;
+    const bool windy = in.wind.strength > 0.0f;
+    const glm::vec3 wind_dir(in.wind.direction.x, 0.0f, in.wind.direction.y);
+    const glm::vec3 bend_axis = windy ? glm::normalize(glm::cross(kGrowthAxis, wind_dir)) : glm::vec3(1, 0, 0);
+    const Tree& tree = trees[t];
+    const glm::mat4 m = model_transform(in.placements[t], tree);
+    const float metres = in.placements[t].scale * tree.trunk_radius_m;
+    const RestPose* rest = in.rest.empty() ? nullptr : &in.rest[t];
+    std::vector<glm::mat4>& frames = scratch.frames;  // sized for the largest tree by pose()
+    for (std::size_t i = 0; i < tree.instances.size(); ++i) {
+        const ElementInstance& inst = tree.instances[i];
+        const Element& e = elements[inst.element];
+        glm::mat4 f(1.0f);
+        if (inst.parent >= 0) {
+            const auto p = static_cast<std::size_t>(inst.parent);
+            const ElementInstance& pi = tree.instances[p];
+            const Element& pe = elements[pi.element];
+            const std::uint32_t jk = pe.leaf_faces[inst.parent_face].joint;
+            const InstanceData& prec = instances_[record_index_[tree_base_[t] + p]];
+            const RigidTransform a = from_pose(palette_[prec.palette + jk]);
+            const glm::mat4 b = growth_stretch(pi.stretch) * pe.building_transforms[inst.parent_face] *
+                                growth_stretch(1.0f / pi.stretch);
+            f = frames[p] * a.matrix() * b * root_face_rotation(inst.rotation);
+        }
+        frames[i] = f;
+        const glm::mat4 w = m * f;
+        const glm::quat w_rot = rotation_of(w);
+        const float radius_m = metres * glm::length(glm::vec3(f[0]));
+
+        // Joint palette: A_j = A_parent · (J'_j R_j J'_j⁻¹) in the stretched space.
+        const std::uint32_t base = next_joint;
+        next_joint += static_cast<std::uint32_t>(e.joints.size());
+        for (std::size_t j = 0; j < e.joints.size(); ++j) {
+            const Joint& joint = e.joints[j];
+            glm::quat r = rest ? rest->rotations[rest->joint_base[i] + j] : glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
+            const glm::vec3 pj(joint.joint_transform[3].x, joint.joint_transform[3].y * inst.stretch,
+                               joint.joint_transform[3].z);
+            const glm::quat rj = rotation_of(joint.joint_transform);
+            if (windy && joint.parent >= 0 && joint.max_bend_deg > 0.0f) {
+                const glm::vec3 world_pos = glm::vec3(w * glm::vec4(pj, 1.0f));
+                const float segment_m = reach(e, j) * inst.stretch * metres * glm::length(glm::vec3(f[0]));
+                float angle = wind_angle(in.wind, in.time, glm::radians(joint.max_bend_deg), radius_m, segment_m,
+                                         static_cast<std::uint32_t>(inst.seed >> 7) + static_cast<std::uint32_t>(j) * 0x9e3779b9u,
+                                         world_pos);
+                // The push falls off as the branch turns into the wind (drag torque ∝ sin φ
+                // between branch and wind), and no joint turns it past the wind: chains of
+                // many joints lean over, they never curl.
+                const glm::quat parent_rot =
+                    joint.parent >= 0 ? glm::quat(palette_[base + joint.parent].rotation.w, palette_[base + joint.parent].rotation.x,
+                                                  palette_[base + joint.parent].rotation.y, palette_[base + joint.parent].rotation.z)
+                                      : glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
+                const glm::vec3 axis_world = glm::normalize(w_rot * (parent_rot * (rj * (r * kGrowthAxis))));
+                const float phi = std::acos(std::clamp(glm::dot(axis_world, wind_dir), -1.0f, 1.0f));
+                angle = std::clamp(angle * std::sin(phi), -0.5f * phi, 0.5f * phi);
+                const glm::vec3 axis_joint = glm::inverse(w_rot * rj) * bend_axis;
+                r = r * glm::angleAxis(angle, axis_joint);
+            }
+            const glm::quat q = rj * r * glm::inverse(rj);
+            const RigidTransform local{q, pj - q * pj};
+            const RigidTransform a = joint.parent >= 0 ? from_pose(palette_[base + static_cast<std::uint32_t>(joint.parent)]) * local
+                                                       : local;
+            palette_[base + j] = to_pose(a);
+        }
+
+        const std::uint32_t rec = cursor[inst.element]++;
+        record_index_[tree_base_[t] + i] = rec;
+        record_owner_[rec] = tree_base_[t] + static_cast<std::uint32_t>(i);
+        InstanceData& d = instances_[rec];
+        for (int row = 0; row < 3; ++row) d.rows[row] = glm::vec4(w[0][row], w[1][row], w[2][row], w[3][row]);
+        d.tree_species = static_cast<std::uint32_t>(t + 1) | (static_cast<std::uint32_t>(tree.species) << 24);
+        d.seed = static_cast<std::uint32_t>(inst.seed ^ (inst.seed >> 32));
+        d.palette = base;
+        d.stretch = inst.stretch;
+        const glm::mat4 ws = w * growth_stretch(inst.stretch);
+        for (int c = 0; c < 8; ++c) {
+            const glm::vec3 p((c & 1) ? e.bounds_max.x : e.bounds_min.x, (c & 2) ? e.bounds_max.y : e.bounds_min.y,
+                              (c & 4) ? e.bounds_max.z : e.bounds_min.z);
+            const glm::vec3 wp = glm::vec3(ws * glm::vec4(p, 1.0f));
+            lo = glm::min(lo, wp);
+            hi = glm::max(hi, wp);
+        }
+    }
+    // Leaf clouds at the anchors, posed with their element's joint.
+    for (std::size_t c = 0; c < tree.foliage.size(); ++c) {
+        const FoliageInstance& fi = tree.foliage[c];
+        const ElementInstance& inst = tree.instances[fi.instance];
+        const FoliageAnchor& a = elements[inst.element].foliage_anchors[fi.anchor];
+        const InstanceData& d = instances_[record_index_[tree_base_[t] + fi.instance]];
+        const RigidTransform joint = from_pose(palette_[d.palette + a.joint]);
+        const glm::vec4 p(joint.apply(glm::vec3(a.position.x, a.position.y * d.stretch, a.position.z)), 1.0f);
+        const glm::vec3 n = joint.rotate(glm::normalize(glm::vec3(a.normal.x, a.normal.y / d.stretch, a.normal.z)));
+        const glm::vec3 wp(glm::dot(d.rows[0], p), glm::dot(d.rows[1], p), glm::dot(d.rows[2], p));
+        const glm::vec3 wn = glm::normalize(glm::vec3(glm::dot(glm::vec3(d.rows[0]), n), glm::dot(glm::vec3(d.rows[1]), n),
+                                                      glm::dot(glm::vec3(d.rows[2]), n)));
+        const float radius = fi.size * metres;
+        const glm::vec3 centre = wp + wn * (0.5f * radius);
+        FoliageData& f = foliage_[next_cloud++];
+        f.centre_radius = glm::vec4(centre, radius);
+        f.tree_species = static_cast<std::uint32_t>(t + 1) | (static_cast<std::uint32_t>(tree.species) << 24);
+        const std::uint64_t h = splitmix64(inst.seed ^ (std::uint64_t(fi.anchor) << 40) ^ (std::uint64_t(c) * 0x9e3779b97f4a7c15ull));
+        f.seed = static_cast<std::uint32_t>(h);
+        f.variant = static_cast<std::uint32_t>(h >> 32) % kFoliageYawVariants;
+        f.tint = 0.85f + 0.3f * static_cast<float>((h >> 40) & 0xff) / 255.0f;
+        lo = glm::min(lo, centre - glm::vec3(radius));
+        hi = glm::max(hi, centre + glm::vec3(radius));
+    }
+}
+
+void FrameInstances::cull(const ElementSet& elements, const LodView& view) {
+    enum : std::uint8_t { Near = 0, Far = 1, Coarse = 2, Culled = 3 };
     near_.assign(ranges_.size(), ElementRange{});
-    far_ = ranges_;
-    if (lod_distance <= 0.0f) return;
+    far_.assign(ranges_.size(), ElementRange{});
+    coarse_.assign(ranges_.size(), ElementRange{});
+    culled_ = 0;
     scratch_.resize(instances_.size());
     scratch_owner_.resize(instances_.size());
+    lod_class_.resize(instances_.size());
+    const bool sized = view.focal_px > 0.0f;
     for (std::size_t e = 0; e < ranges_.size(); ++e) {
         const Element& el = elements[e];
         const glm::vec3 centre = 0.5f * (el.bounds_min + el.bounds_max);
         const glm::vec3 half = 0.5f * (el.bounds_max - el.bounds_min);
+        const float ring = el.root_face.radius;
         const auto [first, count] = ranges_[e];
-        std::uint32_t n = first, f = first + count;
+        std::uint32_t n[4] = {0, 0, 0, 0};
         for (std::uint32_t r = first; r < first + count; ++r) {
             const InstanceData& d = instances_[r];
             const glm::vec4 c(centre.x, centre.y * d.stretch, centre.z, 1.0f);
             const glm::vec3 wc(glm::dot(d.rows[0], c), glm::dot(d.rows[1], c), glm::dot(d.rows[2], c));
             const float scale = glm::length(glm::vec3(d.rows[0].x, d.rows[1].x, d.rows[2].x));
-            const float radius = scale * glm::length(glm::vec3(half.x, half.y * d.stretch, half.z));
-            const bool near = glm::length(wc - camera) - radius < lod_distance;
-            const std::uint32_t slot = near ? n++ : --f;
-            scratch_[slot] = d;
-            scratch_owner_[slot] = record_owner_[r];
+            // The bounds are of the rest pose; wind bends an element a little past them.
+            const float radius = 1.25f * scale * glm::length(glm::vec3(half.x, half.y * d.stretch, half.z));
+            const float distance = glm::length(wc - view.camera);
+            std::uint8_t k = Far;
+            if (view.frustum) {
+                for (const auto& pl : view.planes)
+                    if (glm::dot(glm::vec3(pl), wc) + pl.w < -radius) k = Culled;
+            }
+            if (k != Culled) {
+                if (view.lod_distance > 0.0f && distance - radius < view.lod_distance) {
+                    k = Near;
+                } else if (sized) {
+                    const float px = 2.0f * ring * scale * view.focal_px / std::max(distance - radius, 1e-3f);
+                    if (px < view.cull_px) k = Culled;
+                    else if (px < view.coarse_px) k = Coarse;
+                }
+            }
+            lod_class_[r] = k;
+            ++n[k];
         }
-        near_[e] = {first, n - first};
-        far_[e] = {n, first + count - n};
+        std::uint32_t slot[4] = {first, first + n[0], first + n[0] + n[1], first + n[0] + n[1] + n[2]};
+        near_[e] = {slot[Near], n[Near]};
+        far_[e] = {slot[Far], n[Far]};
+        coarse_[e] = {slot[Coarse], n[Coarse]};
+        culled_ += n[Culled];
+        for (std::uint32_t r = first; r < first + count; ++r) {
+            const std::uint32_t s = slot[lod_class_[r]]++;
+            scratch_[s] = instances_[r];
+            scratch_owner_[s] = record_owner_[r];
+        }
     }
     instances_.swap(scratch_);
     record_owner_.swap(scratch_owner_);

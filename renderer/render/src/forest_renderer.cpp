@@ -66,6 +66,8 @@ struct MeshRange {
     std::int32_t vertex_offset = 0;
     std::uint32_t first_patch_index = 0;  // 4 indices a quad, for the tessellation pipeline
     std::uint32_t quads = 0;
+    std::uint32_t first_coarse_index = 0;  // the coarse level of detail (Element::coarse_triangles)
+    std::uint32_t coarse_index_count = 0;
 };
 
 // Push constants of the tessellation stages (shaders/include/tessellation.glsl).
@@ -213,6 +215,11 @@ struct ForestRenderer::Impl {
         for (std::size_t k = 0; k < elements.size(); ++k) {
             meshes[k].first_patch_index = static_cast<std::uint32_t>(idx.size());
             for (const auto& q : elements[k].mesh.quads) idx.insert(idx.end(), {q[0], q[1], q[2], q[3]});
+        }
+        for (std::size_t k = 0; k < elements.size(); ++k) {
+            meshes[k].first_coarse_index = static_cast<std::uint32_t>(idx.size());
+            meshes[k].coarse_index_count = static_cast<std::uint32_t>(elements[k].coarse_triangles.size());
+            idx.insert(idx.end(), elements[k].coarse_triangles.begin(), elements[k].coarse_triangles.end());
         }
         std::vector<QuadData> qd;
         for (const auto& e : elements.elements()) {
@@ -723,7 +730,7 @@ struct ForestRenderer::Impl {
 
     enum class Vertices { None, Element, Leaf };
     vk::Unique<VkPipeline> make_pipeline(VkRenderPass pass, Config c, const unsigned char* vs, std::size_t vs_size,
-                                         const unsigned char* fs, std::size_t fs_size, Vertices layout_kind, bool depth_test,
+                                         const unsigned char* fs, std::size_t fs_size, Vertices layout_kind, bool depth_write,
                                          bool tessellated = false, std::uint32_t colour_attachments = 0) {
         const bool mesh = layout_kind != Vertices::None;
         auto vm = module(vs, vs_size), fm = module(fs, fs_size);
@@ -780,9 +787,11 @@ struct ForestRenderer::Impl {
         VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
         ms.rasterizationSamples = static_cast<VkSampleCountFlagBits>(c.samples);
         VkPipelineDepthStencilStateCreateInfo ds{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
-        ds.depthTestEnable = depth_test;
-        ds.depthWriteEnable = depth_test;
-        ds.depthCompareOp = VK_COMPARE_OP_LESS;
+        // Without depth writes: the background (the sky, at the far plane), drawn last and
+        // shaded only where nothing else is.
+        ds.depthTestEnable = VK_TRUE;
+        ds.depthWriteEnable = depth_write;
+        ds.depthCompareOp = depth_write ? VK_COMPARE_OP_LESS : VK_COMPARE_OP_LESS_OR_EQUAL;
         VkPipelineColorBlendAttachmentState blend[3]{};
         // Identical states (independentBlend is optional); single-channel targets ignore
         // the extra components.
@@ -982,7 +991,10 @@ ForestRenderer::ForestRenderer(vk::Context& ctx, const model::ElementSet& elemen
             p.tessellate = true;
             p.tess = default_tessellation(ctx_.info());
             p.tess.max_level = std::max(2.0f, p.tess.max_level);
-            warm.split_lod(elements, p.camera.position, 1000.0f);
+            model::LodView all;
+            all.camera = p.camera.position;
+            all.lod_distance = 1000.0f;
+            warm.cull(elements, all);
             render(warm, p, s);
             warm.pose(elements, {trees, placement, {}, {}, 0.0f});
         }
@@ -990,6 +1002,30 @@ ForestRenderer::ForestRenderer(vk::Context& ctx, const model::ElementSet& elemen
 }
 
 ForestRenderer::~ForestRenderer() = default;
+
+FrameParams::Lod default_lod(const vk::DeviceInfo& device) {
+    FrameParams::Lod l;
+    l.coarse_px = device.is_cpu ? 6.0f : 3.0f;
+    l.cull_px = device.is_cpu ? 1.0f : 0.25f;
+    return l;
+}
+
+model::LodView lod_view(const FrameParams& p) {
+    model::LodView v;
+    v.camera = p.camera.position;
+    v.lod_distance = p.tessellate ? p.tess.lod_distance : 0.0f;
+    v.focal_px = 0.5f * float(p.height) * std::abs(p.camera.proj[1][1]);
+    v.coarse_px = p.lod.coarse_px;
+    v.cull_px = p.lod.cull_px;
+    v.frustum = p.lod.frustum;
+    // Gribb–Hartmann planes of clip = P·V, Vulkan clip space: −w ≤ x, y ≤ w, 0 ≤ z ≤ w.
+    const glm::mat4 m = p.camera.proj * p.camera.view;
+    const glm::vec4 r0(m[0][0], m[1][0], m[2][0], m[3][0]), r1(m[0][1], m[1][1], m[2][1], m[3][1]),
+        r2(m[0][2], m[1][2], m[2][2], m[3][2]), r3(m[0][3], m[1][3], m[2][3], m[3][3]);
+    const glm::vec4 planes[6] = {r3 + r0, r3 - r0, r3 + r1, r3 - r1, r2, r3 - r2};
+    for (int i = 0; i < 6; ++i) v.planes[i] = planes[i] / glm::length(glm::vec3(planes[i]));
+    return v;
+}
 
 model::TessellationParams default_tessellation(const vk::DeviceInfo& device) {
     model::TessellationParams t;
@@ -1136,18 +1172,33 @@ RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const F
     stats.impostor_layers = bake ? bake_layers : 0;
     stats.foliage_triangles = !leaves ? 0 : impostors ? 2 * std::uint64_t(clouds.size()) : std::uint64_t(clouds.size()) * (m.leaf_index_count / 3);
     if (leaves) stats.draw_calls += 1 + (bake ? bake_layers : 0);
-    const auto& plain = tessellate ? frame.far_ranges() : frame.ranges();
+    // Every record is in exactly one of near / far / coarse / culled (FrameInstances::cull;
+    // pose() alone puts all in far). Without tessellation the near ones draw plain.
+    enum class Lod { Full, Patches, Coarse };
+    const auto& far = frame.far_ranges();
     const auto& near = frame.near_ranges();
+    const auto& coarse = frame.coarse_ranges();
     std::uint64_t plain_triangles = 0;
-    for (std::size_t e = 0; e < plain.size() && e < m.meshes.size(); ++e) {
-        if (plain[e].count) stats.draw_calls += batching == scene::Batching::Instanced ? 1u : plain[e].count;
-        plain_triangles += std::uint64_t(m.meshes[e].index_count / 3) * plain[e].count;
-        if (tessellate && near[e].count) {
-            stats.draw_calls += batching == scene::Batching::Instanced ? 1u : near[e].count;
-            stats.tessellated_instances += near[e].count;
-            stats.patches += std::uint64_t(m.meshes[e].quads) * near[e].count;
+    stats.coarse_instances = 0;
+    stats.culled_instances = frame.culled();
+    auto count_draws = [&](const std::vector<model::ElementRange>& ranges, Lod lod) {
+        for (std::size_t e = 0; e < ranges.size() && e < m.meshes.size(); ++e) {
+            const std::uint32_t n = ranges[e].count;
+            if (!n) continue;
+            stats.draw_calls += batching == scene::Batching::Instanced ? 1u : n;
+            const auto& mesh = m.meshes[e];
+            if (lod == Lod::Patches) {
+                stats.tessellated_instances += n;
+                stats.patches += std::uint64_t(mesh.quads) * n;
+            } else {
+                plain_triangles += std::uint64_t((lod == Lod::Coarse ? mesh.coarse_index_count : mesh.index_count) / 3) * n;
+                if (lod == Lod::Coarse) stats.coarse_instances += n;
+            }
         }
-    }
+    };
+    count_draws(far, Lod::Full);
+    count_draws(near, tessellate ? Lod::Patches : Lod::Full);
+    count_draws(coarse, Lod::Coarse);
     const TessellationConstants tc{p.tess.max_level, p.tess.alpha, p.tess.full_detail_distance, p.tess.half_distance,
                                    p.tess.lod_distance};
     const bool query = static_cast<bool>(m.stats_pool);
@@ -1215,8 +1266,9 @@ RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const F
         vkCmdSetViewport(cmd, 0, 1, &vp);
         vkCmdSetScissor(cmd, 0, 1, &sc);
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.layout.get(), 0, set_count, sets, 0, nullptr);
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipes.sky.get());
-        vkCmdDraw(cmd, 3, 1, 0, 0);
+        // The sky last, shaded only where nothing else is (fill is what a frame of few
+        // trees costs on lavapipe). The ground stays first: drawn after the trees it
+        // crashes lavapipe 22.3's rasterizer thread (reproduced; not understood).
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipes.ground.get());
         vkCmdDraw(cmd, 6, 1, 0, 0);
         VkDeviceSize zero = 0;
@@ -1224,13 +1276,17 @@ RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const F
         vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
         vkCmdBindIndexBuffer(cmd, m.indices.get(), 0, VK_INDEX_TYPE_UINT32);
         if (query) vkCmdBeginQuery(cmd, m.stats_pool.get(), 0, 0);
-        auto draw = [&](const std::vector<model::ElementRange>& ranges, bool patches) {
+        auto draw = [&](const std::vector<model::ElementRange>& ranges, Lod lod) {
             for (std::size_t e = 0; e < ranges.size() && e < m.meshes.size(); ++e) {
                 const auto& r = ranges[e];
                 const auto& mesh = m.meshes[e];
                 if (!r.count) continue;
-                const std::uint32_t count = patches ? mesh.quads * 4 : mesh.index_count;
-                const std::uint32_t first = patches ? mesh.first_patch_index : mesh.first_index;
+                const bool patches = lod == Lod::Patches;
+                const std::uint32_t count = patches ? mesh.quads * 4 : lod == Lod::Coarse ? mesh.coarse_index_count : mesh.index_count;
+                const std::uint32_t first = patches ? mesh.first_patch_index : lod == Lod::Coarse ? mesh.first_coarse_index : mesh.first_index;
+                if (!count) continue;
+                // Coarse triangles are not quad halves: their bark tile is that of quad
+                // id/2, which at a few pixels across shows only the tiles' mean colour.
                 const std::uint32_t quad_info[2] = {m.quad_base[e], patches ? 1u : 2u};
                 vkCmdPushConstants(cmd, m.layout.get(), VK_SHADER_STAGE_FRAGMENT_BIT, 32, sizeof quad_info, quad_info);
                 if (batching == scene::Batching::Instanced) {
@@ -1242,12 +1298,14 @@ RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const F
             }
         };
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipes.branch.get());
-        draw(plain, false);
+        draw(far, Lod::Full);
+        if (!tessellate) draw(near, Lod::Full);
+        draw(coarse, Lod::Coarse);
         if (tessellate) {
             vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipes.branch_tess.get());
             vkCmdPushConstants(cmd, m.layout.get(), VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT | VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT,
                                0, sizeof tc, &tc);
-            draw(near, true);
+            draw(near, Lod::Patches);
         }
         if (query) vkCmdEndQuery(cmd, m.stats_pool.get(), 0);
         const auto cloud_count = static_cast<std::uint32_t>(clouds.size());
@@ -1263,6 +1321,8 @@ RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const F
             vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipes.impostor.get());
             vkCmdDraw(cmd, 6, cloud_count, 0, 0);
         }
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipes.sky.get());
+        vkCmdDraw(cmd, 3, 1, 0, 0);
         vkCmdEndRenderPass(cmd);
         if (p.readback) {
             VkBufferImageCopy region{};

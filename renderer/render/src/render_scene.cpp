@@ -28,6 +28,10 @@ FrameParams frame_params(const ForestRenderer& renderer, const scene::SceneSpec&
     if (st.half_distance >= 0.0f) p.tess.half_distance = st.half_distance;
     if (st.lod_distance >= 0.0f) p.tess.lod_distance = st.lod_distance;
     p.tessellate = p.tess.max_level > 1.0f;
+    p.lod = default_lod(renderer.context().info());
+    if (spec.lod.coarse_px >= 0.0f) p.lod.coarse_px = spec.lod.coarse_px;
+    if (spec.lod.cull_px >= 0.0f) p.lod.cull_px = spec.lod.cull_px;
+    p.lod.frustum = spec.lod.frustum_cull;
     renderer.resolve_bark(spec.bark, p);
     p.foliage = spec.foliage;
     p.aux = spec.need_aux;
@@ -65,7 +69,7 @@ SceneResult render_scene(ForestRenderer& renderer, const model::ElementSet& elem
         out.timings.pose_ms += pose_ms;
         // The camera frames the forest of the first frame and stays put.
         if (i == 0) p.camera = scene::resolve_camera(spec, frame.bounds_min(), frame.bounds_max());
-        if (p.tessellate) frame.split_lod(elements, p.camera.position, p.tess.lod_distance);
+        frame.cull(elements, lod_view(p));
         out.frames.push_back(renderer.render(frame, p, out.stats));
         frame_ms += pose_ms + out.stats.upload_ms + out.stats.gpu_ms;
     }

@@ -166,6 +166,10 @@ SceneSpec parse_scene_json(const json& input) {
     s.tessellation.full_detail_distance = opt("full_detail_distance");
     s.tessellation.half_distance = opt("half_distance");
     s.tessellation.lod_distance = opt("lod_distance");
+    const auto& lod = j["quality"]["lod"];
+    s.lod.coarse_px = lod.contains("coarse_px") ? lod["coarse_px"].get<float>() : -1.0f;
+    s.lod.cull_px = lod.contains("cull_px") ? lod["cull_px"].get<float>() : -1.0f;
+    s.lod.frustum_cull = lod["frustum_cull"].get<bool>();
 
     const auto& bk = j["bark"];
     if (bk.contains("exemplar")) s.bark.exemplar = bk["exemplar"].get<std::string>();

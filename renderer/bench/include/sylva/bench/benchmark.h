@@ -43,6 +43,9 @@ struct Options {
     std::uint32_t width = 1280, height = 720;
     scene::FoliageMode foliage = scene::FoliageMode::Impostor;
     scene::Batching batching = scene::Batching::Auto;
+    // A scene's `quality` object (tessellation, lod); foliage and batching come from the
+    // fields above or the variant.
+    nlohmann::json quality = nlohmann::json::object();
     bool ablations = false;  // also run per_element, instanced, no_lod, foliage_geometry
     // no_lod rows (and the SSIM check against them) only up to this many trees; on
     // lavapipe a no-LOD frame of a big forest takes minutes. 0: the device's default
@@ -57,6 +60,7 @@ struct Row {
     std::uint32_t frames = 0;   // timed frames (may be fewer than asked when the budget ran out)
     std::uint64_t elements = 0, instances = 0, draw_calls = 0, patches = 0, primitives = 0;
     std::uint64_t clouds = 0, foliage_triangles = 0;
+    std::uint64_t tessellated = 0, coarse = 0, culled = 0;  // element instances by LOD (the rest: full mesh)
     double fps = 0.0;  // frames / wall time of the steady-state loop
     double frame_ms_mean = 0.0, frame_ms_p50 = 0.0, frame_ms_p95 = 0.0;
     // CPU ms per frame (means): pose (with the LOD split), upload, record, submit + wait.

@@ -79,6 +79,11 @@ struct Element {
     // position). kAttachmentEdge is set on edges of attachment faces, which tiles give a
     // fixed colour so bark continues across joins.
     std::vector<std::array<std::uint32_t, 4>> quad_edges;
+    // The coarse level of detail for elements that are a few pixels thick on screen: the
+    // quads' triangles simplified (meshoptimizer, edge collapses that keep a subset of the
+    // vertices) with every open border locked, so the attachment rings, and with them the
+    // joins to neighbours at any level, stay exactly as in the full mesh. Triangle list.
+    std::vector<std::uint32_t> coarse_triangles;
     // Axis-aligned bounds of the mesh in model space.
     glm::vec3 bounds_min{0.0f};
     glm::vec3 bounds_max{0.0f};

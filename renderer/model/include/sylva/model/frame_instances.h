@@ -56,6 +56,20 @@ struct ElementRange {
     std::uint32_t count = 0;
 };
 
+// What FrameInstances::cull needs of the view. All thresholds in pixels of the projected
+// element diameter (its root ring's diameter at its bounding sphere's distance).
+struct LodView {
+    glm::vec3 camera{0.0f};
+    // World-space frustum planes (xyz normal pointing inside, w offset); cull by bounding
+    // sphere against them when `frustum` is set.
+    bool frustum = false;
+    glm::vec4 planes[6]{};
+    float focal_px = 0.0f;       // pixels per unit of tan(angle): height / (2·tan(fovy/2)); 0: no size rules
+    float lod_distance = 0.0f;   // metres: tessellation reach (≤ 0: nothing is near)
+    float coarse_px = 0.0f;      // thinner than this: the coarse mesh (0: never)
+    float cull_px = 0.0f;        // thinner than this: not drawn (0: never)
+};
+
 struct PoseInput {
     std::span<const Tree> trees;
     std::span<const TreePlacement> placements;
@@ -75,12 +89,18 @@ public:
     // its element's joint, the cloud's centre pushed out along the anchor normal by half
     // its radius (clouds hang on the branch, not around its core).
     const std::vector<FoliageData>& foliage() const { return foliage_; }
-    // Level of detail: reorders each element's run into near instances (any part nearer
-    // than lod_distance to the camera: the tessellation pipeline) and far ones (the plain
-    // pipeline). No allocation once the buffers have grown. lod_distance ≤ 0: all far.
-    void split_lod(const ElementSet& elements, const glm::vec3& camera, float lod_distance);
+    // Level of detail and culling, per instance per frame (see LodView). Reorders each
+    // element's run of records into [near | far | coarse | culled]: near instances (any
+    // part nearer than lod_distance: the tessellation pipeline), far ones (the plain
+    // pipeline, full mesh), coarse ones (the element's simplified mesh) and culled ones
+    // (outside the view frustum, or thinner on screen than cull_px: not drawn). The culled
+    // records keep their palettes, so foliage anchors stay where they were. No allocation
+    // once the buffers have grown.
+    void cull(const ElementSet& elements, const LodView& view);
     const std::vector<ElementRange>& near_ranges() const { return near_; }
     const std::vector<ElementRange>& far_ranges() const { return far_; }
+    const std::vector<ElementRange>& coarse_ranges() const { return coarse_; }
+    std::uint32_t culled() const { return culled_; }
     std::uint32_t trees() const { return trees_; }
     // World-space bounds of the instanced geometry (element mesh bounds, transformed).
     glm::vec3 bounds_min() const { return bounds_min_; }
@@ -92,19 +112,27 @@ public:
     }
 
 private:
+    struct PoseScratch {
+        std::vector<glm::mat4> frames;  // each instance's frame F, for its children
+        glm::vec3 lo{0.0f}, hi{0.0f};   // bounds of what this thread posed
+    };
+    void pose_tree(const ElementSet& elements, const PoseInput& input, std::size_t tree, PoseScratch& scratch);
+
     std::vector<InstanceData> instances_;
     std::vector<JointPose> palette_;
     std::vector<ElementRange> ranges_;
     std::vector<FoliageData> foliage_;
-    std::vector<std::uint32_t> cursor_;
+    std::vector<std::uint32_t> tree_cursor_;  // tree × element: next record
+    std::vector<std::uint32_t> joint_base_, cloud_base_;  // per tree: first joint, first cloud
+    std::vector<PoseScratch> scratch_threads_;
     std::vector<std::uint32_t> record_index_;
     std::vector<std::uint32_t> record_owner_;  // record → tree_base + instance
-    std::vector<ElementRange> near_, far_;
+    std::vector<ElementRange> near_, far_, coarse_;
+    std::vector<std::uint8_t> lod_class_;
+    std::uint32_t culled_ = 0;
     std::vector<InstanceData> scratch_;
     std::vector<std::uint32_t> scratch_owner_;
     std::vector<std::uint32_t> tree_base_;
-    // Per-frame scratch: each instance's frame F and the first joint of its palette.
-    std::vector<glm::mat4> frames_;
     std::uint32_t trees_ = 0;
     glm::vec3 bounds_min_{0.0f};
     glm::vec3 bounds_max_{0.0f};

@@ -65,6 +65,8 @@ struct FrameStats {
     std::uint64_t foliage_clouds = 0;     // leaf clouds drawn
     std::uint64_t foliage_triangles = 0;  // of the clouds in the frame (impostors: 2 a cloud)
     std::uint32_t impostor_layers = 0;    // impostor textures baked this frame
+    std::uint64_t coarse_instances = 0;   // drawn with the coarse mesh
+    std::uint64_t culled_instances = 0;   // outside the frustum or below the cull size
 };
 
 // Diagnostics of the bark, for measuring its seams (tests/render): RandomTiles gives every
@@ -85,6 +87,12 @@ struct FrameParams {
     // with these parameters; far ones through the plain one.
     bool tessellate = false;
     model::TessellationParams tess;
+    // Element level of detail and culling (model::LodView; see lod_view()).
+    struct Lod {
+        float coarse_px = 0.0f;
+        float cull_px = 0.0f;
+        bool frustum = true;
+    } lod;
     // Bark: the tile configuration (an index into BarkLibrary::configs) and, when ≥ 0, one
     // exemplar for every species instead of each species' own. See resolve_bark().
     int bark_config = 0;
@@ -108,6 +116,15 @@ struct FrameParams {
 // triangles a quad, a few million triangles a second), so CPU devices get a low level and a
 // short reach. Max level within the device limit.
 model::TessellationParams default_tessellation(const vk::DeviceInfo& device);
+
+// The device's default element LOD: thin elements cost lavapipe as much as thick ones
+// (geometry, not fill, is its wall), so CPU devices switch to the coarse mesh and cull
+// sooner than GPUs.
+FrameParams::Lod default_lod(const vk::DeviceInfo& device);
+
+// What FrameInstances::cull needs from the frame: camera, frustum planes, focal length in
+// pixels, tessellation reach (when tessellating) and the LOD thresholds.
+model::LodView lod_view(const FrameParams& params);
 
 class ForestRenderer {
 public:

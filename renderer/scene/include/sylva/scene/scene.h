@@ -83,6 +83,11 @@ struct SceneSpec {
         float half_distance = -1.0f;
         float lod_distance = -1.0f;
     } tessellation;
+    struct Lod {  // negative: the device's default
+        float coarse_px = -1.0f;
+        float cull_px = -1.0f;
+        bool frustum_cull = true;
+    } lod;
 
     struct Bark {                // empty / 0: each species' own exemplar, the default tiles
         std::string exemplar;    // a loaded exemplar's name (assets/bark/NAME.*) for every species
