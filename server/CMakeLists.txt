@@ -13,7 +13,7 @@ sylva_target_defaults(sylva_api)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 add_library(sylva_http STATIC http/http_server.cpp)
 target_include_directories(sylva_http PUBLIC http)
-target_link_libraries(sylva_http PUBLIC sylva::api PkgConfig::HTTPLIB PRIVATE sylva::image spdlog::spdlog nlohmann_json::nlohmann_json)
+target_link_libraries(sylva_http PUBLIC sylva::api PkgConfig::HTTPLIB PRIVATE sylva::bench sylva::image spdlog::spdlog nlohmann_json::nlohmann_json)
 target_compile_definitions(sylva_http PRIVATE SYLVA_VERSION="${PROJECT_VERSION}")
 sylva_target_defaults(sylva_http)
 

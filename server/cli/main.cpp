@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
     serve_cmd->add_option("--queue", serve.queue, "render jobs that may wait ($SYLVA_QUEUE)")->capture_default_str()->check(CLI::Range(1, 1024));
     serve_cmd->add_option("--max-body", serve.max_body, "largest request body, bytes ($SYLVA_MAX_BODY)")->capture_default_str()->check(CLI::Range(256, 16 << 20));
     serve_cmd->add_option("--request-timeout", serve.request_timeout_s, "seconds a render may wait and run ($SYLVA_REQUEST_TIMEOUT)")->capture_default_str()->check(CLI::Range(1, 3600));
+    serve_cmd->add_option("--bench-max-seconds", serve.bench_max_seconds, "cap of a POST /v1/benchmark's time budget, seconds ($SYLVA_BENCH_MAX_SECONDS)")->capture_default_str()->check(CLI::Range(1.0, 3600.0));
     serve_cmd->add_option("--device", serve.device, "Vulkan device: name substring or index ($SYLVA_DEVICE)");
     CLI::App* health_cmd = app.add_subcommand("health", "probe a running service's /healthz (exit 0 when healthy)");
     std::string health_host = "127.0.0.1";

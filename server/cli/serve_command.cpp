@@ -40,6 +40,8 @@ void apply_environment(http::ServerConfig& c, const std::vector<std::string>& gi
     if (unset("--queue")) c.queue = static_cast<std::size_t>(env_number("SYLVA_QUEUE", 1, 1024, static_cast<long>(c.queue)));
     if (unset("--max-body")) c.max_body = static_cast<std::size_t>(env_number("SYLVA_MAX_BODY", 256, 16 << 20, static_cast<long>(c.max_body)));
     if (unset("--request-timeout")) c.request_timeout_s = static_cast<int>(env_number("SYLVA_REQUEST_TIMEOUT", 1, 3600, c.request_timeout_s));
+    if (unset("--bench-max-seconds"))
+        c.bench_max_seconds = double(env_number("SYLVA_BENCH_MAX_SECONDS", 1, 3600, static_cast<long>(c.bench_max_seconds)));
     if (const char* v = std::getenv("SYLVA_API_TOKEN"); v && *v) c.api_token = v;
 }
 

@@ -8,6 +8,7 @@
 #include <spdlog/spdlog.h>
 
 #include "sylva/api/errors.h"
+#include "sylva/bench/benchmark.h"
 #include "sylva/api/etag.h"
 #include "sylva/api/negotiate.h"
 #include "sylva/api/openapi.h"
@@ -110,7 +111,7 @@ void HttpServer::routes() {
                 return httplib::Server::HandlerResponse::Handled;
             }
         }
-        if (req.method == "POST" && req.path == "/v1/render") {
+        if (req.method == "POST" && (req.path == "/v1/render" || req.path == "/v1/benchmark")) {
             // Refuse before the body is read.
             const std::string te = req.get_header_value("Transfer-Encoding");
             if (!te.empty()) {
@@ -248,6 +249,60 @@ void HttpServer::routes() {
         }
     });
 
+    // The benchmark (bench::run, as `sylva bench`): one job in the render queue, so it
+    // waits its turn and renders wait for it; its time budget is capped by
+    // --bench-max-seconds (a row started within the budget runs to its end).
+    s.Post("/v1/benchmark", [this](const Request& req, Response& res) {
+        const auto deadline = t_start + std::chrono::seconds(config_.request_timeout_s);
+        nlohmann::json body;
+        try {
+            body = nlohmann::json::parse(req.body.empty() ? std::string("{}") : req.body);
+        } catch (const nlohmann::json::parse_error& e) {
+            send_error(res, {400, "malformed_json", std::string("the body is not JSON: ") + e.what(), ""});
+            return;
+        }
+        bench::Options options;
+        try {
+            options = bench::parse_options(body, config_.bench_max_seconds);
+        } catch (const scene::SceneError& e) {
+            const auto& i = e.issues().front();
+            send_error(res, {422, "invalid_benchmark", i.message, i.field});
+            return;
+        }
+        res.set_header("Vary", "Accept");
+        const std::string accept = req.get_header_value("Accept");
+        auto accepts = [&](const char* type) { return accept.find(type) != std::string::npos; };
+        const bool any = accept.empty() || accepts("*/*") || accepts("application/json");
+        const bool markdown = !any && accepts("text/markdown"), svg = !any && !markdown && accepts("image/svg+xml");
+        if (!any && !markdown && !svg) {
+            send_error(res, {406, "not_acceptable", "Accept allows none of application/json, text/markdown, image/svg+xml: '" + accept + "'", ""});
+            return;
+        }
+        auto report = std::make_shared<bench::Report>();
+        auto future = service_->submit_task(
+            [report, options](render::ForestRenderer& renderer, const model::ElementSet& elements, const model::SpeciesLibrary& species) {
+                *report = bench::run(renderer, elements, species, options);
+            },
+            deadline);
+        if (!future) {
+            res.set_header("Retry-After", "1");
+            send_error(res, {503, service_->ready() ? "queue_full" : "not_ready",
+                             service_->ready() ? "the render queue is full" : "the render worker is not ready", ""});
+            return;
+        }
+        api::RenderOutcome out = future->get();
+        if (out.error) {
+            if (out.error->status == 503) res.set_header("Retry-After", "1");
+            send_error(res, *out.error);
+            return;
+        }
+        res.set_header("Server-Timing", "queue;dur=" + fmt_ms(out.queue_ms) + ", bench;dur=" + fmt_ms(report->elapsed_s * 1000.0));
+        res.set_header("X-Sylva-Device", report->device);
+        if (markdown) res.set_content(bench::to_markdown(*report), "text/markdown; charset=utf-8");
+        else if (svg) res.set_content(bench::to_svg(*report), "image/svg+xml");
+        else res.set_content(bench::to_json(*report).dump(2), "application/json");
+    });
+
     s.Get("/healthz", [](const Request&, Response& res) { res.set_content("ok\n", "text/plain"); });
     s.Get("/readyz", [this](const Request&, Response& res) {
         if (service_->ready() && !draining_) {
@@ -263,7 +318,9 @@ void HttpServer::routes() {
     };
     if (config_.metrics_port < 0) s.Get("/metrics", metrics_handler);
     s.Get("/openapi.json", [version](const Request&, Response& res) {
-        static const std::string doc = api::openapi_document(scene::scene_schema(), version).dump(1);
+        static const std::string doc = api::openapi_document(scene::scene_schema(), version, nlohmann::json::parse(bench::request_schema_text()),
+                                                                      nlohmann::json::parse(bench::report_schema_text()))
+                                                   .dump(1);
         res.set_content(doc, "application/json");
     });
     s.Get("/", [](const Request&, Response& res) { res.set_content(kIndexHtml, "text/html; charset=utf-8"); });

@@ -29,6 +29,7 @@ struct ServerConfig {
     int write_timeout_s = 30;
     int keep_alive_max = 100;
     int keep_alive_timeout_s = 5;
+    double bench_max_seconds = 60; // cap of a POST /v1/benchmark's time budget
     std::string api_token;         // empty: /v1/* open
     std::string device;
     bool validation = false;

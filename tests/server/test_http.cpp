@@ -192,3 +192,65 @@ TEST(Http, AnimationIsAnsweredAsGif) {
     EXPECT_EQ(too_long->status, 422);
     EXPECT_NE(too_long->body.find("/output/frames"), std::string::npos);
 }
+
+// POST /v1/benchmark: the same code as `sylva bench`, one job in the render queue.
+TEST(Http, BenchmarkRunsThroughTheQueueAndAnswersJsonMarkdownOrSvg) {
+    auto c = test::shared_server().client();
+    c.set_read_timeout(120, 0);
+    const std::string body = R"({"counts": [1, 2], "frames": 1, "width": 160, "height": 90})";
+    auto r = c.Post("/v1/benchmark", body, "application/json");
+    ASSERT_TRUE(r);
+    ASSERT_EQ(r->status, 200) << r->body;
+    EXPECT_EQ(r->get_header_value("Content-Type"), "application/json");
+    EXPECT_NE(r->get_header_value("Server-Timing").find("bench;dur="), std::string::npos);
+    const auto j = nlohmann::json::parse(r->body);
+    EXPECT_EQ(j["format"], "sylva-benchmark/1");
+    EXPECT_EQ(j["width"], 160);
+    ASSERT_EQ(j["variants"].size(), 1u);
+    ASSERT_EQ(j["variants"][0]["rows"].size(), 2u);
+    EXPECT_EQ(j["variants"][0]["rows"][1]["trees"], 2);
+    EXPECT_TRUE(j["variants"][0]["rows"][1]["reached"].get<bool>());
+    EXPECT_GT(j["variants"][0]["rows"][1]["fps"].get<double>(), 0.0);
+    auto md = c.Post("/v1/benchmark", httplib::Headers{{"Accept", "text/markdown"}}, R"({"counts": [1], "frames": 1, "width": 160, "height": 90})",
+                     "application/json");
+    ASSERT_TRUE(md);
+    EXPECT_EQ(md->status, 200);
+    EXPECT_NE(md->body.find("| trees |"), std::string::npos);
+    auto svg = c.Post("/v1/benchmark", httplib::Headers{{"Accept", "image/svg+xml"}}, R"({"counts": [1], "frames": 1, "width": 160, "height": 90})",
+                      "application/json");
+    ASSERT_TRUE(svg);
+    EXPECT_EQ(svg->status, 200);
+    EXPECT_EQ(svg->body.rfind("<svg", 0), 0u);
+}
+
+TEST(Http, BenchmarkRefusesWhatItCannotRun) {
+    auto c = test::shared_server().client();
+    struct Case {
+        const char* body;
+        int status;
+        const char* field;
+    } cases[] = {
+        {R"({"time_budget_s": 3000})", 422, "/time_budget_s"},  // over serve --bench-max-seconds
+        {R"({"counts": [0]})", 422, "/counts/0"},
+        {R"({"counts": []})", 422, "/counts"},
+        {R"({"frames": 100000})", 422, "/frames"},
+        {R"({"quality": {"lod": {"cull_px": -1}}})", 422, "/quality/lod/cull_px"},
+        {R"({"surprise": 1})", 422, "/surprise"},
+        {R"({"counts": [1)", 400, ""},
+    };
+    for (const auto& k : cases) {
+        auto r = c.Post("/v1/benchmark", k.body, "application/json");
+        ASSERT_TRUE(r) << k.body;
+        EXPECT_EQ(r->status, k.status) << k.body << " → " << r->body;
+        const auto j = nlohmann::json::parse(r->body);
+        if (*k.field) {
+            EXPECT_EQ(j["error"]["field"], k.field) << r->body;
+        }
+    }
+    auto wrong_type = c.Post("/v1/benchmark", "{}", "text/plain");
+    ASSERT_TRUE(wrong_type);
+    EXPECT_EQ(wrong_type->status, 415);
+    auto not_acceptable = c.Post("/v1/benchmark", httplib::Headers{{"Accept", "image/png"}}, "{}", "application/json");
+    ASSERT_TRUE(not_acceptable);
+    EXPECT_EQ(not_acceptable->status, 406);
+}

@@ -31,7 +31,8 @@ json error_response(const char* description) {
 
 }  // namespace
 
-json openapi_document(const scene::JsonSchema& scene_schema, std::string_view version) {
+json openapi_document(const scene::JsonSchema& scene_schema, std::string_view version, const json& benchmark_request,
+                      const json& benchmark_report) {
     json scene = scene_schema.raw();
     scene.erase("$schema");
     scene.erase("$id");
@@ -115,6 +116,42 @@ json openapi_document(const scene::JsonSchema& scene_schema, std::string_view ve
                {{"image", {{"type", "object"}, {"properties", {{"content_type", {{"type", "string"}}}, {"base64", {{"type", "string"}}}}}}},
                 {"metrics", {{"type", "object"}}}}}}}}},
           {"securitySchemes", {{"bearer", {{"type", "http"}, {"scheme", "bearer"}}}}}}}};
+    if (!benchmark_request.is_null() && !benchmark_report.is_null()) {
+        auto strip = [](json j) {
+            j.erase("$schema");
+            j.erase("$id");
+            return j;
+        };
+        doc["components"]["schemas"]["BenchmarkRequest"] = strip(benchmark_request);
+        doc["components"]["schemas"]["BenchmarkReport"] = strip(benchmark_report);
+        doc["paths"]["/v1/benchmark"] = {
+            {"post",
+             {{"summary", "Measure FPS against tree count on this service's device (the paper's table)"},
+              {"description", "One job in the render queue; its time budget is capped by serve --bench-max-seconds (default 60 s). "
+                              "Rows not started within the budget are reported as not reached."},
+              {"operationId", "benchmark"},
+              {"security", json::array({json::object(), {{"bearer", json::array()}}})},
+              {"parameters", json::array({{{"name", "Accept"}, {"in", "header"}, {"schema", {{"type", "string"}}},
+                                           {"description", "application/json (default), text/markdown or image/svg+xml"}}})},
+              {"requestBody",
+               {{"required", false},
+                {"content", {{"application/json", {{"schema", {{"$ref", "#/components/schemas/BenchmarkRequest"}}}}}}}}},
+              {"responses",
+               {{"200",
+                 {{"description", "The report"},
+                  {"content",
+                   {{"application/json", {{"schema", {{"$ref", "#/components/schemas/BenchmarkReport"}}}}},
+                    {"text/markdown", {{"schema", {{"type", "string"}}}}},
+                    {"image/svg+xml", {{"schema", {{"type", "string"}}}}}}}}},
+                {"400", error_response("Malformed JSON")},
+                {"401", error_response("Missing or wrong bearer token")},
+                {"406", error_response("No acceptable representation")},
+                {"411", error_response("Chunked or length-less body")},
+                {"413", error_response("Body over the size limit")},
+                {"415", error_response("Content-Type is not application/json")},
+                {"422", error_response("A field out of range (or a time budget over the cap): the field and what is allowed")},
+                {"503", error_response("Queue full, deadline passed, or not ready; see Retry-After")}}}}}};
+    }
     return doc;
 }
 

@@ -52,7 +52,18 @@ std::size_t RenderService::queue_depth() const {
 std::optional<std::future<RenderOutcome>> RenderService::submit(scene::SceneSpec spec, Deadline deadline) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!ready() || stop_ || queue_.size() >= options_.queue) return std::nullopt;
-    Job job{std::move(spec), deadline, std::chrono::steady_clock::now(), {}};
+    Job job{std::move(spec), {}, deadline, std::chrono::steady_clock::now(), {}};
+    auto future = job.promise.get_future();
+    queue_.push_back(std::move(job));
+    ++in_flight_;
+    cv_.notify_one();
+    return future;
+}
+
+std::optional<std::future<RenderOutcome>> RenderService::submit_task(Task task, Deadline deadline) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!ready() || stop_ || queue_.size() >= options_.queue) return std::nullopt;
+    Job job{{}, std::move(task), deadline, std::chrono::steady_clock::now(), {}};
     auto future = job.promise.get_future();
     queue_.push_back(std::move(job));
     ++in_flight_;
@@ -99,7 +110,8 @@ void RenderService::run() {
             out.error = ApiError{503, "device_lost", "the Vulkan device was lost; the service is not ready", ""};
         } else {
             try {
-                out.result = render::render_scene(*renderer, elements_, species_, job.spec);
+                if (job.task) job.task(*renderer, elements_, species_);
+                else out.result = render::render_scene(*renderer, elements_, species_, job.spec);
             } catch (const scene::SceneError& e) {
                 const auto& i = e.issues().front();
                 out.error = ApiError{422, "invalid_scene", i.message, i.field};

@@ -9,7 +9,10 @@
 
 namespace sylva::api {
 
-nlohmann::json openapi_document(const scene::JsonSchema& scene_schema, std::string_view version);
+// `benchmark_request` and `benchmark_report` (JSON Schemas; null: the route is not
+// described) are POST /v1/benchmark's body and answer.
+nlohmann::json openapi_document(const scene::JsonSchema& scene_schema, std::string_view version,
+                                const nlohmann::json& benchmark_request = nullptr, const nlohmann::json& benchmark_report = nullptr);
 
 // The Scene schema taken back out of an OpenAPI document (refs rewritten to #/$defs), so a
 // client can validate against exactly what the server publishes.

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <deque>
+#include <functional>
 #include <future>
 #include <memory>
 #include <mutex>
@@ -57,6 +58,11 @@ public:
 
     // nullopt when the queue is full (or the service drains or is not ready).
     std::optional<std::future<RenderOutcome>> submit(scene::SceneSpec spec, Deadline deadline);
+    // Any other work on the device (the benchmark) as one job of the same queue: `task`
+    // runs on the worker with the renderer and the assets; what it throws becomes the
+    // outcome's error as for a render. The outcome's result stays empty.
+    using Task = std::function<void(render::ForestRenderer&, const model::ElementSet&, const model::SpeciesLibrary&)>;
+    std::optional<std::future<RenderOutcome>> submit_task(Task task, Deadline deadline);
     bool full() const;
     std::size_t queue_depth() const;
     std::size_t in_flight() const { return in_flight_; }
@@ -66,6 +72,7 @@ public:
 private:
     struct Job {
         scene::SceneSpec spec;
+        Task task;  // set: run it instead of rendering spec
         Deadline deadline;
         std::chrono::steady_clock::time_point queued;
         std::promise<RenderOutcome> promise;

@@ -1,0 +1,94 @@
+// The benchmark (bench::run, as `sylva bench` and POST /v1/benchmark run it), short: small
+// counts, few frames. Its report validates against schema/benchmark.schema.json and its
+// counts are consistent with the batching; the full table is a benchmark, not a test.
+#include <cstdio>
+
+#include "render_support.h"
+#include "sylva/bench/benchmark.h"
+#include "sylva/scene/json_schema.h"
+
+using namespace sylva;
+using test::RenderTest;
+
+namespace {
+
+bench::Report short_run(bool ablations, double budget_s = 120.0) {
+    bench::Options o;
+    o.counts = {1, 4};
+    o.frames = 2;
+    o.width = 320;
+    o.height = 180;
+    o.ablations = ablations;
+    o.no_lod_max_trees = 4;
+    o.time_budget_s = budget_s;
+    return bench::run(*test::env().renderer, test::env().elements, test::env().species, o);
+}
+
+const bench::VariantResult& variant(const bench::Report& r, const std::string& name) {
+    for (const auto& v : r.variants)
+        if (v.variant.name == name) return v;
+    throw std::runtime_error("no variant " + name);
+}
+
+}  // namespace
+
+TEST_F(RenderTest, BenchmarkReportValidatesAndItsCountsAgree) {
+    const auto report = short_run(true);
+    const scene::JsonSchema schema(nlohmann::json::parse(bench::report_schema_text()));
+    const auto json = bench::to_json(report);
+    const auto issues = schema.validate(json);
+    for (const auto& i : issues) ADD_FAILURE() << i.field << ": " << i.message;
+    EXPECT_EQ(json["format"], "sylva-benchmark/1");
+    EXPECT_EQ(report.device, test::env().ctx->info().name);
+    EXPECT_EQ(report.width, 320u);
+    ASSERT_EQ(report.variants.size(), 5u);
+    const std::size_t meshes = test::env().elements.size();
+    for (const auto& v : report.variants) {
+        SCOPED_TRACE(v.variant.name);
+        ASSERT_EQ(v.rows.size(), 2u);
+        for (const auto& row : v.rows) {
+            ASSERT_TRUE(row.reached);
+            EXPECT_EQ(row.frames, 2u);
+            EXPECT_GT(row.fps, 0.0);
+            EXPECT_GT(row.elements, 0u);
+            EXPECT_EQ(row.instances, row.elements);
+            EXPECT_LE(row.coarse + row.culled + row.tessellated, row.instances);
+            EXPECT_GE(row.frame_ms_p95, row.frame_ms_p50);
+            EXPECT_GT(row.primitives, 0u);
+            if (v.variant.no_lod) {
+                EXPECT_EQ(row.tessellated, row.instances);  // every element, tessellated
+                EXPECT_EQ(row.coarse + row.culled, 0u);
+            }
+        }
+    }
+    // The default's image check against no-LOD ran for both counts.
+    for (const auto& row : variant(report, "default").rows) EXPECT_GE(row.ssim, 0.9) << row.trees << " trees";
+    // Instancing: draw calls bounded by the meshes (sky, ground, leaves, one a mesh and
+    // level), whatever the count; per element: one a drawn instance plus the same three.
+    for (const auto& row : variant(report, "instanced").rows) EXPECT_LE(row.draw_calls, 3 + 3 * meshes) << row.trees;
+    const auto& a = variant(report, "instanced").rows;
+    EXPECT_GT(a[1].elements, 3 * a[0].elements / 2);
+    for (const auto& row : variant(report, "per_element").rows) EXPECT_EQ(row.draw_calls, row.instances - row.culled + 3) << row.trees;
+    // Ablation ratios and the paper's columns are printed.
+    const std::string md = bench::to_markdown(report);
+    EXPECT_NE(md.find("GTX 980 Ti"), std::string::npos);
+    EXPECT_NE(md.find("per_element"), std::string::npos);
+    EXPECT_NE(md.find("×"), std::string::npos) << md;
+    const std::string svg = bench::to_svg(report);
+    EXPECT_EQ(svg.rfind("<svg", 0), 0u);
+    EXPECT_NE(svg.find("polyline"), std::string::npos);
+    std::printf("%s", md.c_str());
+}
+
+TEST_F(RenderTest, BenchmarkRowsPastTheBudgetAreNotReachedNotInvented) {
+    const auto report = short_run(false, 0.05);
+    ASSERT_EQ(report.variants.size(), 1u);
+    const auto& rows = report.variants[0].rows;
+    ASSERT_EQ(rows.size(), 2u);
+    EXPECT_FALSE(rows[1].reached);
+    EXPECT_EQ(rows[1].frames, 0u);
+    EXPECT_EQ(rows[1].fps, 0.0);
+    const auto json = bench::to_json(report);
+    EXPECT_FALSE(json["variants"][0]["rows"][1].contains("fps"));
+    EXPECT_TRUE(scene::JsonSchema(nlohmann::json::parse(bench::report_schema_text())).validate(json).empty());
+}
