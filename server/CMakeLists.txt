@@ -11,7 +11,11 @@ sylva_target_defaults(sylva_api)
 # pkg-config flags define CPPHTTPLIB_*_SUPPORT macros that change its class layouts, so it is
 # always linked through its pkg-config target.
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
-add_library(sylva_http STATIC http/http_server.cpp)
+# The playground page at GET / (server/http/playground/), embedded in the binary.
+sylva_embed_text(playground_html_cpp kPlaygroundHtml ${CMAKE_CURRENT_SOURCE_DIR}/http/playground/index.html)
+sylva_embed_text(playground_js_cpp kPlaygroundJs ${CMAKE_CURRENT_SOURCE_DIR}/http/playground/playground.js)
+sylva_embed_text(playground_css_cpp kPlaygroundCss ${CMAKE_CURRENT_SOURCE_DIR}/http/playground/playground.css)
+add_library(sylva_http STATIC http/http_server.cpp ${playground_html_cpp} ${playground_js_cpp} ${playground_css_cpp})
 target_include_directories(sylva_http PUBLIC http)
 target_link_libraries(sylva_http PUBLIC sylva::api PkgConfig::HTTPLIB PRIVATE sylva::bench sylva::image spdlog::spdlog nlohmann_json::nlohmann_json)
 target_compile_definitions(sylva_http PRIVATE SYLVA_VERSION="${PROJECT_VERSION}")

@@ -1,7 +1,7 @@
 # sylva_render: draws FrameInstances offscreen with Vulkan (sky, ground, instanced elements)
 # and reads the frame back. Shaders are compiled at build time and embedded.
 find_package(Vulkan REQUIRED)
-add_library(sylva_render STATIC src/forest_renderer.cpp src/render_scene.cpp)
+add_library(sylva_render STATIC src/forest_renderer.cpp src/render_scene.cpp src/cost.cpp)
 add_library(sylva::render ALIAS sylva_render)
 target_include_directories(sylva_render PUBLIC include PRIVATE src)
 target_link_libraries(sylva_render PUBLIC sylva::vk sylva::model sylva::scene sylva::texture)

@@ -16,6 +16,11 @@
 #include "sylva/image/encode.h"
 #include "sylva/scene/scene.h"
 
+// The playground page (server/http/playground/), embedded at build time.
+extern const unsigned char kPlaygroundHtml[];
+extern const unsigned char kPlaygroundJs[];
+extern const unsigned char kPlaygroundCss[];
+
 namespace sylva::http {
 
 namespace {
@@ -55,27 +60,48 @@ bool json_content_type(const std::string& ct) {
     return base == "application/json";
 }
 
-const char* kIndexHtml = R"(<!doctype html>
-<html lang="en"><head><meta charset="utf-8"><title>Sylva</title></head>
-<body style="font-family: sans-serif; max-width: 42em; margin: 2em auto">
-<h1>Sylva</h1>
-<p>Procedural, animated forests rendered headless with Vulkan.</p>
-<p>POST a scene to <code>/v1/render</code>, for example:</p>
-<pre>curl -s -X POST -H 'Content-Type: application/json' -d '{"forest": {"trees": 20}}' http://HOST/v1/render -o forest.png</pre>
-<ul>
-<li><a href="/openapi.json">/openapi.json</a>: every route and the scene schema</li>
-<li><a href="/metrics">/metrics</a>: Prometheus metrics</li>
-<li><a href="/healthz">/healthz</a>, <a href="/readyz">/readyz</a>: probes</li>
-</ul></body></html>
-)";
+// A static file of the page: served with no-cache and a strong ETag of its bytes.
+struct StaticFile {
+    std::string body;
+    std::string type;
+    std::string etag;
+};
+
+StaticFile static_file(const unsigned char* text, const char* type) {
+    std::string body(reinterpret_cast<const char*>(text));
+    std::uint64_t h = 1469598103934665603ull;  // FNV-1a
+    for (const unsigned char c : body) h = (h ^ c) * 1099511628211ull;
+    std::string etag = "\"";  // built by appends: GCC 12's -Wrestrict misfires on operator+ here
+    etag += hex64(h);
+    etag += '"';
+    return {std::move(body), type, std::move(etag)};
+}
+
+void serve_static(const StaticFile& f, const Request& req, Response& res) {
+    res.set_header("Cache-Control", "no-cache");
+    res.set_header("ETag", f.etag);
+    if (api::if_none_match(req.get_header_value("If-None-Match"), f.etag)) {
+        res.status = 304;
+        return;
+    }
+    res.set_content(f.body, f.type);
+}
 
 }  // namespace
 
 HttpServer::HttpServer(const model::ElementSet& elements, const model::SpeciesLibrary& species, std::uint64_t assets_hash,
                        ServerConfig config, const texture::BarkLibrary* bark, const model::Foliage* foliage)
     : elements_(elements), species_(species), assets_hash_(assets_hash), config_(std::move(config)) {
-    service_ = std::make_unique<api::RenderService>(elements_, species_,
-                                                    api::RenderServiceOptions{config_.device, config_.queue, config_.validation, bark, foliage});
+    api::RenderServiceOptions so;
+    so.device = config_.device;
+    so.queue = config_.queue;
+    so.validation = config_.validation;
+    so.bark = bark;
+    so.foliage = foliage;
+    so.fault_injection = config_.fault_injection;
+    so.recovery_delay_s = config_.recovery_delay_s;
+    so.deadline_s = config_.request_timeout_s;
+    service_ = std::make_unique<api::RenderService>(elements_, species_, so);
     server_ = std::make_unique<httplib::Server>();
     routes();
 }
@@ -186,7 +212,16 @@ void HttpServer::routes() {
         }
         const auto t_parsed = Clock::now();
         spec.need_aux = *rep == api::Representation::Exr;
-        auto future = service_->submit(spec, deadline);
+        api::Fault fault = api::Fault::None;
+        if (config_.fault_injection && req.has_header("X-Sylva-Fault")) {
+            const auto f = api::parse_fault(req.get_header_value("X-Sylva-Fault"));
+            if (!f) {
+                send_error(res, {400, "bad_fault", "X-Sylva-Fault must be device_lost, device_memory, host_memory or shader_load", ""});
+                return;
+            }
+            fault = *f;
+        }
+        auto future = service_->submit(spec, deadline, fault);
         if (!future) {
             res.set_header("Retry-After", "1");
             send_error(res, {503, service_->ready() ? "queue_full" : "not_ready",
@@ -323,7 +358,19 @@ void HttpServer::routes() {
                                                    .dump(1);
         res.set_content(doc, "application/json");
     });
-    s.Get("/", [](const Request&, Response& res) { res.set_content(kIndexHtml, "text/html; charset=utf-8"); });
+    // The playground page and its two files: open without a token (only /v1/* needs one).
+    s.Get("/", [](const Request& req, Response& res) {
+        static const StaticFile f = static_file(kPlaygroundHtml, "text/html; charset=utf-8");
+        serve_static(f, req, res);
+    });
+    s.Get("/playground.js", [](const Request& req, Response& res) {
+        static const StaticFile f = static_file(kPlaygroundJs, "text/javascript; charset=utf-8");
+        serve_static(f, req, res);
+    });
+    s.Get("/playground.css", [](const Request& req, Response& res) {
+        static const StaticFile f = static_file(kPlaygroundCss, "text/css; charset=utf-8");
+        serve_static(f, req, res);
+    });
 
     s.set_error_handler([](const Request& req, Response& res) {
         if (!res.body.empty()) return;

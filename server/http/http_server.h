@@ -33,6 +33,10 @@ struct ServerConfig {
     std::string api_token;         // empty: /v1/* open
     std::string device;
     bool validation = false;
+    // Tests only: honour an X-Sylva-Fault request header (device_lost, device_memory,
+    // host_memory, shader_load) on POST /v1/render.
+    bool fault_injection = false;
+    double recovery_delay_s = 1.0;  // before re-creating the device after a fault
 };
 
 class HttpServer {

@@ -5,6 +5,7 @@
 
 #include "render_support.h"
 #include "sylva/bench/benchmark.h"
+#include "sylva/render/cost.h"
 #include "sylva/scene/json_schema.h"
 
 using namespace sylva;
@@ -91,4 +92,54 @@ TEST_F(RenderTest, BenchmarkRowsPastTheBudgetAreNotReachedNotInvented) {
     const auto json = bench::to_json(report);
     EXPECT_FALSE(json["variants"][0]["rows"][1].contains("fps"));
     EXPECT_TRUE(scene::JsonSchema(nlohmann::json::parse(bench::report_schema_text())).validate(json).empty());
+}
+
+// Admission by cost, the rules themselves: device memory over the budget names the image
+// when render targets dominate and the trees when instances do; work over it names the
+// frames of an animation.
+TEST(Cost, AdmitNamesWhatToLower) {
+    render::CostBudget b;
+    b.device_bytes = 1000;
+    b.work_ms = 100.0;
+    render::CostEstimate c;
+    c.target_bytes = 900;
+    c.frame_bytes = 50;
+    EXPECT_NO_THROW(render::admit(c, b, "dev"));
+    c.target_bytes = 2000;
+    try {
+        render::admit(c, b, "dev");
+        ADD_FAILURE() << "not refused";
+    } catch (const render::OverBudget& e) {
+        EXPECT_EQ(e.issues().front().field, "/image/width");
+    }
+    c.target_bytes = 10;
+    c.frame_bytes = 5000;
+    try {
+        render::admit(c, b, "dev");
+        ADD_FAILURE() << "not refused";
+    } catch (const render::OverBudget& e) {
+        EXPECT_EQ(e.issues().front().field, "/forest/trees");
+    }
+    c.frame_bytes = 10;
+    c.geometry_ms = 90.0;
+    c.cpu_ms = 20.0;
+    c.frames = 30;
+    try {
+        render::admit(c, b, "dev");
+        ADD_FAILURE() << "not refused";
+    } catch (const render::OverBudget& e) {
+        EXPECT_EQ(e.issues().front().field, "/output/frames");
+        EXPECT_NE(std::string(e.what()).find("lower"), std::string::npos);
+    }
+}
+
+// The estimate follows the frame: more trees, more primitives and frame bytes; tessellation
+// multiplies the near instances' primitives.
+TEST_F(RenderTest, CostEstimateGrowsWithTheScene) {
+    const auto small = test::render_json(R"({"forest": {"trees": 2}, "image": {"width": 160, "height": 90}})");
+    const auto big = test::render_json(R"({"forest": {"trees": 20}, "image": {"width": 160, "height": 90}})");
+    EXPECT_GT(big.cost.primitives, small.cost.primitives);
+    EXPECT_GT(big.cost.frame_bytes, 5 * small.cost.frame_bytes);
+    EXPECT_EQ(small.cost.pixels, 160u * 90u);
+    EXPECT_GT(small.cost.work_ms(), 0.0);
 }

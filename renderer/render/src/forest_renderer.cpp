@@ -1027,6 +1027,8 @@ model::LodView lod_view(const FrameParams& p) {
     return v;
 }
 
+std::uint32_t ForestRenderer::leaf_triangles() const { return impl_->leaf_index_count / 3; }
+
 model::TessellationParams default_tessellation(const vk::DeviceInfo& device) {
     model::TessellationParams t;
     if (device.is_cpu) {

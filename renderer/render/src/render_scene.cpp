@@ -40,7 +40,7 @@ FrameParams frame_params(const ForestRenderer& renderer, const scene::SceneSpec&
 
 SceneResult render_scene(ForestRenderer& renderer, const model::ElementSet& elements,
                          const model::SpeciesLibrary& species, const scene::SceneSpec& spec,
-                         BarkDiagnostic bark_diagnostic) {
+                         BarkDiagnostic bark_diagnostic, const CostBudget* budget) {
     using Clock = std::chrono::steady_clock;
     SceneResult out;
     auto t0 = Clock::now();
@@ -70,6 +70,11 @@ SceneResult render_scene(ForestRenderer& renderer, const model::ElementSet& elem
         // The camera frames the forest of the first frame and stays put.
         if (i == 0) p.camera = scene::resolve_camera(spec, frame.bounds_min(), frame.bounds_max());
         frame.cull(elements, lod_view(p));
+        if (i == 0) {
+            const CostBudget rates = budget ? *budget : default_budget(renderer.context().info(), 60.0);
+            out.cost = estimate_cost(elements, frame, p, spec.frames, renderer.leaf_triangles(), rates);
+            if (budget) admit(out.cost, *budget, renderer.context().info().name);
+        }
         out.frames.push_back(renderer.render(frame, p, out.stats));
         frame_ms += pose_ms + out.stats.upload_ms + out.stats.gpu_ms;
     }

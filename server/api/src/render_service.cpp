@@ -5,6 +5,14 @@
 
 namespace sylva::api {
 
+std::optional<Fault> parse_fault(const std::string& name) {
+    if (name == "device_lost") return Fault::DeviceLost;
+    if (name == "device_memory") return Fault::DeviceMemory;
+    if (name == "host_memory") return Fault::HostMemory;
+    if (name == "shader_load") return Fault::ShaderLoad;
+    return std::nullopt;
+}
+
 RenderService::RenderService(const model::ElementSet& elements, const model::SpeciesLibrary& species,
                              RenderServiceOptions options)
     : elements_(elements), species_(species), options_(std::move(options)) {
@@ -49,10 +57,15 @@ std::size_t RenderService::queue_depth() const {
     return queue_.size();
 }
 
-std::optional<std::future<RenderOutcome>> RenderService::submit(scene::SceneSpec spec, Deadline deadline) {
+render::CostBudget RenderService::budget() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return budget_;
+}
+
+std::optional<std::future<RenderOutcome>> RenderService::submit(scene::SceneSpec spec, Deadline deadline, Fault fault) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!ready() || stop_ || queue_.size() >= options_.queue) return std::nullopt;
-    Job job{std::move(spec), {}, deadline, std::chrono::steady_clock::now(), {}};
+    Job job{std::move(spec), {}, options_.fault_injection ? fault : Fault::None, deadline, std::chrono::steady_clock::now(), {}};
     auto future = job.promise.get_future();
     queue_.push_back(std::move(job));
     ++in_flight_;
@@ -63,7 +76,7 @@ std::optional<std::future<RenderOutcome>> RenderService::submit(scene::SceneSpec
 std::optional<std::future<RenderOutcome>> RenderService::submit_task(Task task, Deadline deadline) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!ready() || stop_ || queue_.size() >= options_.queue) return std::nullopt;
-    Job job{{}, std::move(task), deadline, std::chrono::steady_clock::now(), {}};
+    Job job{{}, std::move(task), Fault::None, deadline, std::chrono::steady_clock::now(), {}};
     auto future = job.promise.get_future();
     queue_.push_back(std::move(job));
     ++in_flight_;
@@ -71,10 +84,14 @@ std::optional<std::future<RenderOutcome>> RenderService::submit_task(Task task, 
     return future;
 }
 
-void RenderService::run() {
-    std::unique_ptr<vk::Context> ctx;
-    std::unique_ptr<render::ForestRenderer> renderer;
+bool RenderService::create_device(std::unique_ptr<vk::Context>& ctx, std::unique_ptr<render::ForestRenderer>& renderer) {
+    renderer.reset();
+    ctx.reset();
     try {
+        if (shader_fault_pending_) {
+            shader_fault_pending_ = false;
+            throw vk::VulkanError(VK_ERROR_INVALID_SHADER_NV, "injected fault: vkCreateShaderModule (a shader failed to load)");
+        }
         ctx = vk::Context::create({options_.device, options_.validation});
         renderer = std::make_unique<render::ForestRenderer>(*ctx, elements_, species_, options_.bark, options_.foliage);
         renderer->prepare_bark();
@@ -82,15 +99,38 @@ void RenderService::run() {
         device_ = ctx->info().name;
         driver_ = ctx->info().driver;
         type_ = ctx->info().type;
-        started_ = true;
+        budget_ = render::default_budget(ctx->info(), options_.deadline_s);
+        start_error_.clear();
+        return true;
     } catch (const std::exception& e) {
+        renderer.reset();
+        ctx.reset();
         std::lock_guard<std::mutex> lock(mutex_);
         start_error_ = e.what();
-        failed_ = true;
+        return false;
     }
+}
+
+void RenderService::run() {
+    std::unique_ptr<vk::Context> ctx;
+    std::unique_ptr<render::ForestRenderer> renderer;
+    if (create_device(ctx, renderer)) started_ = true;
+    else failed_ = true;
     started_cv_.notify_all();
 
     for (;;) {
+        // After a device fault: re-create the device, after a delay, until it works (or
+        // the service stops). Not ready meanwhile; queued jobs wait.
+        while (device_down_) {
+            std::unique_lock<std::mutex> lock(mutex_);
+            cv_.wait_for(lock, std::chrono::duration<double>(options_.recovery_delay_s), [&] { return stop_; });
+            if (stop_) break;
+            lock.unlock();
+            if (create_device(ctx, renderer)) {
+                ++recoveries_;
+                device_down_ = false;
+            }
+        }
         Job job;
         {
             std::unique_lock<std::mutex> lock(mutex_);
@@ -106,18 +146,37 @@ void RenderService::run() {
             out.error = ApiError{503, "device_unavailable", "the render device is not available: " + start_error_, ""};
         } else if (now > job.deadline) {
             out.error = ApiError{503, "deadline_exceeded", "the request waited past its deadline in the render queue", ""};
-        } else if (device_lost_) {
-            out.error = ApiError{503, "device_lost", "the Vulkan device was lost; the service is not ready", ""};
         } else {
             try {
+                switch (job.fault) {
+                    case Fault::DeviceLost: throw vk::VulkanError(VK_ERROR_DEVICE_LOST, "injected fault: vkQueueSubmit");
+                    case Fault::DeviceMemory: throw vk::VulkanError(VK_ERROR_OUT_OF_DEVICE_MEMORY, "injected fault: vkAllocateMemory");
+                    case Fault::HostMemory: throw std::bad_alloc();
+                    case Fault::ShaderLoad:
+                        shader_fault_pending_ = true;
+                        throw vk::VulkanError(VK_ERROR_DEVICE_LOST, "injected fault: the device is re-created and a shader will fail to load");
+                    case Fault::None: break;
+                }
+                const render::CostBudget budget = this->budget();
                 if (job.task) job.task(*renderer, elements_, species_);
-                else out.result = render::render_scene(*renderer, elements_, species_, job.spec);
+                else
+                    out.result = render::render_scene(*renderer, elements_, species_, job.spec, render::BarkDiagnostic::None,
+                                                      options_.admission ? &budget : nullptr);
+            } catch (const render::OverBudget& e) {
+                const auto& i = e.issues().front();
+                out.error = ApiError{422, "over_budget", i.message, i.field};
             } catch (const scene::SceneError& e) {
                 const auto& i = e.issues().front();
                 out.error = ApiError{422, "invalid_scene", i.message, i.field};
             } catch (const vk::VulkanError& e) {
-                if (e.device_lost()) device_lost_ = true;
-                out.error = ApiError{503, e.device_lost() ? "device_lost" : "device_error", e.what(), ""};
+                // Any device error leaves the device in doubt: re-create it.
+                device_down_ = true;
+                const char* code = e.device_lost() ? "device_lost"
+                                 : e.result() == VK_ERROR_OUT_OF_DEVICE_MEMORY ? "device_out_of_memory"
+                                                                               : "device_error";
+                out.error = ApiError{503, code, std::string(e.what()) + "; the device is being re-created", ""};
+            } catch (const std::bad_alloc&) {
+                out.error = ApiError{503, "out_of_memory", "a host allocation failed; the request was dropped", ""};
             } catch (const std::exception& e) {
                 out.error = ApiError{500, "internal", e.what(), ""};
             }

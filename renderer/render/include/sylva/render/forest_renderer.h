@@ -158,6 +158,8 @@ public:
 
     // What `auto` batching means on this device.
     scene::Batching resolve(scene::Batching b) const;
+    // Triangles of the leaf-cloud mesh (0 without foliage).
+    std::uint32_t leaf_triangles() const;
     vk::Context& context() { return ctx_; }
     const vk::Context& context() const { return ctx_; }
 

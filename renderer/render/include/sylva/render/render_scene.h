@@ -1,6 +1,7 @@
 #pragma once
 // The whole way from a scene to a frame: plant, grow, build instances, frame the camera,
 // render, read back. The CLI and the HTTP service both call this.
+#include "sylva/render/cost.h"
 #include "sylva/render/forest_renderer.h"
 
 namespace sylva::render {
@@ -18,6 +19,7 @@ struct SceneResult {
     SceneTimings timings;
     std::uint32_t trees = 0;
     std::uint64_t elements = 0;
+    CostEstimate cost;  // estimated after the first frame's pose and LOD, before drawing
 };
 
 // The frame parameters of a scene (size, light, batching, tessellation over the device's
@@ -26,9 +28,9 @@ struct SceneResult {
 FrameParams frame_params(const ForestRenderer& renderer, const scene::SceneSpec& spec);
 
 // Throws scene::SceneError (unknown species, area too small, too many instances),
-// vk::VulkanError.
+// OverBudget (the cost over `budget`, when given), vk::VulkanError.
 SceneResult render_scene(ForestRenderer& renderer, const model::ElementSet& elements,
                          const model::SpeciesLibrary& species, const scene::SceneSpec& spec,
-                         BarkDiagnostic bark_diagnostic = BarkDiagnostic::None);
+                         BarkDiagnostic bark_diagnostic = BarkDiagnostic::None, const CostBudget* budget = nullptr);
 
 }  // namespace sylva::render

@@ -20,6 +20,7 @@
 #include "sylva/render/render_scene.h"
 #include "sylva/scene/scene.h"
 #include "sylva/texture/bark_library.h"
+#include "sylva/vk/context.h"
 
 namespace sylva::api {
 
@@ -31,12 +32,26 @@ struct RenderOutcome {
     double queue_ms = 0.0;          // waited before the worker took it
 };
 
+// Faults a test can inject into one job (RenderServiceOptions::fault_injection): the device
+// lost at submit, device memory exhausted, a failed host allocation, and a shader that
+// fails to load when the device is next created.
+enum class Fault { None, DeviceLost, DeviceMemory, HostMemory, ShaderLoad };
+std::optional<Fault> parse_fault(const std::string& name);  // device_lost, device_memory, host_memory, shader_load
+
 struct RenderServiceOptions {
     std::string device;        // as vk::ContextOptions::device
     std::size_t queue = 8;     // jobs waiting (the one being rendered not counted)
     bool validation = false;
     const texture::BarkLibrary* bark = nullptr;  // outlives the service
     const model::Foliage* foliage = nullptr;     // outlives the service
+    bool fault_injection = false;  // honour submit()'s fault (tests only)
+    // After a device fault the worker re-creates the device (and renderer) this long after
+    // the failed job, and again after each failed try; not ready meanwhile.
+    double recovery_delay_s = 1.0;
+    // Admission by cost (render::admit): requests over the device's budget get 422. The
+    // work budget is half of this deadline.
+    bool admission = true;
+    double deadline_s = 60.0;
 };
 
 class RenderService {
@@ -50,14 +65,18 @@ public:
 
     // Waits until the worker is up (or failed); returns ready().
     bool wait_until_started(std::chrono::milliseconds timeout);
-    bool ready() const { return started_ && !failed_ && !draining_ && !device_lost_; }
+    bool ready() const { return started_ && !failed_ && !draining_ && !device_down_; }
+    // Times the device was re-created after a fault.
+    std::size_t recoveries() const { return recoveries_; }
+    // The per-request budget (valid once started).
+    render::CostBudget budget() const;
     const std::string& start_error() const { return start_error_; }
     std::string device() const;
     std::string driver() const;
     std::string device_type() const;
 
     // nullopt when the queue is full (or the service drains or is not ready).
-    std::optional<std::future<RenderOutcome>> submit(scene::SceneSpec spec, Deadline deadline);
+    std::optional<std::future<RenderOutcome>> submit(scene::SceneSpec spec, Deadline deadline, Fault fault = Fault::None);
     // Any other work on the device (the benchmark) as one job of the same queue: `task`
     // runs on the worker with the renderer and the assets; what it throws becomes the
     // outcome's error as for a render. The outcome's result stays empty.
@@ -73,11 +92,13 @@ private:
     struct Job {
         scene::SceneSpec spec;
         Task task;  // set: run it instead of rendering spec
+        Fault fault = Fault::None;
         Deadline deadline;
         std::chrono::steady_clock::time_point queued;
         std::promise<RenderOutcome> promise;
     };
     void run();
+    bool create_device(std::unique_ptr<vk::Context>& ctx, std::unique_ptr<render::ForestRenderer>& renderer);
 
     const model::ElementSet& elements_;
     const model::SpeciesLibrary& species_;
@@ -87,7 +108,10 @@ private:
     std::condition_variable started_cv_;
     std::deque<Job> queue_;
     bool stop_ = false;
-    std::atomic<bool> started_{false}, failed_{false}, draining_{false}, device_lost_{false};
+    std::atomic<bool> started_{false}, failed_{false}, draining_{false}, device_down_{false};
+    bool shader_fault_pending_ = false;  // worker thread only
+    std::atomic<std::size_t> recoveries_{0};
+    render::CostBudget budget_;
     std::atomic<std::size_t> in_flight_{0};
     std::string start_error_;
     std::string device_, driver_, type_;

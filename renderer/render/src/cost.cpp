@@ -1,0 +1,81 @@
+#include "sylva/render/cost.h"
+
+#include <cstdio>
+#include <string>
+
+namespace sylva::render {
+
+namespace {
+
+std::string fmt(const char* f, double v) {
+    char b[64];
+    std::snprintf(b, sizeof b, f, v);
+    return b;
+}
+
+}  // namespace
+
+CostBudget default_budget(const vk::DeviceInfo& device, double deadline_s) {
+    CostBudget b;
+    b.device_bytes = device.heap_bytes / 4 * 3;
+    b.work_ms = deadline_s * 1000.0 / 3.0;
+    b.primitives_per_ms = device.is_cpu ? 3000.0 : 900000.0;
+    b.pixels_per_ms = device.is_cpu ? 60000.0 : 6000000.0;
+    return b;
+}
+
+CostEstimate estimate_cost(const model::ElementSet& elements, const model::FrameInstances& frame, const FrameParams& p,
+                           std::uint32_t frames, std::uint32_t leaf_triangles, const CostBudget& rates) {
+    CostEstimate c;
+    c.frames = frames;
+    const std::uint64_t px = std::uint64_t(p.width) * p.height;
+    const std::uint64_t s = p.msaa;
+    // Colour RGBA16F and depth D32 per sample, the resolve, the aux targets (distance and
+    // id, 4 bytes each) and the host-visible readback copies.
+    c.target_bytes = px * (s * (8 + 4) + (s > 1 ? 8 : 0) + (p.aux ? 8 : 0) + 8 + (p.aux ? 8 : 0));
+    c.frame_bytes = frame.instances().size() * sizeof(model::InstanceData) + frame.palette().size() * sizeof(model::JointPose) +
+                    frame.foliage().size() * sizeof(model::FoliageData);
+    const auto& far = frame.far_ranges();
+    const auto& coarse = frame.coarse_ranges();
+    const auto& near = frame.near_ranges();
+    const double level = p.tessellate ? double(p.tess.max_level) : 1.0;
+    for (std::size_t e = 0; e < elements.size() && e < far.size(); ++e) {
+        const auto& el = elements[e];
+        const std::uint64_t full = el.mesh.quads.size() * 2;
+        c.primitives += far[e].count * full + coarse[e].count * (el.coarse_triangles.size() / 3);
+        c.primitives += p.tessellate ? std::uint64_t(double(near[e].count) * double(el.mesh.quads.size()) * 2.0 * level * level)
+                                     : near[e].count * full;
+    }
+    if (p.foliage != scene::FoliageMode::None)
+        c.primitives += frame.foliage().size() * (p.foliage == scene::FoliageMode::Geometry ? leaf_triangles : 2u);
+    c.pixels = px * s;
+    c.geometry_ms = double(frames) * double(c.primitives) / rates.primitives_per_ms;
+    c.fill_ms = double(frames) * double(c.pixels) / rates.pixels_per_ms;
+    c.cpu_ms = double(frames) * (double(frame.instances().size()) * rates.pose_ms_per_element + double(px) * rates.encode_ms_per_pixel);
+    return c;
+}
+
+void admit(const CostEstimate& c, const CostBudget& b, const std::string& device) {
+    if (b.device_bytes && c.device_bytes() > b.device_bytes) {
+        const bool targets = c.target_bytes >= c.frame_bytes;
+        throw OverBudget(targets ? "/image/width" : "/forest/trees",
+                         "needs an estimated " + fmt("%.0f", double(c.device_bytes()) / 1048576.0) + " MiB of device memory (" +
+                             fmt("%.0f", double(c.target_bytes) / 1048576.0) + " MiB of render targets, " +
+                             fmt("%.0f", double(c.frame_bytes) / 1048576.0) + " MiB of instances), over the " +
+                             fmt("%.0f", double(b.device_bytes) / 1048576.0) + " MiB a request may use on " + device + ": lower " +
+                             (targets ? "/image/width, /image/height or /image/msaa" : "/forest/trees"));
+    }
+    if (b.work_ms > 0.0 && c.work_ms() > b.work_ms) {
+        const bool geometry = c.geometry_ms >= c.fill_ms;
+        const std::string field = c.frames > 1 ? "/output/frames" : geometry ? "/forest/trees" : "/image/width";
+        throw OverBudget(field, "needs an estimated " + fmt("%.1f", c.work_ms() / 1000.0) + " s of device work (" +
+                                    fmt("%.2f", double(c.primitives) / 1e6) + " M primitives and " +
+                                    fmt("%.2f", double(c.pixels) / 1e6) + " M pixels a frame, " + std::to_string(c.frames) +
+                                    (c.frames == 1 ? " frame" : " frames") + "), over the " + fmt("%.0f", b.work_ms / 1000.0) +
+                                    " s a request may take on " + device + ": lower " +
+                                    (c.frames > 1 ? "/output/frames, " : "") +
+                                    (geometry ? "/forest/trees or /quality/tessellation/max_level" : "/image/width and /image/height"));
+    }
+}
+
+}  // namespace sylva::render
