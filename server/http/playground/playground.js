@@ -63,9 +63,10 @@
   }
 
   function buildScene() {
-    const scene = { forest: {}, wind: {}, camera: {}, image: {}, quality: {}, output: {} };
+    const scene = {};
     setIf(scene, 'seed', num('seed'));
     setIf(scene, 'time', num('time'));
+    Object.assign(scene, { forest: {}, wind: {}, camera: {}, image: {}, quality: {}, output: {} });
 
     setIf(scene.forest, 'trees', num('trees'));
     setIf(scene.forest, 'spacing', num('spacing'));
@@ -187,6 +188,23 @@
     s.dataset.state = state;
   }
 
+  // The control behind a field the service names, to mark it.
+  const FIELD_CONTROLS = {
+    '/seed': 'seed', '/time': 'time', '/forest/trees': 'trees', '/forest/spacing': 'spacing',
+    '/wind/strength': 'wind-strength', '/wind/gustiness': 'wind-gust', '/camera/fov_deg': 'fov',
+    '/camera/position': 'orbit-height', '/image/width': 'width', '/image/height': 'height', '/image/msaa': 'msaa',
+    '/quality/tessellation/max_level': 'tess', '/quality/foliage': 'foliage', '/output/format': 'format',
+    '/output/frames': 'frames', '/output/fps': 'fps',
+  };
+
+  function markField(field) {
+    for (const el of document.querySelectorAll('#controls .refused')) el.classList.remove('refused');
+    let id = FIELD_CONTROLS[field || ''];
+    const m = /^\/forest\/species\/(\d+)/.exec(field || '');
+    if (m) id = 'w-' + (['oak', 'birch', 'spruce'].filter((n) => (num('w-' + n) ?? 1) > 0)[Number(m[1])] ?? 'oak');
+    if (id && $(id)) $(id).classList.add('refused');
+  }
+
   function showError(el, err) {
     el.replaceChildren();
     const code = document.createElement('span');
@@ -210,12 +228,14 @@
     }
     el.dataset.field = err.field || '';
     el.hidden = false;
+    if (el.id === 'error') markField(err.field);
   }
 
   function clearError(el) {
     el.hidden = true;
     el.replaceChildren();
     el.dataset.field = '';
+    if (el.id === 'error') markField(null);
   }
 
   // The service's error body, or a stand-in when the answer is not one.
@@ -296,6 +316,7 @@
     incr('requests');
     setStatus('rendering…', 'busy');
     const t0 = performance.now();
+    let answered = false;
     try {
       const res = await fetch('/v1/render', {
         method: 'POST',
@@ -307,6 +328,7 @@
         body,
         signal: controller.signal,
       });
+      answered = true;
       if (!res.ok) {
         const err = await readError(res);
         if (controller.signal.aborted) return;
@@ -344,9 +366,9 @@
       setStatus('rendered in ' + ms.toFixed(0) + ' ms', 'done');
     } catch (e) {
       if (e.name === 'AbortError') return;
-      showError($('error'), { code: 'network', message: String(e.message || e), field: null });
+      showError($('error'), { code: answered ? 'page_error' : 'network', message: String(e.message || e), field: null });
       incr('errors');
-      setStatus('no answer from the service', 'error');
+      setStatus(answered ? 'the answer could not be shown' : 'no answer from the service', 'error');
     } finally {
       if (inflight === controller) inflight = null;
     }
@@ -377,6 +399,7 @@
     s.textContent = 'running… (rows run one after another; each waits its turn in the render queue)';
     s.dataset.state = 'busy';
     const t0 = performance.now();
+    let answered = false;
     try {
       const res = await fetch('/v1/benchmark', {
         method: 'POST',
@@ -384,6 +407,7 @@
         body,
         signal: benchController.signal,
       });
+      answered = true;
       if (!res.ok) {
         showError(errBox, await readError(res));
         s.textContent = 'refused: HTTP ' + res.status;
@@ -399,8 +423,8 @@
         s.textContent = 'cancelled (the service finishes the run)';
         s.dataset.state = 'idle';
       } else {
-        showError(errBox, { code: 'network', message: String(e.message || e), field: null });
-        s.textContent = 'no answer from the service';
+        showError(errBox, { code: answered ? 'page_error' : 'network', message: String(e.message || e), field: null });
+        s.textContent = answered ? 'the report could not be shown' : 'no answer from the service';
         s.dataset.state = 'error';
       }
     } finally {
@@ -438,7 +462,7 @@
     const y0 = Math.floor(Math.log10(Math.min(...ys)));
     const y1 = Math.max(y0 + 1, Math.ceil(Math.log10(Math.max(...ys))));
 
-    const W = 720, H = 420, L = 64, R = 200, T = 24, B = 48;
+    const W = 760, H = 420, L = 64, R = 240, T = 24, B = 48;
     const px = (x) => L + ((Math.log10(x) - x0) / (x1 - x0)) * (W - L - R);
     const py = (y) => H - B - ((Math.log10(y) - y0) / (y1 - y0)) * (H - T - B);
     const svg = svgEl('svg', { viewBox: `0 0 ${W} ${H}`, width: W, height: H, role: 'img', 'aria-label': 'FPS against tree count, log-log' });
@@ -470,7 +494,7 @@
       const lg = svgEl('g', { class: 'series ' + s.cls });
       lg.append(svgEl('line', { x1: W - R + 12, y1: ly - 4, x2: W - R + 32, y2: ly - 4 }));
       lg.append(svgEl('circle', { cx: W - R + 22, cy: ly - 4, r: 3.5 }));
-      lg.append(svgEl('text', { x: W - R + 38, y: ly, class: 'legend' }, s.name.length > 26 ? s.name.slice(0, 25) + '…' : s.name));
+      lg.append(svgEl('text', { x: W - R + 38, y: ly, class: 'legend' }, s.name.length > 32 ? s.name.slice(0, 31) + '…' : s.name));
       svg.append(lg);
     });
     $('bench-chart').replaceChildren(svg);
