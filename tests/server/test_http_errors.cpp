@@ -175,3 +175,58 @@ TEST(HttpErrors, MetricsCanMoveToTheirOwnPort) {
     EXPECT_EQ(r->status, 200);
     EXPECT_NE(r->body.find("sylva_ready 1"), std::string::npos);
 }
+
+// The bad-input catalogue, each against the real server: its documented status and field,
+// and the server serves the next request.
+TEST(HttpErrors, BadInputCatalogue) {
+    auto c = test::shared_server().client();
+    const std::string deep = std::string(40, '[') + std::string(40, ']');
+    struct Case {
+        std::string body;
+        int status;
+        const char* code;
+        const char* field;  // "" when none
+    } cases[] = {
+        {"", 400, "malformed_json", ""},
+        {"{", 400, "malformed_json", ""},
+        {R"({"seed": 1, "forest": {"trees": 3})", 400, "malformed_json", ""},
+        {"{\"forest\": " + deep + "}", 400, "malformed_json", ""},
+        {R"({"seed": NaN})", 400, "malformed_json", ""},
+        {R"({"seed": Infinity})", 400, "malformed_json", ""},
+        {R"({"seed": 1e999})", 400, "malformed_json", ""},
+        {R"({"forest": {"trees": 1e12}})", 422, "invalid_scene", "/forest/trees"},
+        {R"({"forest": {"trees": 0}})", 422, "invalid_scene", "/forest/trees"},
+        {R"({"forest": {"trees": -3}})", 422, "invalid_scene", "/forest/trees"},
+        {R"({"forest": {"trees": 2.5}})", 422, "invalid_scene", "/forest/trees"},
+        {R"({"image": {"width": 0}})", 422, "invalid_scene", "/image/width"},
+        {R"({"image": {"height": -16}})", 422, "invalid_scene", "/image/height"},
+        {R"({"image": {"width": 4097}})", 422, "invalid_scene", "/image/width"},
+        {R"({"image": {"msaa": 2}})", 422, "invalid_scene", "/image/msaa"},
+        {R"({"wind": {"strength": "strong"}})", 422, "invalid_scene", "/wind/strength"},
+        {R"({"forest": []})", 422, "invalid_scene", "/forest"},
+        {R"([1, 2])", 422, "invalid_scene", ""},
+        {R"({"colour": "green"})", 422, "invalid_scene", "/colour"},
+        {R"({"forest": {"species": [{"name": "../../../etc/passwd"}]}})", 422, "invalid_scene", "/forest/species/0/name"},
+        {R"({"bark": {"exemplar": "../../assets/bark/furrowed"}})", 422, "invalid_scene", "/bark/exemplar"},
+        {R"({"bark": {"exemplar": "/etc/passwd"}})", 422, "invalid_scene", "/bark/exemplar"},
+        {R"({"bark": {"exemplar": "nonexistent"}})", 422, "invalid_scene", "/bark/exemplar"},
+    };
+    for (const auto& k : cases) {
+        auto r = test::post_scene(c, k.body);
+        ASSERT_TRUE(r) << k.body.substr(0, 80);
+        EXPECT_EQ(r->status, k.status) << k.body.substr(0, 80) << " → " << r->body;
+        const auto j = nlohmann::json::parse(r->body, nullptr, false);
+        ASSERT_FALSE(j.is_discarded()) << r->body;
+        EXPECT_EQ(j["error"]["code"], k.code) << k.body.substr(0, 80);
+        if (*k.field) {
+            EXPECT_EQ(j["error"]["field"], k.field) << k.body.substr(0, 80) << " → " << r->body;
+        }
+        EXPECT_FALSE(j["error"]["message"].get<std::string>().empty());
+        // And the next request is served.
+        EXPECT_EQ(test::post_scene(c, R"({"forest": {"trees": 1}, "image": {"width": 32, "height": 32}})")->status, 200);
+    }
+    // At the size limit: accepted (4096 a side is the documented maximum).
+    auto at = test::post_scene(c, R"({"forest": {"trees": 1}, "image": {"width": 4096, "height": 16}})");
+    ASSERT_TRUE(at);
+    EXPECT_EQ(at->status, 200) << at->body;
+}
