@@ -11,6 +11,11 @@ endif()
 
 option(SYLVA_BUILD_TESTS "Build the test suites" ON)
 option(SYLVA_WERROR "Treat warnings as errors" OFF)
+option(SYLVA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(SYLVA_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(SylvaWarnings)
