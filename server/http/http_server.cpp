@@ -39,9 +39,31 @@ std::string hex64(std::uint64_t v) {
     return b;
 }
 
+// Waits for a job submitted to the render queue. False (and the error answered, 503s with
+// Retry-After) when the queue refused it or it failed.
+bool await_outcome(const api::RenderService& service, std::optional<std::future<api::RenderOutcome>>& future, Response& res,
+                   api::RenderOutcome& out);
+
 void send_error(Response& res, const api::ApiError& e) {
     res.status = e.status;
     res.set_content(api::error_body(e), "application/json");
+}
+
+bool await_outcome(const api::RenderService& service, std::optional<std::future<api::RenderOutcome>>& future, Response& res,
+                   api::RenderOutcome& out) {
+    if (!future) {
+        res.set_header("Retry-After", "1");
+        send_error(res, {503, service.ready() ? "queue_full" : "not_ready",
+                         service.ready() ? "the render queue is full" : "the render worker is not ready", ""});
+        return false;
+    }
+    out = future->get();
+    if (out.error) {
+        if (out.error->status == 503) res.set_header("Retry-After", "1");
+        send_error(res, *out.error);
+        return false;
+    }
+    return true;
 }
 
 double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
@@ -222,18 +244,8 @@ void HttpServer::routes() {
             fault = *f;
         }
         auto future = service_->submit(spec, deadline, fault);
-        if (!future) {
-            res.set_header("Retry-After", "1");
-            send_error(res, {503, service_->ready() ? "queue_full" : "not_ready",
-                             service_->ready() ? "the render queue is full" : "the render worker is not ready", ""});
-            return;
-        }
-        api::RenderOutcome out = future->get();
-        if (out.error) {
-            if (out.error->status == 503) res.set_header("Retry-After", "1");
-            send_error(res, *out.error);
-            return;
-        }
+        api::RenderOutcome out;
+        if (!await_outcome(*service_, future, res, out)) return;
         const auto& r = out.result;
         const auto t_enc = Clock::now();
         std::vector<unsigned char> bytes;
@@ -319,18 +331,8 @@ void HttpServer::routes() {
                 *report = bench::run(renderer, elements, species, options);
             },
             deadline);
-        if (!future) {
-            res.set_header("Retry-After", "1");
-            send_error(res, {503, service_->ready() ? "queue_full" : "not_ready",
-                             service_->ready() ? "the render queue is full" : "the render worker is not ready", ""});
-            return;
-        }
-        api::RenderOutcome out = future->get();
-        if (out.error) {
-            if (out.error->status == 503) res.set_header("Retry-After", "1");
-            send_error(res, *out.error);
-            return;
-        }
+        api::RenderOutcome out;
+        if (!await_outcome(*service_, future, res, out)) return;
         res.set_header("Server-Timing", "queue;dur=" + fmt_ms(out.queue_ms) + ", bench;dur=" + fmt_ms(report->elapsed_s * 1000.0));
         res.set_header("X-Sylva-Device", report->device);
         if (markdown) res.set_content(bench::to_markdown(*report), "text/markdown; charset=utf-8");

@@ -3,8 +3,9 @@
 vec3 sky_radiance(vec3 dir) {
     float up = clamp(dir.y, 0.0, 1.0);
     vec3 sky = mix(frame.horizon_colour.rgb, frame.sky_colour.rgb, pow(up, 0.45));
-    // sun⁹⁰⁰ as exp(900·(sun − 1)) (equal within 0.3 % where it is visible) and sun¹² by
-    // multiplication: pow is exp2(log2) on a CPU device, and the sky covers half the frame.
+    // sun⁹⁰⁰ as exp(900·(sun − 1)) (the two differ by at most 0.0003, i.e. 0.009 of the
+    // sun colour after the ×30) and sun¹² by multiplication: pow is exp2(log2) on a CPU
+    // device, and the sky covers half the frame.
     float sun = max(dot(dir, frame.sun_dir.xyz), 0.0);
     float s3 = sun * sun * sun, s6 = s3 * s3;
     sky += frame.sun_colour.rgb * (exp(900.0 * (sun - 1.0)) * 30.0 + s6 * s6 * 0.25);

@@ -101,36 +101,30 @@ TEST(Cost, AdmitNamesWhatToLower) {
     render::CostBudget b;
     b.device_bytes = 1000;
     b.work_ms = 100.0;
+    // The field admit() names, "" when it admits.
+    auto refused_field = [&](const render::CostEstimate& c) -> std::string {
+        try {
+            render::admit(c, b, "dev");
+            return "";
+        } catch (const render::OverBudget& e) {
+            EXPECT_NE(std::string(e.what()).find("lower"), std::string::npos);
+            return e.issues().front().field;
+        }
+    };
     render::CostEstimate c;
     c.target_bytes = 900;
     c.frame_bytes = 50;
-    EXPECT_NO_THROW(render::admit(c, b, "dev"));
+    EXPECT_EQ(refused_field(c), "");
     c.target_bytes = 2000;
-    try {
-        render::admit(c, b, "dev");
-        ADD_FAILURE() << "not refused";
-    } catch (const render::OverBudget& e) {
-        EXPECT_EQ(e.issues().front().field, "/image/width");
-    }
+    EXPECT_EQ(refused_field(c), "/image/width");
     c.target_bytes = 10;
     c.frame_bytes = 5000;
-    try {
-        render::admit(c, b, "dev");
-        ADD_FAILURE() << "not refused";
-    } catch (const render::OverBudget& e) {
-        EXPECT_EQ(e.issues().front().field, "/forest/trees");
-    }
+    EXPECT_EQ(refused_field(c), "/forest/trees");
     c.frame_bytes = 10;
     c.geometry_ms = 90.0;
     c.cpu_ms = 20.0;
     c.frames = 30;
-    try {
-        render::admit(c, b, "dev");
-        ADD_FAILURE() << "not refused";
-    } catch (const render::OverBudget& e) {
-        EXPECT_EQ(e.issues().front().field, "/output/frames");
-        EXPECT_NE(std::string(e.what()).find("lower"), std::string::npos);
-    }
+    EXPECT_EQ(refused_field(c), "/output/frames");
 }
 
 // The estimate follows the frame: more trees, more primitives and frame bytes; tessellation

@@ -29,6 +29,19 @@ json error_response(const char* description) {
             {"content", {{"application/json", {{"schema", {{"$ref", "#/components/schemas/Error"}}}}}}}};
 }
 
+// The refusals both POST routes share (pre-routing, parsing, the queue), with the route's
+// own 422.
+json with_post_errors(const char* unprocessable) {
+    return {{"400", error_response("Malformed JSON")},
+            {"401", error_response("Missing or wrong bearer token")},
+            {"406", error_response("No acceptable representation")},
+            {"411", error_response("Chunked or length-less body")},
+            {"413", error_response("Body over the size limit")},
+            {"415", error_response("Content-Type is not application/json")},
+            {"422", error_response(unprocessable)},
+            {"503", error_response("Queue full, deadline passed, or not ready; see Retry-After")}};
+}
+
 }  // namespace
 
 json openapi_document(const scene::JsonSchema& scene_schema, std::string_view version, const json& benchmark_request,
@@ -66,15 +79,7 @@ json openapi_document(const scene::JsonSchema& scene_schema, std::string_view ve
                     {"image/x-exr", {{"schema", {{"type", "string"}, {"contentMediaType", "image/x-exr"}}}}},
                     {"image/gif", {{"schema", {{"type", "string"}, {"contentMediaType", "image/gif"}}}}},
                     {"application/json", {{"schema", {{"$ref", "#/components/schemas/RenderResult"}}}}}}}}},
-                {"304", {{"description", "Not modified (If-None-Match matched the ETag)"}}},
-                {"400", error_response("Malformed JSON")},
-                {"401", error_response("Missing or wrong bearer token")},
-                {"406", error_response("No acceptable representation")},
-                {"411", error_response("Chunked or length-less body")},
-                {"413", error_response("Body over the size limit")},
-                {"415", error_response("Content-Type is not application/json")},
-                {"422", error_response("Valid JSON, invalid scene: the field and what is allowed")},
-                {"503", error_response("Queue full, deadline passed, or not ready; see Retry-After")}}}}}}},
+                {"304", {{"description", "Not modified (If-None-Match matched the ETag)"}}}}}}}}},
           {"/healthz", {{"get", {{"summary", "Liveness"}, {"operationId", "healthz"}, {"responses", {{"200", text_ok}}}}}}},
           {"/readyz",
            {{"get",
@@ -116,6 +121,7 @@ json openapi_document(const scene::JsonSchema& scene_schema, std::string_view ve
                {{"image", {{"type", "object"}, {"properties", {{"content_type", {{"type", "string"}}}, {"base64", {{"type", "string"}}}}}}},
                 {"metrics", {{"type", "object"}}}}}}}}},
           {"securitySchemes", {{"bearer", {{"type", "http"}, {"scheme", "bearer"}}}}}}}};
+    doc["paths"]["/v1/render"]["post"]["responses"].update(with_post_errors("Valid JSON, invalid scene: the field and what is allowed"));
     if (!benchmark_request.is_null() && !benchmark_report.is_null()) {
         auto strip = [](json j) {
             j.erase("$schema");
@@ -142,15 +148,9 @@ json openapi_document(const scene::JsonSchema& scene_schema, std::string_view ve
                   {"content",
                    {{"application/json", {{"schema", {{"$ref", "#/components/schemas/BenchmarkReport"}}}}},
                     {"text/markdown", {{"schema", {{"type", "string"}}}}},
-                    {"image/svg+xml", {{"schema", {{"type", "string"}}}}}}}}},
-                {"400", error_response("Malformed JSON")},
-                {"401", error_response("Missing or wrong bearer token")},
-                {"406", error_response("No acceptable representation")},
-                {"411", error_response("Chunked or length-less body")},
-                {"413", error_response("Body over the size limit")},
-                {"415", error_response("Content-Type is not application/json")},
-                {"422", error_response("A field out of range (or a time budget over the cap): the field and what is allowed")},
-                {"503", error_response("Queue full, deadline passed, or not ready; see Retry-After")}}}}}};
+                    {"image/svg+xml", {{"schema", {{"type", "string"}}}}}}}}}}}}}};
+        doc["paths"]["/v1/benchmark"]["post"]["responses"].update(
+            with_post_errors("A field out of range (or a time budget over the cap): the field and what is allowed"));
     }
     return doc;
 }
