@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <tuple>
 #include <sstream>
 
@@ -382,7 +383,9 @@ ElementSet ElementSet::load(const std::filesystem::path& dir) {
 
     std::vector<Element> elements;
     std::vector<std::string> origins;
-    XXH3_state_t* hash = XXH3_createState();
+    // Owned: a broken element throws out of the loop below.
+    const std::unique_ptr<XXH3_state_t, decltype(&XXH3_freeState)> state(XXH3_createState(), &XXH3_freeState);
+    XXH3_state_t* hash = state.get();
     XXH3_64bits_reset(hash);
     for (const auto& f : files) {
         const std::string bytes = read_file(f);
@@ -395,7 +398,6 @@ ElementSet ElementSet::load(const std::filesystem::path& dir) {
         }
     }
     const std::uint64_t h = XXH3_64bits_digest(hash);
-    XXH3_freeState(hash);
     if (elements.empty())
         throw AssetError(dir.string() + ": no *.element.json files in the element folder");
     for (std::size_t i = 0; i < elements.size(); ++i) finalize_element(elements[i], origins[i]);
