@@ -1,4 +1,6 @@
 // The EXR: linear half RGBA, float Z and uint32 id channels, read back through OpenImageIO.
+#include <chrono>
+#include <thread>
 #include <cmath>
 #include <fstream>
 
@@ -76,4 +78,14 @@ TEST_F(RenderTest, ExrHasColourDepthAndTreeIdChannels) {
 
 TEST_F(RenderTest, ExrNeedsOneSample) {
     EXPECT_THROW(scene::parse_scene(R"({"image": {"msaa": 4}, "output": {"format": "exr"}})"), scene::SceneError);
+}
+
+// The bytes are a function of the frame alone: no capture time is stamped in, so an EXR
+// encoded a second later is identical (equal requests give equal bytes and ETags).
+TEST_F(RenderTest, ExrBytesDoNotDependOnTheClock) {
+    const auto r = test::render_json(R"({"forest": {"trees": 1}, "image": {"width": 32, "height": 32}, "output": {"format": "exr"}})");
+    const auto a = image::encode_exr(r.image());
+    std::this_thread::sleep_for(std::chrono::milliseconds(1100));
+    const auto b = image::encode_exr(r.image());
+    EXPECT_TRUE(a == b);
 }

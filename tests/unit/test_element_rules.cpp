@@ -1,6 +1,7 @@
 // Every validation rule of the element set, each proven with a deliberately broken set:
 // the loader refuses it with a message naming the file, the element, the face and the rule.
 #include <fstream>
+#include <iterator>
 #include <functional>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -281,4 +282,17 @@ TEST(ElementRules, AddingAnElementIsAddingFiles) {
         write_json(dir / "Y2.element.json", j);
     };
     EXPECT_EQ(load_error(b), "");
+}
+
+// Found by fuzz_element (tests/fuzz/regressions/element-number-overflow.element.json): a
+// number beyond double in a sidecar escaped as nlohmann's out_of_range; it is an AssetError.
+TEST(ElementRules, NumberBeyondDoubleInASidecarIsAnAssetError) {
+    Breakage b;
+    b.files = [](const std::filesystem::path& dir) {
+        std::ifstream in(dir / "I.element.json");
+        std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        text.insert(text.find('{') + 1, "\"size\": 0.6e18579,");
+        std::ofstream(dir / "I.element.json") << text;
+    };
+    expect_mentions(load_error(b), {"I.element.json", "invalid JSON"});
 }

@@ -118,3 +118,16 @@ TEST(RuleSet, TyposAndWrongTypes) {
     f["rules"]["I"][0]["choices"][0] = {{"kind", "foliage"}, {"weight", 1}, {"length", {1, 2}}};
     expect_error(f, {"/length", "only applies to kind \"element\""});
 }
+
+// Found by fuzz_species (tests/fuzz/regressions/species-number-overflow.json): a number
+// beyond double is valid JSON syntax that nlohmann refuses with out_of_range, which escaped
+// as an unexpected exception; it is an AssetError naming the file like any bad JSON.
+TEST(RuleSet, NumberBeyondDoubleIsAnAssetError) {
+    try {
+        model::RuleSet::parse(R"({"format": "sylva-species/1", "name": "t", "x": 33333333333333e33333333333})", "big.json",
+                              test::default_elements());
+        FAIL() << "accepted";
+    } catch (const model::AssetError& e) {
+        EXPECT_NE(std::string(e.what()).find("big.json: invalid JSON"), std::string::npos) << e.what();
+    }
+}

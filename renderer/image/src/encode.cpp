@@ -70,6 +70,10 @@ std::vector<unsigned char> encode_exr(const render::RenderedImage& img) {
     spec.alpha_channel = 3;
     spec.z_channel = 4;
     spec.attribute("compression", "zip");
+    // OpenImageIO stamps EXRs with the current time (capDate) unless told a DateTime: an
+    // empty one keeps the bytes a function of the frame alone (equal requests, equal bytes
+    // and ETags, even across a second boundary).
+    spec.attribute("DateTime", "");
     // Native per-channel layout: 4 halves, one float, one uint32 per pixel.
     const std::size_t px = std::size_t(img.width) * img.height;
     std::vector<unsigned char> data(px * 16);

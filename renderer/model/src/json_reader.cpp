@@ -32,6 +32,9 @@ nlohmann::json JsonField::parse(std::string_view text, std::string_view origin) 
     } catch (const nlohmann::json::parse_error& e) {
         throw AssetError(std::string(origin) + ": invalid JSON at byte " +
                          std::to_string(e.byte) + ": " + e.what());
+    } catch (const nlohmann::json::exception& e) {
+        // Valid syntax the parser cannot hold, e.g. a number beyond double (out_of_range.406).
+        throw AssetError(std::string(origin) + ": invalid JSON: " + e.what());
     }
 }
 

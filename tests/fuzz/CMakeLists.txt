@@ -1,0 +1,16 @@
+# libFuzzer targets (clang; the `fuzz` preset): the scene request parser and validator, and
+# Sylva's own species and element-metadata parsers. Each runs about a minute from its seed
+# corpus (corpus/<target>/) in the test suite, label "fuzz"; findings are written to
+# build/fuzz/tests/fuzz/findings/ and fail the test.
+foreach(target scene species element)
+  add_executable(fuzz_${target} fuzz_${target}.cpp)
+  target_link_libraries(fuzz_${target} PRIVATE sylva::scene sylva::model)
+  target_compile_definitions(fuzz_${target} PRIVATE SYLVA_FUZZ_ASSETS="${SYLVA_ASSETS_DIR}")
+  target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+  set(work ${CMAKE_CURRENT_BINARY_DIR}/work/${target})
+  add_test(NAME fuzz_${target}
+    COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+      sh -c "mkdir -p '${work}' '${CMAKE_CURRENT_BINARY_DIR}/findings' && cp -r '${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target}/.' '${work}/' && exec \"$0\" -max_total_time=${SYLVA_FUZZ_SECONDS} -max_len=8192 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix='${CMAKE_CURRENT_BINARY_DIR}/findings/${target}-' '${work}'"
+      $<TARGET_FILE:fuzz_${target}>)
+  set_tests_properties(fuzz_${target} PROPERTIES LABELS fuzz TIMEOUT 300)
+endforeach()
