@@ -10,7 +10,7 @@ namespace sylva::app {
 
 int cmd_bench(const Assets& assets, const BenchCommandOptions& c, std::ostream& out) {
     nlohmann::json body{{"counts", c.counts}, {"frames", c.frames}, {"width", c.width}, {"height", c.height},
-                        {"foliage", c.foliage}, {"batching", c.batching}, {"ablations", c.ablations},
+                        {"foliage", c.foliage}, {"batching", c.batching}, {"ablations", c.ablations}, {"fixed_camera", !c.no_fixed_camera},
                         {"time_budget_s", c.time_budget_s}};
     try {
         body["quality"] = nlohmann::json::parse(c.quality);

@@ -13,8 +13,9 @@ struct BenchCommandOptions {
     std::uint32_t frames = 20;
     std::uint32_t width = 1280, height = 720;
     std::string foliage = "impostor";
-    std::string batching = "auto";
+    std::string batching = "instanced";
     bool ablations = false;
+    bool no_fixed_camera = false;
     std::string quality = "{}";  // JSON: a scene's quality object
     std::uint32_t no_lod_max_trees = 0;
     double time_budget_s = 600.0;

@@ -70,8 +70,9 @@ int main(int argc, char** argv) {
     bench_cmd->add_option("--width", bench.width)->capture_default_str();
     bench_cmd->add_option("--height", bench.height)->capture_default_str();
     bench_cmd->add_option("--foliage", bench.foliage, "impostor, geometry, billboard or none")->capture_default_str();
-    bench_cmd->add_option("--batching", bench.batching, "auto, instanced or per_element")->capture_default_str();
+    bench_cmd->add_option("--batching", bench.batching, "instanced or per_element")->capture_default_str();
     bench_cmd->add_option("--quality", bench.quality, "a scene's quality object as JSON, e.g. '{\"lod\": {\"cull_px\": 0.5}}'")->capture_default_str();
+    bench_cmd->add_flag("--no-fixed-camera", bench.no_fixed_camera, "skip the fixed_camera variant (the default's camera orbits; fixed_camera keeps its first view)");
     bench_cmd->add_flag("--ablations", bench.ablations, "also per_element, instanced, no_lod and foliage_geometry, with ratios");
     bench_cmd->add_option("--no-lod-max-trees", bench.no_lod_max_trees, "largest count the no-LOD rows and the SSIM check run at (default 10 on CPU devices, 1000 on GPUs)");
     bench_cmd->add_option("--time-budget", bench.time_budget_s, "seconds; rows not started in time are reported as not reached")->capture_default_str();

@@ -1,5 +1,6 @@
 #include "render_support.h"
 
+#include <cstdio>
 #include <filesystem>
 
 #include <OpenImageIO/imageio.h>
@@ -8,25 +9,44 @@
 
 namespace sylva::test {
 
-RenderEnv& env() {
-    static RenderEnv* e = [] {
-        auto* r = new RenderEnv{model::ElementSet::load(std::filesystem::path(SYLVA_TEST_ASSETS) / "elements"), {}, {}, {}, {}, {}};
+namespace {
+RenderEnv* make_env(const std::string& device) {
+    auto* r = new RenderEnv{model::ElementSet::load(std::filesystem::path(SYLVA_TEST_ASSETS) / "elements"), {}, {}, {}, {}, {}};
         r->species = model::SpeciesLibrary::load(std::filesystem::path(SYLVA_TEST_ASSETS) / "species", r->elements);
         r->bark = image::load_bark_library(std::filesystem::path(SYLVA_TEST_ASSETS) / "bark",
                                            std::filesystem::path(SYLVA_RENDER_OUT) / "tile-cache", 256ull << 20,
                                            image::shipped_bark_configs());
         r->foliage = image::load_foliage(std::filesystem::path(SYLVA_TEST_ASSETS) / "foliage");
-        r->ctx = vk::Context::create({"", true});
-        r->renderer = std::make_unique<render::ForestRenderer>(*r->ctx, r->elements, r->species, &r->bark, &r->foliage);
-        return r;
+    r->ctx = vk::Context::create({device, true});
+    r->renderer = std::make_unique<render::ForestRenderer>(*r->ctx, r->elements, r->species, &r->bark, &r->foliage);
+    return r;
+}
+bool is_lavapipe(const RenderEnv& e) { return e.ctx->info().name.find("llvmpipe") != std::string::npos; }
+RenderEnv* golden_env_if_made = nullptr;
+}  // namespace
+
+RenderEnv& env() {
+    static RenderEnv* e = make_env("");
+    return *e;
+}
+
+RenderEnv& golden_env() {
+    static RenderEnv* e = [] {
+        if (is_lavapipe(env())) return &env();
+        std::printf("goldens: the default device is %s; comparing on a second context on lavapipe\n", env().ctx->info().name.c_str());
+        return golden_env_if_made = make_env("llvmpipe");
     }();
     return *e;
 }
 
 void expect_no_validation_problems() {
-    const auto problems = env().ctx->validation_problems();
-    EXPECT_TRUE(problems.empty()) << problems.size() << " validation messages, first: " << (problems.empty() ? "" : problems[0]);
-    env().ctx->clear_validation_problems();
+    for (RenderEnv* e : {&env(), golden_env_if_made}) {
+        if (!e) continue;
+        const auto problems = e->ctx->validation_problems();
+        EXPECT_TRUE(problems.empty()) << problems.size() << " validation messages on " << e->ctx->info().name
+                                      << ", first: " << (problems.empty() ? "" : problems[0]);
+        e->ctx->clear_validation_problems();
+    }
 }
 
 render::SceneResult render_json(const std::string& scene_json) {
@@ -38,7 +58,12 @@ Rgba8 to_rgba8(const render::RenderedImage& img, float exposure) {
     return {img.width, img.height, image::to_srgb8(img, exposure)};
 }
 
-bool golden_device() { return env().ctx->info().name.find("llvmpipe") != std::string::npos; }
+render::SceneResult render_golden_json(const std::string& scene_json) {
+    RenderEnv& g = golden_env();
+    EXPECT_TRUE(is_lavapipe(g)) << "golden comparisons run on lavapipe, got " << g.ctx->info().name;
+    const auto spec = scene::parse_scene(scene_json);
+    return render::render_scene(*g.renderer, g.elements, g.species, spec);
+}
 
 namespace {
 void write_png(const std::filesystem::path& p, const Rgba8& img) {

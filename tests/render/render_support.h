@@ -46,8 +46,12 @@ void write_artifact(const std::string& name, const Rgba8& img);
 void expect_matches_golden(const std::string& name, const Rgba8& actual, int threshold = 10,
                            double allowed_bad_fraction = 0.002);
 
-// True when the device is lavapipe, for which the goldens were made.
-bool golden_device();
+// The goldens were made on lavapipe, and golden comparisons always run there: on a host
+// whose default device is a GPU, a second context on lavapipe ("llvmpipe", validation on)
+// with its own renderer; where env() is already lavapipe, env() itself. No lavapipe is a
+// failure, not a skip.
+RenderEnv& golden_env();
+render::SceneResult render_golden_json(const std::string& scene_json);
 
 class RenderTest : public ::testing::Test {
 protected:

@@ -101,7 +101,11 @@ TEST_F(RenderTest, SceneBarkChoosesExemplarAndTiles) {
     };
     EXPECT_GT(differ(base.image(), plated.image()), 0.05) << "another exemplar changes the bark";
     EXPECT_GT(differ(base.image(), big.image()), 0.05) << "other tiles change the bark";
-    if (test::golden_device()) test::expect_matches_golden("bark-fork-plated", test::to_rgba8(plated.image()));
+    {
+        std::string j = kForkCloseUp;
+        j.insert(1, R"("bark": {"exemplar": "plated"}, )");
+        test::expect_matches_golden("bark-fork-plated", test::to_rgba8(test::render_golden_json(j).image()));
+    }
     try {
         with(R"({"exemplar": "marble"})");
         ADD_FAILURE() << "an unknown exemplar must be refused";

@@ -5,6 +5,7 @@
 
 #include "render_support.h"
 #include "sylva/bench/benchmark.h"
+#include "sylva/model/frame_instances.h"
 #include "sylva/render/cost.h"
 #include "sylva/scene/json_schema.h"
 
@@ -42,7 +43,7 @@ TEST_F(RenderTest, BenchmarkReportValidatesAndItsCountsAgree) {
     EXPECT_EQ(json["format"], "sylva-benchmark/1");
     EXPECT_EQ(report.device, test::env().ctx->info().name);
     EXPECT_EQ(report.width, 320u);
-    ASSERT_EQ(report.variants.size(), 5u);
+    ASSERT_EQ(report.variants.size(), 6u);  // default (orbit), fixed_camera, four ablations
     const std::size_t meshes = test::env().elements.size();
     for (const auto& v : report.variants) {
         SCOPED_TRACE(v.variant.name);
@@ -62,14 +63,31 @@ TEST_F(RenderTest, BenchmarkReportValidatesAndItsCountsAgree) {
             }
         }
     }
+    // The default's camera orbits: every timed frame is a new view and bakes the impostors;
+    // the fixed camera bakes in its first warm-up frame and never again.
+    for (const auto& v : report.variants) {
+        SCOPED_TRACE(v.variant.name);
+        EXPECT_EQ(bench::to_json(report)["variants"][&v - &report.variants[0]]["camera"], v.variant.fixed_camera ? "fixed" : "orbit");
+        for (const auto& row : v.rows) {
+            if (v.variant.foliage == scene::FoliageMode::Geometry) EXPECT_EQ(row.impostor_bakes, 0u);
+            else EXPECT_EQ(row.impostor_bakes, v.variant.fixed_camera ? 0u : row.frames) << row.trees;
+        }
+    }
+    for (std::size_t i = 0; i < 2; ++i)
+        EXPECT_GT(variant(report, "default").rows[i].bake_device_ms, variant(report, "fixed_camera").rows[i].bake_device_ms);
     // The default's image check against no-LOD ran for both counts.
     for (const auto& row : variant(report, "default").rows) EXPECT_GE(row.ssim, 0.9) << row.trees << " trees";
-    // Instancing: draw calls bounded by the meshes (sky, ground, leaves, one a mesh and
-    // level), whatever the count; per element: one a drawn instance plus the same three.
-    for (const auto& row : variant(report, "instanced").rows) EXPECT_LE(row.draw_calls, 3 + 3 * meshes) << row.trees;
+    // Draw calls as recorded in a row's last timed frame. Instancing: bounded by the meshes
+    // (sky, ground, leaves, one a mesh and level), whatever the count; per element: one a
+    // drawn instance plus the same three. The orbit's frames also bake the impostors, one
+    // draw a layer (9 directions × the yaw variants); a fixed camera's timed frames never do.
+    const std::uint64_t bake_draws = 9u * model::kFoliageYawVariants;
+    for (const auto& row : variant(report, "instanced").rows) EXPECT_LE(row.draw_calls, 3 + 3 * meshes + bake_draws) << row.trees;
+    for (const auto& row : variant(report, "fixed_camera").rows) EXPECT_LE(row.draw_calls, 3 + 3 * meshes) << row.trees;
     const auto& a = variant(report, "instanced").rows;
     EXPECT_GT(a[1].elements, 3 * a[0].elements / 2);
-    for (const auto& row : variant(report, "per_element").rows) EXPECT_EQ(row.draw_calls, row.instances - row.culled + 3) << row.trees;
+    for (const auto& row : variant(report, "per_element").rows)
+        EXPECT_EQ(row.draw_calls, row.instances - row.culled + 3 + bake_draws) << row.trees;
     // Ablation ratios and the paper's columns are printed.
     const std::string md = bench::to_markdown(report);
     EXPECT_NE(md.find("GTX 980 Ti"), std::string::npos);
@@ -83,7 +101,7 @@ TEST_F(RenderTest, BenchmarkReportValidatesAndItsCountsAgree) {
 
 TEST_F(RenderTest, BenchmarkRowsPastTheBudgetAreNotReachedNotInvented) {
     const auto report = short_run(false, 0.05);
-    ASSERT_EQ(report.variants.size(), 1u);
+    ASSERT_EQ(report.variants.size(), 2u);  // default, fixed_camera
     const auto& rows = report.variants[0].rows;
     ASSERT_EQ(rows.size(), 2u);
     EXPECT_FALSE(rows[1].reached);

@@ -213,9 +213,8 @@ TEST_F(RenderTest, TheBakeFollowsTheView) {
 }
 
 TEST_F(RenderTest, FoliageModesMatchGoldens) {
-    if (!test::golden_device()) GTEST_SKIP() << "goldens are made on lavapipe";
     for (const char* mode : {"impostor", "geometry", "billboard", "none"}) {
-        const auto r = test::render_json(scene_with(mode, R"("position": [-14, 7, -14], "target": [0, 4.5, 0])", 320, 240));
+        const auto r = test::render_golden_json(scene_with(mode, R"("position": [-14, 7, -14], "target": [0, 4.5, 0])", 320, 240));
         test::expect_matches_golden(std::string("foliage-") + mode, test::to_rgba8(r.image()));
     }
 }

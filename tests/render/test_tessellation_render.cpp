@@ -208,8 +208,7 @@ TEST_F(RenderTest, TessellationStatisticsAreReported) {
 }
 
 TEST_F(RenderTest, TessellatedTreeMatchesGolden) {
-    if (!test::golden_device()) GTEST_SKIP() << "goldens are made on lavapipe";
-    const auto r = test::render_json(R"({"seed": 3, "forest": {"trees": 1, "species": [{"name": "oak"}]},
+    const auto r = test::render_golden_json(R"({"seed": 3, "forest": {"trees": 1, "species": [{"name": "oak"}]},
                                          "camera": {"position": [-9, 5, -9], "target": [0, 4, 0]},
                                          "wind": {"strength": 10, "gustiness": 0.7, "turbulence": 0.4}, "time": 2.5,
                                          "image": {"width": 320, "height": 240}, "quality": {"tessellation": {"max_level": 8}}})");

@@ -25,6 +25,8 @@ bool wait_ready(httplib::Client& c, int seconds) {
 
 }  // namespace
 
+// Each fault is armed in the Vulkan layer and met at the call itself, in the middle of the
+// request's frame: the error names that call, the device is re-created, the service goes on.
 TEST(HttpFaults, DeviceFaultsAreClearErrorsAndTheDeviceIsRecreated) {
     http::ServerConfig config;
     config.fault_injection = true;
@@ -33,20 +35,31 @@ TEST(HttpFaults, DeviceFaultsAreClearErrorsAndTheDeviceIsRecreated) {
     auto c = server.client();
     c.set_read_timeout(60, 0);
     ASSERT_TRUE(wait_ready(c, 120));
+    ASSERT_EQ(test::post_scene(c, kSmall)->status, 200);
     struct Case {
         const char* fault;
+        const char* scene;  // device memory: an image size not drawn before, so the frame allocates targets
         const char* code;
-    } cases[] = {{"device_lost", "device_lost"}, {"device_memory", "device_out_of_memory"}, {"shader_load", "device_lost"}};
+        const char* call;  // the call named in the error: where the fault was met
+    } cases[] = {
+        {"device_lost", kSmall, "device_lost", "vkQueueSubmit"},
+        {"device_memory", R"({"forest": {"trees": 2}, "image": {"width": 72, "height": 40}})", "device_out_of_memory",
+         "vkAllocateMemory"},
+        {"host_memory", kSmall, "out_of_memory", "vkQueueSubmit"},
+        {"shader_load", kSmall, "device_lost", "vkQueueSubmit"},
+    };
     std::size_t recoveries = 0;
     for (const auto& k : cases) {
         SCOPED_TRACE(k.fault);
-        auto r = test::post_scene(c, kSmall, {{"X-Sylva-Fault", k.fault}});
+        auto r = test::post_scene(c, k.scene, {{"X-Sylva-Fault", k.fault}});
         ASSERT_TRUE(r);
-        EXPECT_EQ(r->status, 503);
+        EXPECT_EQ(r->status, 503) << r->body;
         EXPECT_FALSE(r->get_header_value("Retry-After").empty());
         const auto j = nlohmann::json::parse(r->body);
         EXPECT_EQ(j["error"]["code"], k.code) << r->body;
-        EXPECT_NE(j["error"]["message"].get<std::string>().find("injected fault"), std::string::npos);
+        const auto message = j["error"]["message"].get<std::string>();
+        EXPECT_NE(message.find(k.call), std::string::npos) << message;
+        EXPECT_NE(message.find("[injected fault]"), std::string::npos) << message;
         auto ready = c.Get("/readyz");
         ASSERT_TRUE(ready);
         EXPECT_EQ(ready->status, 503) << "ready right after a device fault";
@@ -54,21 +67,23 @@ TEST(HttpFaults, DeviceFaultsAreClearErrorsAndTheDeviceIsRecreated) {
         ASSERT_TRUE(refused);
         EXPECT_EQ(refused->status, 503);  // not ready: refused at once, with Retry-After
         ASSERT_TRUE(wait_ready(c, 120)) << "the device was not re-created";
-        auto ok = test::post_scene(c, kSmall);
+        auto ok = test::post_scene(c, k.scene);
         ASSERT_TRUE(ok);
         EXPECT_EQ(ok->status, 200) << ok->body;
         EXPECT_GT(server.server().service().recoveries(), recoveries);
         recoveries = server.server().service().recoveries();
     }
-    // A shader that failed to load made the first re-creation fail: two tries, one recovery.
-    EXPECT_EQ(recoveries, 3u);
-    // A failed host allocation loses the request, not the device.
-    auto oom = test::post_scene(c, kSmall, {{"X-Sylva-Fault", "host_memory"}});
-    ASSERT_TRUE(oom);
-    EXPECT_EQ(oom->status, 503);
-    EXPECT_EQ(nlohmann::json::parse(oom->body)["error"]["code"], "out_of_memory");
+    // The shader that failed to load made the first re-creation fail (vkCreateShaderModule,
+    // in the renderer's construction): two tries, one recovery each time.
+    EXPECT_EQ(recoveries, 4u);
+    // A fault the request never meets (this size's targets exist: no allocation) is
+    // reported, and not left armed for the next request.
+    auto unmet = test::post_scene(c, kSmall, {{"X-Sylva-Fault", "device_memory"}});
+    ASSERT_TRUE(unmet);
+    EXPECT_EQ(unmet->status, 500) << unmet->body;
+    EXPECT_EQ(nlohmann::json::parse(unmet->body)["error"]["code"], "fault_not_met");
     EXPECT_EQ(c.Get("/readyz")->status, 200);
-    EXPECT_EQ(test::post_scene(c, kSmall)->status, 200);
+    EXPECT_EQ(test::post_scene(c, R"({"forest": {"trees": 2}, "image": {"width": 88, "height": 48}})")->status, 200);
     EXPECT_EQ(test::post_scene(c, kSmall, {{"X-Sylva-Fault", "cosmic_ray"}})->status, 400);
 }
 

@@ -45,7 +45,7 @@ TEST(Scene, EmptySceneTakesTheDefaults) {
     EXPECT_EQ(s.image.msaa, 1u);
     EXPECT_EQ(s.forest.species.size(), 3u);
     EXPECT_TRUE(s.camera.automatic);
-    EXPECT_EQ(s.batching, scene::Batching::Auto);
+    EXPECT_EQ(s.batching, scene::Batching::Instanced);
     EXPECT_EQ(s.format, scene::OutputFormat::Unset);
     EXPECT_NEAR(glm::length(s.light.sun_direction), 1.0f, 1e-5f);
     EXPECT_GT(s.forest.width_m, 0.0f);
@@ -79,7 +79,7 @@ TEST(Scene, WrongTypesAndUnknownFields) {
 
 TEST(Scene, EnumsAndPatterns) {
     expect_refused(R"({"image": {"msaa": 2}})", "/image/msaa", "must be one of 1, 4, got 2");
-    expect_refused(R"({"quality": {"batching": "fast"}})", "/quality/batching", "\"instanced\", \"per_element\", \"auto\"");
+    expect_refused(R"({"quality": {"batching": "fast"}})", "/quality/batching", "\"instanced\", \"per_element\"");
     expect_refused(R"({"output": {"format": "jpeg"}})", "/output/format", "one of");
     expect_refused(R"({"forest": {"species": [{"name": "../../etc/passwd"}]}})", "/forest/species/0/name", "must match");
     expect_refused(R"({"forest": {"species": []}})", "/forest/species", "1 to 16 items");

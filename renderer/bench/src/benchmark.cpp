@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <fstream>
 
+#include <glm/glm.hpp>
+
 #include "sylva/image/encode.h"
 #include "sylva/model/frame_instances.h"
 #include "sylva/render/render_scene.h"
@@ -84,7 +86,6 @@ Report run(render::ForestRenderer& renderer, const model::ElementSet& elements, 
     rep.height = o.height;
     rep.frames = o.frames;
     rep.time_budget_s = o.time_budget_s;
-    rep.auto_batching = renderer.resolve(scene::Batching::Auto) == scene::Batching::Instanced ? "instanced" : "per_element";
     const std::uint32_t no_lod_max = o.no_lod_max_trees ? o.no_lod_max_trees : (info.is_cpu ? 10u : 1000u);
 
     std::vector<Variant> variants;
@@ -92,6 +93,12 @@ Report run(render::ForestRenderer& renderer, const model::ElementSet& elements, 
     def.batching = o.batching;
     def.foliage = o.foliage;
     variants.push_back(def);
+    if (o.fixed_camera) {
+        Variant v = def;
+        v.name = "fixed_camera";
+        v.fixed_camera = true;
+        variants.push_back(v);
+    }
     if (o.ablations) {
         Variant v = def;
         v.name = "per_element";
@@ -144,12 +151,27 @@ Report run(render::ForestRenderer& renderer, const model::ElementSet& elements, 
             input.wind.gustiness = spec.wind.gustiness;
             input.wind.turbulence = spec.wind.turbulence;
             frame.pose(elements, input);
-            p.camera = scene::resolve_camera(spec, frame.bounds_min(), frame.bounds_max());
+            const scene::CameraMatrices first_view = scene::resolve_camera(spec, frame.bounds_min(), frame.bounds_max());
+            // Frame f's view: the first one turned by f · kOrbitDegreesPerFrame about the
+            // vertical through its target (the same for every frame of a fixed_camera row).
+            scene::SceneSpec orbit = spec;
+            orbit.camera.automatic = false;
+            orbit.camera.target = first_view.target;
+            auto view_at = [&](std::uint32_t f) {
+                if (v.fixed_camera || f == 0) return first_view;
+                const float a = glm::radians(kOrbitDegreesPerFrame * float(f));
+                const glm::vec3 d = first_view.position - first_view.target;
+                orbit.camera.position = first_view.target + glm::vec3(std::cos(a) * d.x + std::sin(a) * d.z, d.y,
+                                                                      -std::sin(a) * d.x + std::cos(a) * d.z);
+                return scene::resolve_camera(orbit, frame.bounds_min(), frame.bounds_max());
+            };
+            p.camera = first_view;
             p.readback = false;
             render::FrameStats stats;
             std::vector<double> frame_ms;
             frame_ms.reserve(o.frames);
             double pose = 0, upload = 0, record = 0, wait = 0, device = 0, bake = 0;
+            std::uint32_t bakes = 0;
             bool have_device = true;
             const std::uint32_t warmup = 2;
             Clock::time_point loop_start;
@@ -158,6 +180,7 @@ Report run(render::ForestRenderer& renderer, const model::ElementSet& elements, 
                 if (f == warmup) loop_start = Clock::now();
                 const auto t0 = Clock::now();
                 input.time = float(f) / 30.0f;
+                p.camera = view_at(f);
                 frame.pose(elements, input);
                 frame.cull(elements, render::lod_view(p));
                 const auto t1 = Clock::now();
@@ -173,6 +196,7 @@ Report run(render::ForestRenderer& renderer, const model::ElementSet& elements, 
                 if (stats.device_ms < 0) have_device = false;
                 device += stats.device_ms;
                 bake += stats.bake_device_ms;
+                if (stats.impostor_layers > 0) ++bakes;
                 if (out_of_time()) break;  // keep what was measured, at least one frame
             }
             const double loop_ms = ms(loop_start, Clock::now());
@@ -204,6 +228,7 @@ Report run(render::ForestRenderer& renderer, const model::ElementSet& elements, 
             // Readback and encode, once, apart from the loop; and the image-quality check
             // of the default against the no-LOD frame of the same forest at t = 0.
             input.time = 0.0f;
+            p.camera = first_view;
             frame.pose(elements, input);
             frame.cull(elements, render::lod_view(p));
             p.readback = true;
@@ -214,6 +239,7 @@ Report run(render::ForestRenderer& renderer, const model::ElementSet& elements, 
             (void)image::encode_png(img, spec.image.exposure);
             row.encode_ms = ms(t1, Clock::now());
             (void)t0;
+            row.impostor_bakes = bakes;
             if (vi == 0 && trees <= no_lod_max && !out_of_time()) {
                 render::FrameParams q = p;
                 q.tess = render::default_tessellation(info);

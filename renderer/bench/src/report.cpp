@@ -15,7 +15,7 @@ namespace sylva::bench {
 namespace {
 
 const char* name(scene::Batching b) {
-    return b == scene::Batching::Instanced ? "instanced" : b == scene::Batching::PerElement ? "per_element" : "auto";
+    return b == scene::Batching::PerElement ? "per_element" : "instanced";
 }
 const char* name(scene::FoliageMode f) {
     return f == scene::FoliageMode::Geometry ? "geometry" : f == scene::FoliageMode::Billboard ? "billboard"
@@ -56,12 +56,11 @@ nlohmann::json to_json(const Report& r) {
     j["frames"] = r.frames;
     j["time_budget_s"] = r.time_budget_s;
     j["elapsed_s"] = round3(r.elapsed_s);
-    j["auto_batching"] = r.auto_batching;
     j["paper"] = {{"counts", kPaperCounts}, {"gtx_980_ti", kPaperGtx980Ti}, {"gtx_950m", kPaperGtx950M}};
     j["variants"] = json::array();
     for (const auto& v : r.variants) {
         json jv{{"name", v.variant.name}, {"batching", name(v.variant.batching)}, {"foliage", name(v.variant.foliage)},
-                {"no_lod", v.variant.no_lod}, {"rows", json::array()}};
+                {"no_lod", v.variant.no_lod}, {"camera", v.variant.fixed_camera ? "fixed" : "orbit"}, {"rows", json::array()}};
         for (const auto& row : v.rows) {
             json jr{{"trees", row.trees}, {"reached", row.reached}};
             if (row.reached) {
@@ -80,6 +79,7 @@ nlohmann::json to_json(const Report& r) {
                                 {"wait", round3(row.wait_ms)}};
                 jr["device_ms"] = round3(row.device_ms);
                 jr["bake_device_ms"] = round3(row.bake_device_ms);
+                jr["impostor_bakes"] = row.impostor_bakes;
                 jr["readback_ms"] = round3(row.readback_ms);
                 jr["encode_ms"] = round3(row.encode_ms);
                 jr["ssim"] = round3(row.ssim);
@@ -97,7 +97,9 @@ std::string to_markdown(const Report& r) {
     std::ostringstream o;
     o << "Device: " << r.device << " (" << r.driver << "), CPU " << r.cpu << ", LP_NUM_THREADS "
       << (r.lp_num_threads.empty() ? "unset" : r.lp_num_threads) << ", " << r.width << "×" << r.height << ", "
-      << r.build_type << " build " << r.revision << ", auto batching = " << r.auto_batching << "\n\n";
+      << r.build_type << " build " << r.revision << "\n\n"
+      << "Default: the camera orbits the forest (" << fmt("%.1f", kOrbitDegreesPerFrame)
+      << "° a frame, a new view every frame); this is the column beside the paper's.\n\n";
     o << "| trees | elements | draw calls | primitives | clouds | FPS | frame ms (mean / p50 / p95) | pose | upload | record | "
          "wait | device ms | SSIM vs no-LOD | GTX 980 Ti | GTX 950M |\n";
     o << "|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
@@ -207,8 +209,9 @@ Options parse_options(const nlohmann::json& body, double max_budget_s) {
     const std::string f = j["foliage"], b = j["batching"];
     o.foliage = f == "geometry" ? scene::FoliageMode::Geometry : f == "billboard" ? scene::FoliageMode::Billboard
               : f == "none"     ? scene::FoliageMode::None     : scene::FoliageMode::Impostor;
-    o.batching = b == "instanced" ? scene::Batching::Instanced : b == "per_element" ? scene::Batching::PerElement : scene::Batching::Auto;
+    o.batching = b == "per_element" ? scene::Batching::PerElement : scene::Batching::Instanced;
     o.ablations = j["ablations"].get<bool>();
+    o.fixed_camera = j["fixed_camera"].get<bool>();
     o.quality = j["quality"];
     (void)scene::parse_scene(nlohmann::json{{"quality", o.quality}}.dump());  // names the field of a bad quality
     o.time_budget_s = j["time_budget_s"].get<double>();

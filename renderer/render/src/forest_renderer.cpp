@@ -1112,14 +1112,6 @@ void ForestRenderer::resolve_bark(const scene::SceneSpec::Bark& bark, FrameParam
                                 " edge colours are loaded (loaded: " + known + ")");
 }
 
-scene::Batching ForestRenderer::resolve(scene::Batching b) const {
-    if (b != scene::Batching::Auto) return b;
-    // Measured on lavapipe with Sylva's element meshes (1280×720, 1 sample): a 40-tree grove
-    // drew in 257 ms instanced against 271 ms one draw per element, a 60-spruce close-up in
-    // 315–322 ms against 330–367 ms; GPUs favour instancing too. The benchmark refines this.
-    return scene::Batching::Instanced;
-}
-
 RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const FrameParams& p, FrameStats& stats) {
     Impl& m = *impl_;
     if (p.width == 0 || p.height == 0 || p.width > kMaxImageSide || p.height > kMaxImageSide)
@@ -1159,21 +1151,19 @@ RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const F
     }
     stats.upload_ms = ms_since(t0);
 
-    const scene::Batching batching = resolve(p.batching);
+    const scene::Batching batching = p.batching;
     const bool tessellate = p.tessellate && pipes.branch_tess && p.tess.max_level > 1.0f;
     stats.device = ctx_.info().name;
     stats.driver = ctx_.info().driver;
     stats.batching = batching == scene::Batching::Instanced ? "instanced" : "per_element";
     stats.instances = inst.size();
     stats.mesh_bytes = m.mesh_bytes;
-    stats.draw_calls = 2;  // sky, ground
     stats.triangles = 1 + 2;
     stats.tessellated_instances = 0;
     stats.patches = 0;
     stats.foliage_clouds = leaves ? clouds.size() : 0;
     stats.impostor_layers = bake ? bake_layers : 0;
     stats.foliage_triangles = !leaves ? 0 : impostors ? 2 * std::uint64_t(clouds.size()) : std::uint64_t(clouds.size()) * (m.leaf_index_count / 3);
-    if (leaves) stats.draw_calls += 1 + (bake ? bake_layers : 0);
     // Every record is in exactly one of near / far / coarse / culled (FrameInstances::cull;
     // pose() alone puts all in far). Without tessellation the near ones draw plain.
     enum class Lod { Full, Patches, Coarse };
@@ -1187,7 +1177,6 @@ RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const F
         for (std::size_t e = 0; e < ranges.size() && e < m.meshes.size(); ++e) {
             const std::uint32_t n = ranges[e].count;
             if (!n) continue;
-            stats.draw_calls += batching == scene::Batching::Instanced ? 1u : n;
             const auto& mesh = m.meshes[e];
             if (lod == Lod::Patches) {
                 stats.tessellated_instances += n;
@@ -1209,6 +1198,17 @@ RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const F
     t0 = Clock::now();
     const bool timed = static_cast<bool>(m.time_pool);
     double record_ms = 0.0;
+    // Draw calls as recorded: every vkCmdDraw* of the frame goes through these two.
+    std::uint32_t recorded_draws = 0;
+    auto cmd_draw = [&](VkCommandBuffer cmd, std::uint32_t vertices, std::uint32_t instances) {
+        vkCmdDraw(cmd, vertices, instances, 0, 0);
+        ++recorded_draws;
+    };
+    auto cmd_draw_indexed = [&](VkCommandBuffer cmd, std::uint32_t indices, std::uint32_t instances, std::uint32_t first_index,
+                                std::int32_t vertex_offset, std::uint32_t first_instance) {
+        vkCmdDrawIndexed(cmd, indices, instances, first_index, vertex_offset, first_instance);
+        ++recorded_draws;
+    };
     ctx_.submit_and_wait([&](VkCommandBuffer cmd) {
         const auto record_start = Clock::now();
         if (query) vkCmdResetQueryPool(cmd, m.stats_pool.get(), 0, 1);
@@ -1242,7 +1242,7 @@ RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const F
                 vkCmdPushConstants(cmd, m.layout.get(), VK_SHADER_STAGE_VERTEX_BIT, 48, 4, &l);
                 vkCmdBindVertexBuffers(cmd, 0, 1, &lvb, &zero_offset);
                 vkCmdBindIndexBuffer(cmd, m.leaf_indices.get(), 0, VK_INDEX_TYPE_UINT32);
-                vkCmdDrawIndexed(cmd, m.leaf_index_count, 1, 0, 0, 0);
+                cmd_draw_indexed(cmd, m.leaf_index_count, 1, 0, 0, 0);
                 vkCmdEndRenderPass(cmd);
             }
         }
@@ -1272,7 +1272,7 @@ RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const F
         // trees costs on lavapipe). The ground stays first: drawn after the trees it
         // crashes lavapipe 22.3's rasterizer thread (reproduced; not understood).
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipes.ground.get());
-        vkCmdDraw(cmd, 6, 1, 0, 0);
+        cmd_draw(cmd, 6, 1);
         VkDeviceSize zero = 0;
         VkBuffer vb = m.vertices.get();
         vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
@@ -1292,10 +1292,10 @@ RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const F
                 const std::uint32_t quad_info[2] = {m.quad_base[e], patches ? 1u : 2u};
                 vkCmdPushConstants(cmd, m.layout.get(), VK_SHADER_STAGE_FRAGMENT_BIT, 32, sizeof quad_info, quad_info);
                 if (batching == scene::Batching::Instanced) {
-                    vkCmdDrawIndexed(cmd, count, r.count, first, mesh.vertex_offset, r.first);
+                    cmd_draw_indexed(cmd, count, r.count, first, mesh.vertex_offset, r.first);
                 } else {
                     for (std::uint32_t i = 0; i < r.count; ++i)
-                        vkCmdDrawIndexed(cmd, count, 1, first, mesh.vertex_offset, r.first + i);
+                        cmd_draw_indexed(cmd, count, 1, first, mesh.vertex_offset, r.first + i);
                 }
             }
         };
@@ -1317,14 +1317,14 @@ RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const F
             vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipes.leaves.get());
             vkCmdBindVertexBuffers(cmd, 0, 1, &lvb, &zero);
             vkCmdBindIndexBuffer(cmd, m.leaf_indices.get(), 0, VK_INDEX_TYPE_UINT32);
-            vkCmdDrawIndexed(cmd, m.leaf_index_count, cloud_count, 0, 0, 0);
+            cmd_draw_indexed(cmd, m.leaf_index_count, cloud_count, 0, 0, 0);
         } else if (impostors) {
             // One camera-facing quad a cloud, one draw.
             vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipes.impostor.get());
-            vkCmdDraw(cmd, 6, cloud_count, 0, 0);
+            cmd_draw(cmd, 6, cloud_count);
         }
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipes.sky.get());
-        vkCmdDraw(cmd, 3, 1, 0, 0);
+        cmd_draw(cmd, 3, 1);
         vkCmdEndRenderPass(cmd);
         if (p.readback) {
             VkBufferImageCopy region{};
@@ -1346,6 +1346,7 @@ RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const F
     });
     stats.gpu_ms = ms_since(t0);
     stats.record_ms = record_ms;
+    stats.draw_calls = recorded_draws;
     stats.wait_ms = stats.gpu_ms - record_ms;
     stats.device_ms = stats.bake_device_ms = -1.0;
     if (timed) {

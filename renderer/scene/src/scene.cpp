@@ -155,7 +155,7 @@ SceneSpec parse_scene_json(const json& input) {
         issues.push_back({"/image/msaa", "must be 1 for exr output (its depth and tree-id channels need one sample per pixel)"});
 
     const std::string b = j["quality"]["batching"];
-    s.batching = b == "instanced" ? Batching::Instanced : b == "per_element" ? Batching::PerElement : Batching::Auto;
+    s.batching = b == "per_element" ? Batching::PerElement : Batching::Instanced;
     const std::string fm = j["quality"]["foliage"];
     s.foliage = fm == "geometry" ? FoliageMode::Geometry : fm == "billboard" ? FoliageMode::Billboard
               : fm == "none"     ? FoliageMode::None     : FoliageMode::Impostor;

@@ -286,8 +286,36 @@ void Context::submit_and_wait(const std::function<void(VkCommandBuffer)>& record
     si.commandBufferCount = 1;
     si.pCommandBuffers = &cmd;
     check(vkResetFences(device_, 1, &fence_), "vkResetFences");
-    check(vkQueueSubmit(queue_, 1, &si, fence_), "vkQueueSubmit");
+    VkResult r = take_fault(FaultCall::QueueSubmit);
+    if (r == VK_SUCCESS) r = vkQueueSubmit(queue_, 1, &si, fence_);
+    check(r, "vkQueueSubmit");
     check(vkWaitForFences(device_, 1, &fence_, VK_TRUE, UINT64_MAX), "vkWaitForFences");
+}
+
+const char* to_string(FaultCall call) {
+    switch (call) {
+        case FaultCall::QueueSubmit: return "vkQueueSubmit";
+        case FaultCall::AllocateMemory: return "vkAllocateMemory";
+        case FaultCall::CreateShaderModule: return "vkCreateShaderModule";
+    }
+    return "?";
+}
+
+void Context::inject_fault(FaultCall call, VkResult result) {
+    const auto code = static_cast<std::uint32_t>(static_cast<std::int32_t>(result));
+    fault_.store((std::uint64_t(code) << 32) | (std::uint64_t(call) + 1));
+}
+
+void Context::clear_fault() { fault_.store(0); }
+
+bool Context::fault_armed() const { return fault_.load() != 0; }
+
+VkResult Context::take_fault(FaultCall call) const {
+    std::uint64_t armed = fault_.load(std::memory_order_relaxed);
+    if (armed == 0 || (armed & 0xff) != std::uint64_t(call) + 1) return VK_SUCCESS;
+    if (!fault_.compare_exchange_strong(armed, 0)) return VK_SUCCESS;  // taken by another call
+    ++faults_fired_;
+    return static_cast<VkResult>(static_cast<std::int32_t>(static_cast<std::uint32_t>(armed >> 32)));
 }
 
 std::vector<std::string> Context::validation_problems() const {

@@ -9,7 +9,9 @@ VkDeviceMemory allocate(const Context& ctx, const VkMemoryRequirements& req, VkM
     ai.allocationSize = req.size;
     ai.memoryTypeIndex = ctx.memory_type(req.memoryTypeBits, props);
     VkDeviceMemory mem = VK_NULL_HANDLE;
-    check(vkAllocateMemory(ctx.device(), &ai, nullptr, &mem), what);
+    VkResult r = ctx.take_fault(FaultCall::AllocateMemory);
+    if (r == VK_SUCCESS) r = vkAllocateMemory(ctx.device(), &ai, nullptr, &mem);
+    check(r, what);
     return mem;
 }
 }  // namespace
@@ -115,7 +117,9 @@ Unique<VkShaderModule> create_shader_module(const Context& ctx, const std::uint3
     ci.codeSize = bytes;
     ci.pCode = code;
     VkShaderModule m = VK_NULL_HANDLE;
-    check(vkCreateShaderModule(ctx.device(), &ci, nullptr, &m), "vkCreateShaderModule");
+    VkResult r = ctx.take_fault(FaultCall::CreateShaderModule);
+    if (r == VK_SUCCESS) r = vkCreateShaderModule(ctx.device(), &ci, nullptr, &m);
+    check(r, "vkCreateShaderModule");
     return {ctx.device(), m, vkDestroyShaderModule};
 }
 

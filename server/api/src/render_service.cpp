@@ -88,11 +88,12 @@ bool RenderService::create_device(std::unique_ptr<vk::Context>& ctx, std::unique
     renderer.reset();
     ctx.reset();
     try {
-        if (shader_fault_pending_) {
-            shader_fault_pending_ = false;
-            throw vk::VulkanError(VK_ERROR_INVALID_SHADER_NV, "injected fault: vkCreateShaderModule (a shader failed to load)");
-        }
         ctx = vk::Context::create({options_.device, options_.validation});
+        if (shader_fault_pending_) {
+            // The renderer about to be built loads its shaders: the first module fails.
+            shader_fault_pending_ = false;
+            ctx->inject_fault(vk::FaultCall::CreateShaderModule, VK_ERROR_INVALID_SHADER_NV);
+        }
         renderer = std::make_unique<render::ForestRenderer>(*ctx, elements_, species_, options_.bark, options_.foliage);
         renderer->prepare_bark();
         std::lock_guard<std::mutex> lock(mutex_);
@@ -103,13 +104,43 @@ bool RenderService::create_device(std::unique_ptr<vk::Context>& ctx, std::unique
         start_error_.clear();
         return true;
     } catch (const std::exception& e) {
+        const bool injected = ctx && ctx->faults_fired() > 0;
         renderer.reset();
         ctx.reset();
         std::lock_guard<std::mutex> lock(mutex_);
-        start_error_ = e.what();
+        start_error_ = std::string(e.what()) + (injected ? " [injected fault]" : "");
         return false;
     }
 }
+
+std::string RenderService::start_error() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return start_error_;
+}
+
+namespace {
+
+// Arms a job's fault on the device, at the call where the job's work will meet it.
+void arm(vk::Context& ctx, Fault fault) {
+    switch (fault) {
+        case Fault::DeviceLost: ctx.inject_fault(vk::FaultCall::QueueSubmit, VK_ERROR_DEVICE_LOST); break;
+        case Fault::DeviceMemory: ctx.inject_fault(vk::FaultCall::AllocateMemory, VK_ERROR_OUT_OF_DEVICE_MEMORY); break;
+        case Fault::HostMemory: ctx.inject_fault(vk::FaultCall::QueueSubmit, VK_ERROR_OUT_OF_HOST_MEMORY); break;
+        case Fault::ShaderLoad: ctx.inject_fault(vk::FaultCall::QueueSubmit, VK_ERROR_DEVICE_LOST); break;
+        case Fault::None: break;
+    }
+}
+
+const char* error_code(VkResult r) {
+    switch (r) {
+        case VK_ERROR_DEVICE_LOST: return "device_lost";
+        case VK_ERROR_OUT_OF_DEVICE_MEMORY: return "device_out_of_memory";
+        case VK_ERROR_OUT_OF_HOST_MEMORY: return "out_of_memory";
+        default: return "device_error";
+    }
+}
+
+}  // namespace
 
 void RenderService::run() {
     std::unique_ptr<vk::Context> ctx;
@@ -143,25 +174,27 @@ void RenderService::run() {
         const auto now = std::chrono::steady_clock::now();
         out.queue_ms = std::chrono::duration<double, std::milli>(now - job.queued).count();
         if (!renderer) {
-            out.error = ApiError{503, "device_unavailable", "the render device is not available: " + start_error_, ""};
+            out.error = ApiError{503, "device_unavailable", "the render device is not available: " + start_error(), ""};
         } else if (now > job.deadline) {
             out.error = ApiError{503, "deadline_exceeded", "the request waited past its deadline in the render queue", ""};
         } else {
+            const std::uint64_t fired = ctx->faults_fired();
             try {
-                switch (job.fault) {
-                    case Fault::DeviceLost: throw vk::VulkanError(VK_ERROR_DEVICE_LOST, "injected fault: vkQueueSubmit");
-                    case Fault::DeviceMemory: throw vk::VulkanError(VK_ERROR_OUT_OF_DEVICE_MEMORY, "injected fault: vkAllocateMemory");
-                    case Fault::HostMemory: throw std::bad_alloc();
-                    case Fault::ShaderLoad:
-                        shader_fault_pending_ = true;
-                        throw vk::VulkanError(VK_ERROR_DEVICE_LOST, "injected fault: the device is re-created and a shader will fail to load");
-                    case Fault::None: break;
-                }
+                arm(*ctx, job.fault);
+                if (job.fault == Fault::ShaderLoad) shader_fault_pending_ = true;
                 const render::CostBudget budget = this->budget();
                 if (job.task) job.task(*renderer, elements_, species_);
                 else
                     out.result = render::render_scene(*renderer, elements_, species_, job.spec, render::BarkDiagnostic::None,
                                                       options_.admission ? &budget : nullptr);
+                if (ctx->fault_armed()) {
+                    // The job made no such call: say so rather than let the fault wait for
+                    // the next job.
+                    ctx->clear_fault();
+                    shader_fault_pending_ = false;
+                    out.result = {};
+                    out.error = ApiError{500, "fault_not_met", "the injected fault's call was not made by this request", ""};
+                }
             } catch (const render::OverBudget& e) {
                 const auto& i = e.issues().front();
                 out.error = ApiError{422, "over_budget", i.message, i.field};
@@ -169,17 +202,18 @@ void RenderService::run() {
                 const auto& i = e.issues().front();
                 out.error = ApiError{422, "invalid_scene", i.message, i.field};
             } catch (const vk::VulkanError& e) {
-                // Any device error leaves the device in doubt: re-create it.
+                // Any device error leaves the device in doubt (a frame's state half
+                // updated): re-create it.
                 device_down_ = true;
-                const char* code = e.device_lost() ? "device_lost"
-                                 : e.result() == VK_ERROR_OUT_OF_DEVICE_MEMORY ? "device_out_of_memory"
-                                                                               : "device_error";
-                out.error = ApiError{503, code, std::string(e.what()) + "; the device is being re-created", ""};
+                const bool injected = ctx->faults_fired() > fired;
+                out.error = ApiError{503, error_code(e.result()),
+                                     std::string(e.what()) + (injected ? " [injected fault]" : "") + "; the device is being re-created", ""};
             } catch (const std::bad_alloc&) {
                 out.error = ApiError{503, "out_of_memory", "a host allocation failed; the request was dropped", ""};
             } catch (const std::exception& e) {
                 out.error = ApiError{500, "internal", e.what(), ""};
             }
+            ctx->clear_fault();
         }
         --in_flight_;
         job.promise.set_value(std::move(out));

@@ -6,9 +6,13 @@
 // The forest of a row (a fixed, documented rule so runs compare): `trees` trees of the
 // default species mix planted at least 5 m apart (Poisson disk) in a square of
 // max(20, 1.6·√trees·5) m a side from seed 1, wind 4 m/s with gusts,
-// the automatic camera (the forest's centre from the south-west, 15° above the horizon,
-// the whole forest in view), frames at t = i / 30 s. One frame of the steady-state loop is
-// pose + LOD split + upload + impostor bake + draw + wait; the frame is not read back.
+// frames at t = i / 30 s. The camera starts as the automatic camera (the forest's centre
+// from the south-west, 15° above the horizon, the whole forest in view) and orbits the
+// forest's centre at kOrbitDegreesPerFrame, so every frame, warm-up and timed, sees a new
+// view and pays what a new view costs (LOD split, culling, the impostor bake); the
+// `fixed_camera` variant keeps the first view for the whole row (the bake is then reused
+// after the first frame). One frame of the steady-state loop is pose + LOD split + upload +
+// impostor bake + draw + wait; the frame is not read back.
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -29,12 +33,17 @@ inline const std::vector<std::uint32_t> kPaperCounts{1, 10, 50, 100, 250, 500, 1
 inline const std::vector<double> kPaperGtx980Ti{1880, 1050, 280, 160, 57, 35, 17};
 inline const std::vector<double> kPaperGtx950M{320, 230, 90, 40, 26, 12, 6};
 
+// The default camera's orbit about the forest's vertical axis: 0.5° a frame, 15° a second
+// of animation time — slow enough that a row's frames show the same forest.
+inline constexpr float kOrbitDegreesPerFrame = 0.5f;
+
 // What one variant changes against the default quality.
 struct Variant {
-    std::string name = "default";  // default, per_element, instanced, no_lod, foliage_geometry
-    scene::Batching batching = scene::Batching::Auto;
+    std::string name = "default";  // default, fixed_camera, per_element, instanced, no_lod, foliage_geometry
+    scene::Batching batching = scene::Batching::Instanced;
     scene::FoliageMode foliage = scene::FoliageMode::Impostor;
     bool no_lod = false;  // every element tessellated at the device's maximum level
+    bool fixed_camera = false;  // the first view for the whole row (default: the orbit)
 };
 
 struct Options {
@@ -42,11 +51,12 @@ struct Options {
     std::uint32_t frames = 20;  // timed frames per row (after 2 warm-up frames)
     std::uint32_t width = 1280, height = 720;
     scene::FoliageMode foliage = scene::FoliageMode::Impostor;
-    scene::Batching batching = scene::Batching::Auto;
+    scene::Batching batching = scene::Batching::Instanced;
     // A scene's `quality` object (tessellation, lod); foliage and batching come from the
     // fields above or the variant.
     nlohmann::json quality = nlohmann::json::object();
-    bool ablations = false;  // also run per_element, instanced, no_lod, foliage_geometry
+    bool fixed_camera = true;  // also run the fixed_camera variant (reported beside the default)
+    bool ablations = false;    // also run per_element, instanced, no_lod, foliage_geometry
     // no_lod rows (and the SSIM check against them) only up to this many trees; on
     // lavapipe a no-LOD frame of a big forest takes minutes. 0: the device's default
     // (10 on CPU devices, 1000 on GPUs).
@@ -68,6 +78,7 @@ struct Row {
     double device_ms = -1.0, bake_device_ms = -1.0;  // timestamp queries; −1 unsupported
     double readback_ms = 0.0, encode_ms = 0.0;       // once per row, apart from the loop (PNG)
     double ssim = -1.0;  // against the no-LOD frame of the same forest; −1 not measured
+    std::uint32_t impostor_bakes = 0;  // timed frames that baked the impostors (a new view or light)
 };
 
 struct VariantResult {
@@ -79,7 +90,6 @@ struct Report {
     std::string device, driver, device_type, cpu, lp_num_threads, build_type, revision;
     std::uint32_t width = 0, height = 0, frames = 0;
     double time_budget_s = 0.0, elapsed_s = 0.0;
-    std::string auto_batching;  // what `auto` resolved to on this device
     std::vector<VariantResult> variants;  // [0] is the default
 };
 

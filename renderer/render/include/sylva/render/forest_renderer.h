@@ -81,7 +81,7 @@ struct FrameParams {
     std::uint32_t width = 1280;
     std::uint32_t height = 720;
     std::uint32_t msaa = 1;
-    scene::Batching batching = scene::Batching::Auto;
+    scene::Batching batching = scene::Batching::Instanced;
     float far_m = 2000.0f;
     // Near instances (FrameInstances::near_ranges) go through the tessellation pipeline
     // with these parameters; far ones through the plain one.
@@ -156,8 +156,6 @@ public:
     // frame: RGBA half floats (rgb lit colour, a depth offset; 4 where no leaf), for tests.
     std::vector<std::uint16_t> read_impostor(std::uint32_t layer, std::uint32_t& size);
 
-    // What `auto` batching means on this device.
-    scene::Batching resolve(scene::Batching b) const;
     // Triangles of the leaf-cloud mesh (0 without foliage).
     std::uint32_t leaf_triangles() const;
     vk::Context& context() { return ctx_; }

@@ -19,7 +19,7 @@ inline constexpr std::size_t kMaxJsonDepth = 32;
 inline constexpr std::uint64_t kMaxAnimationPixels = 120ull * 1280ull * 720ull;
 
 enum class OutputFormat : std::uint8_t { Unset, Png, Exr, Gif };
-enum class Batching : std::uint8_t { Instanced, PerElement, Auto };
+enum class Batching : std::uint8_t { Instanced, PerElement };
 // How leaf clouds are drawn (method §6): depth impostors baked each view, the leaf-cloud mesh
 // itself at every anchor (the reference), flat billboards without depth, or not at all.
 enum class FoliageMode : std::uint8_t { Impostor, Geometry, Billboard, None };
@@ -74,7 +74,7 @@ struct SceneSpec {
     OutputFormat format = OutputFormat::Unset;
     std::uint32_t frames = 1;
     float fps = 12.0f;
-    Batching batching = Batching::Auto;
+    Batching batching = Batching::Instanced;
     FoliageMode foliage = FoliageMode::Impostor;
     struct Tessellation {  // negative: the device's default
         float max_level = -1.0f;

@@ -2,6 +2,7 @@
 // The headless Vulkan context: instance, one physical device, one device with a graphics
 // queue, a command pool. No window, no swapchain. Owns their lifetime; everything created
 // from it must be destroyed before it.
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -28,6 +29,13 @@ struct DeviceInfo {
     VkPhysicalDeviceLimits limits{};
     std::uint64_t heap_bytes = 0;  // largest device-local heap
 };
+
+// Calls a test can make fail (Context::inject_fault): the next such call returns the armed
+// VkResult instead of reaching the driver, where Sylva makes it, so a fault is met in the
+// middle of whatever work was under way (a frame's submit, an allocation of its targets,
+// the shader modules of a renderer being built).
+enum class FaultCall { QueueSubmit, AllocateMemory, CreateShaderModule };
+const char* to_string(FaultCall call);  // "vkQueueSubmit", ...
 
 struct ContextOptions {
     // Name substring or index of the device; empty: $SYLVA_DEVICE, else prefer a GPU and
@@ -62,6 +70,15 @@ public:
     // Records with `record` into a fresh primary command buffer, submits it and waits.
     void submit_and_wait(const std::function<void(VkCommandBuffer)>& record);
 
+    // Fault injection (tests): arms `result` for the next `call` (one at a time; arming
+    // again replaces it). The call is not made; its caller sees `result` as from the
+    // driver. take_fault() is what the call sites ask: VK_SUCCESS when none is armed.
+    void inject_fault(FaultCall call, VkResult result);
+    void clear_fault();
+    bool fault_armed() const;
+    std::uint64_t faults_fired() const { return faults_fired_.load(); }
+    VkResult take_fault(FaultCall call) const;
+
     // Validation messages of severity warning or error since the last clear.
     std::vector<std::string> validation_problems() const;
     void clear_validation_problems();
@@ -83,6 +100,10 @@ private:
     VkFence fence_ = VK_NULL_HANDLE;
     DeviceInfo info_;
     VkPhysicalDeviceMemoryProperties memory_{};
+    // Armed fault: call + 1 in the low byte (0: none), VkResult in the high half; one
+    // atomic word, so the call sites' check costs one load when nothing is armed.
+    mutable std::atomic<std::uint64_t> fault_{0};
+    mutable std::atomic<std::uint64_t> faults_fired_{0};
     mutable std::mutex messages_mutex_;
     std::vector<std::string> problems_;
 };

@@ -32,9 +32,13 @@ struct RenderOutcome {
     double queue_ms = 0.0;          // waited before the worker took it
 };
 
-// Faults a test can inject into one job (RenderServiceOptions::fault_injection): the device
-// lost at submit, device memory exhausted, a failed host allocation, and a shader that
-// fails to load when the device is next created.
+// Faults a test can inject into one job (RenderServiceOptions::fault_injection), armed in
+// the Vulkan layer (vk::Context::inject_fault) so the job meets them at the call itself:
+// the device lost at the frame's vkQueueSubmit, device memory exhausted at the job's next
+// vkAllocateMemory (a new image size allocates targets), host memory exhausted at
+// vkQueueSubmit, and the device lost at submit with a shader module that then fails to
+// load when the device is re-created. A fault the job never meets answers 500
+// fault_not_met.
 enum class Fault { None, DeviceLost, DeviceMemory, HostMemory, ShaderLoad };
 std::optional<Fault> parse_fault(const std::string& name);  // device_lost, device_memory, host_memory, shader_load
 
@@ -70,7 +74,7 @@ public:
     std::size_t recoveries() const { return recoveries_; }
     // The per-request budget (valid once started).
     render::CostBudget budget() const;
-    const std::string& start_error() const { return start_error_; }
+    std::string start_error() const;
     std::string device() const;
     std::string driver() const;
     std::string device_type() const;
