@@ -13,11 +13,16 @@ case "${1:-}" in
   *) echo "usage: $0 [--runtime]" >&2; exit 2 ;;
 esac
 
+# One entry a line; "a|b" is satisfied by either package installed, and installs a.
 mapfile -t wanted < <(sed -e 's/#.*//' "${lists[@]}" | awk 'NF {print $1}' | sort -u)
 
+installed() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q "install ok installed"; }
 missing=()
-for p in "${wanted[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+for entry in "${wanted[@]}"; do
+  IFS='|' read -r -a alternatives <<<"$entry"
+  ok=0
+  for p in "${alternatives[@]}"; do installed "$p" && { ok=1; break; }; done
+  [ $ok -eq 1 ] || missing+=("${alternatives[0]}")
 done
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all ${#wanted[@]} packages are installed"

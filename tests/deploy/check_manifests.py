@@ -3,16 +3,20 @@
 * Every built-in object is checked field by field against the Kubernetes API models of the
   official Python client (Debian's python3-kubernetes): unknown fields, wrong types and
   missing required fields fail. The KEDA ScaledObject is checked against KEDA's fields.
-* With a kubectl on PATH, `kubectl kustomize` renders base and overlays and the rendered
-  objects are checked; without one, the base files and the overlays' patch targets are.
+* `kubectl kustomize` renders base and overlays and the rendered objects are checked
+  (Debian 12's kubectl 1.20 renders a copy in its older spelling: legacy_copy). Without a
+  kubectl only the base files and the overlays' patch targets are checked, and with
+  SYLVA_REQUIRE_TOOLS=1 (the test command) a missing kubectl fails.
 * Ports, paths and names agree: probes hit routes the server serves on the port it listens
   on, the scrape and the autoscaler use the metrics port and a metric the server exports,
   nginx listens where the Service sends clients and proxies to Sylva's port, limits agree.
 """
+import json
 import os
 import re
 import shutil
 import subprocess
+import tempfile
 
 import yaml
 
@@ -107,13 +111,56 @@ def validate(obj, where):
         c.check(False, f"{where}: {kind}: {e}")
 
 
+REQUIRE_TOOLS = os.environ.get("SYLVA_REQUIRE_TOOLS") == "1"
+KUBECTL = os.environ.get("SYLVA_KUBECTL") or shutil.which("kubectl")
+if not KUBECTL:
+    c.check(not REQUIRE_TOOLS, "kubectl on PATH to render the kustomizations (deploy/packages-build.txt: kubernetes-client)")
+
+
+def kubectl_minor():
+    r = subprocess.run([KUBECTL, "version", "--client", "-o", "json"], capture_output=True, text=True)
+    try:
+        return int(re.match(r"\d+", json.loads(r.stdout)["clientVersion"]["minor"]).group(0))
+    except (ValueError, KeyError, AttributeError):
+        return 99
+
+
+def legacy_copy(folder):
+    """A copy of deploy/k8s for kubectl 1.20 (Debian 12's, kustomize v2.0): directories under
+    `resources` become `bases`, path-only `patches` become `patchesStrategicMerge` — the same
+    objects by the same rules, in the older spelling. Anything else that v2.0 lacks fails."""
+    tmp = tempfile.mkdtemp(prefix="sylva-k8s-")
+    shutil.copytree(K8S, os.path.join(tmp, "k8s"))
+    for dirpath, _, files in os.walk(os.path.join(tmp, "k8s")):
+        if "kustomization.yaml" not in files:
+            continue
+        kp = os.path.join(dirpath, "kustomization.yaml")
+        with open(kp, encoding="utf-8") as f:
+            k = yaml.safe_load(f)
+        unknown = set(k) - {"apiVersion", "kind", "namespace", "resources", "patches", "configMapGenerator", "generatorOptions"}
+        c.check(not unknown, f"{kp}: fields {sorted(unknown)} have no kubectl 1.20 spelling known to this check")
+        dirs = [r for r in k.get("resources", []) if os.path.isdir(os.path.join(dirpath, r))]
+        if dirs:
+            k["resources"] = [r for r in k["resources"] if r not in dirs]
+            k["bases"] = dirs
+        if "patches" in k:
+            c.check(all(set(p) == {"path"} for p in k["patches"]), f"{kp}: only path patches have a kubectl 1.20 spelling")
+            k["patchesStrategicMerge"] = [p["path"] for p in k.pop("patches")]
+        with open(kp, "w", encoding="utf-8") as f:
+            yaml.safe_dump(k, f)
+    return os.path.join(tmp, "k8s", os.path.relpath(folder, K8S))
+
+
 def render(folder):
-    """(objects, how): kubectl kustomize's output, else the folder's own resource files."""
-    if shutil.which("kubectl"):
-        r = subprocess.run(["kubectl", "kustomize", folder], capture_output=True, text=True)
-        if c.check(r.returncode == 0, f"kubectl kustomize {folder}: {r.stderr.strip()}"):
-            return [d for d in yaml.safe_load_all(r.stdout) if d], "kubectl kustomize"
-        return [], "kubectl kustomize"
+    """(objects, how): kubectl kustomize's output, else (no kubectl, not in CI) the folder's own resource files."""
+    if KUBECTL:
+        minor = kubectl_minor()
+        src = legacy_copy(folder) if minor < 21 else folder
+        how = f"kubectl 1.{minor} kustomize" + (" (the kubectl 1.20 spelling)" if minor < 21 else "")
+        r = subprocess.run([KUBECTL, "kustomize", src], capture_output=True, text=True)
+        if c.check(r.returncode == 0, f"{how} {folder}: {r.stderr.strip()}"):
+            return [d for d in yaml.safe_load_all(r.stdout) if d], how
+        return [], how
     return [d for _, d in manifests(folder)[1]], "resource files (no kubectl on PATH)"
 
 
@@ -283,7 +330,7 @@ def overlay(name):
             patch = yaml.safe_load(f)
         c.check((patch["kind"], patch["metadata"]["name"]) in base_names, f"overlay {name}: {p['path']} patches a base object")
     rendered, how = render(folder)
-    if shutil.which("kubectl"):
+    if KUBECTL:
         for o in rendered:
             validate(o, name)
         print(f"manifests: overlay {name} rendered by {how}: {len(rendered)} objects")

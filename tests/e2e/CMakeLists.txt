@@ -10,4 +10,5 @@ add_test(NAME e2e_playground
   COMMAND ${SYLVA_E2E_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_playground.py
     --sylva $<TARGET_FILE:sylva> --assets ${SYLVA_ASSETS_DIR}
     --screenshots ${CMAKE_CURRENT_BINARY_DIR}/screenshots)
-set_tests_properties(e2e_playground PROPERTIES LABELS e2e TIMEOUT 120 SKIP_RETURN_CODE 77)
+set_tests_properties(e2e_playground PROPERTIES LABELS e2e TIMEOUT 120)
+sylva_tool_test(e2e_playground)

@@ -100,3 +100,71 @@ TEST(HttpProcess, BadEnvironmentIsAClearError) {
     EXPECT_NE(WEXITSTATUS(status), 0);
     EXPECT_NE(log.find("SYLVA_QUEUE must be an integer in [1, 1024], got 'lots'"), std::string::npos) << log;
 }
+
+// Any replica answers any request byte for byte the same: two separate server processes,
+// each given the same requests in a different order (so what one request leaves behind —
+// caches, the impostor bake, targets of another size — would show), answer each with the
+// same bytes and the same ETag, for every representation.
+TEST(HttpProcess, TwoReplicasAnswerTheSameRequestWithTheSameBytes) {
+    const std::vector<std::string> scenes = {
+        R"({"seed": 11, "forest": {"trees": 6}, "image": {"width": 200, "height": 120}, "output": {"format": "png"}})",
+        R"({"seed": 12, "forest": {"trees": 9}, "wind": {"strength": 8}, "time": 1.5, "image": {"width": 160, "height": 96}, "output": {"format": "exr"}})",
+        R"({"seed": 13, "forest": {"trees": 3}, "image": {"width": 96, "height": 64}, "output": {"format": "gif", "frames": 3}})",
+        R"({"seed": 11, "forest": {"trees": 6}, "camera": {"position": [-30, 12, -30], "target": [0, 4, 0]}, "image": {"width": 200, "height": 120}, "quality": {"foliage": "geometry"}})",
+    };
+    struct Replica {
+        Child child;
+        std::string log, port;
+    };
+    auto start = [](Replica& r) {
+        r.child = spawn({SYLVA_BINARY, "--assets", SYLVA_TEST_ASSETS, "serve", "--port", "0"});
+        r.port = wait_for(r.child.out, std::regex(R"(listening on http://127\.0\.0\.1:(\d+))"), r.log);
+        ASSERT_FALSE(r.port.empty()) << r.log;
+        wait_for(r.child.out, std::regex(R"((render worker ready))"), r.log);
+    };
+    Replica a, b;
+    start(a);
+    start(b);
+    ASSERT_FALSE(a.port.empty() || b.port.empty());
+    ASSERT_NE(a.child.pid, b.child.pid);
+    struct Answer {
+        int status = 0;
+        std::string body, etag, type;
+    };
+    auto ask = [](const Replica& r, const std::string& scene) {
+        httplib::Client cl("127.0.0.1", std::stoi(r.port));
+        cl.set_read_timeout(120, 0);
+        auto res = cl.Post("/v1/render", scene, "application/json");
+        Answer ans;
+        if (!res) return ans;
+        ans.status = res->status;
+        ans.body = res->body;
+        ans.etag = res->get_header_value("ETag");
+        ans.type = res->get_header_value("Content-Type");
+        return ans;
+    };
+    std::vector<Answer> from_a(scenes.size()), from_b(scenes.size());
+    for (std::size_t i = 0; i < scenes.size(); ++i) from_a[i] = ask(a, scenes[i]);
+    for (std::size_t i = scenes.size(); i-- > 0;) from_b[i] = ask(b, scenes[i]);
+    for (std::size_t i = 0; i < scenes.size(); ++i) {
+        SCOPED_TRACE(scenes[i]);
+        ASSERT_EQ(from_a[i].status, 200) << from_a[i].body.substr(0, 300);
+        ASSERT_EQ(from_b[i].status, 200) << from_b[i].body.substr(0, 300);
+        EXPECT_GT(from_a[i].body.size(), 100u);
+        EXPECT_EQ(from_a[i].type, from_b[i].type);
+        EXPECT_FALSE(from_a[i].etag.empty());
+        EXPECT_EQ(from_a[i].etag, from_b[i].etag);
+        EXPECT_EQ(from_a[i].body.size(), from_b[i].body.size());
+        EXPECT_TRUE(from_a[i].body == from_b[i].body) << "replicas answered different bytes";
+    }
+    // Distinct requests are distinct answers (the comparison above is not of empty frames).
+    EXPECT_NE(from_a[0].body, from_a[3].body);
+    EXPECT_NE(from_a[0].etag, from_a[3].etag);
+    for (Replica* r : {&a, &b}) {
+        ASSERT_EQ(::kill(r->child.pid, SIGTERM), 0);
+        int status = 0;
+        ::waitpid(r->child.pid, &status, 0);
+        ::close(r->child.out);
+        EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    }
+}

@@ -11,6 +11,7 @@ metadata:
   name: sylva
   labels:
     app.kubernetes.io/name: sylva
+    app.kubernetes.io/part-of: sylva
 spec:
   # No `replicas`: the ScaledObject's HPA owns it (min 2).
   revisionHistoryLimit: 5

@@ -4,9 +4,6 @@
 apiVersion: kustomize.config.k8s.io/v1beta1
 kind: Kustomization
 namespace: sylva
-labels:
-  - pairs:
-      app.kubernetes.io/part-of: sylva
 resources:
   - namespace.yaml
   - deployment.yaml
@@ -14,6 +11,11 @@ resources:
   - scaledobject.yaml
   - poddisruptionbudget.yaml
   - networkpolicy.yaml
+# Every object carries app.kubernetes.io/part-of: sylva in its own metadata (the generated
+# ConfigMaps through generatorOptions), in the syntax Debian 12's kubectl renders too.
+generatorOptions:
+  labels:
+    app.kubernetes.io/part-of: sylva
 configMapGenerator:
   - name: sylva-nginx
     files:

@@ -4,6 +4,8 @@ apiVersion: networking.k8s.io/v1
 kind: NetworkPolicy
 metadata:
   name: sylva
+  labels:
+    app.kubernetes.io/part-of: sylva
 spec:
   podSelector:
     matchLabels:

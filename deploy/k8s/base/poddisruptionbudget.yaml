@@ -3,6 +3,8 @@ apiVersion: policy/v1
 kind: PodDisruptionBudget
 metadata:
   name: sylva
+  labels:
+    app.kubernetes.io/part-of: sylva
 spec:
   maxUnavailable: 1
   selector:

@@ -9,6 +9,8 @@ apiVersion: keda.sh/v1alpha1
 kind: ScaledObject
 metadata:
   name: sylva
+  labels:
+    app.kubernetes.io/part-of: sylva
 spec:
   scaleTargetRef:
     apiVersion: apps/v1

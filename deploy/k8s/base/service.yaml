@@ -5,6 +5,7 @@ metadata:
   name: sylva
   labels:
     app.kubernetes.io/name: sylva
+    app.kubernetes.io/part-of: sylva
 spec:
   type: ClusterIP
   selector:

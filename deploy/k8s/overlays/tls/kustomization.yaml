@@ -7,6 +7,9 @@ apiVersion: kustomize.config.k8s.io/v1beta1
 kind: Kustomization
 resources:
   - ../../base
+generatorOptions:
+  labels:
+    app.kubernetes.io/part-of: sylva
 configMapGenerator:
   - name: sylva-nginx-tls
     namespace: sylva
