@@ -60,3 +60,10 @@ target_link_libraries(sylva_cli_tests PRIVATE sylva_app GTest::gtest_main)
 target_compile_definitions(sylva_cli_tests PRIVATE SYLVA_TEST_ASSETS="${SYLVA_ASSETS_DIR}")
 sylva_target_defaults(sylva_cli_tests)
 gtest_discover_tests(sylva_cli_tests PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)
+
+# The README's benchmark numbers are what docs/benchmark/*.json hold, measured at a clean
+# revision that the code they describe has not moved on from (tools/bench/publish.sh).
+find_program(SYLVA_DOCS_PYTHON python3 REQUIRED)
+add_test(NAME benchmark_docs_are_current
+  COMMAND ${SYLVA_DOCS_PYTHON} ${PROJECT_SOURCE_DIR}/tools/bench/benchmark_docs.py --check)
+set_tests_properties(benchmark_docs_are_current PROPERTIES LABELS fast)

@@ -1,0 +1,132 @@
+#!/usr/bin/env python3
+"""The benchmark numbers of the README, made from the reports that tools/bench/publish.sh
+writes (docs/benchmark/lavapipe.json and lavapipe-ablations.json), and checked against them.
+
+  benchmark_docs.py --write    rewrite the README's section between the benchmark markers
+  benchmark_docs.py --check    fail when the README's section is not what the reports give,
+                               when a report was measured at a modified tree ("-modified"),
+                               when the two reports name different revisions, or when the
+                               code the numbers describe (renderer/, shaders/, assets/)
+                               changed since the revision they were measured at
+"""
+import json
+import os
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+MAIN = os.path.join(ROOT, "docs", "benchmark", "lavapipe.json")
+ABLATIONS = os.path.join(ROOT, "docs", "benchmark", "lavapipe-ablations.json")
+README = os.path.join(ROOT, "README.md")
+BEGIN = "<!-- benchmark numbers: made by tools/bench/publish.sh from docs/benchmark/*.json; do not edit -->"
+END = "<!-- end of benchmark numbers -->"
+DESCRIBED = ["renderer", "shaders", "assets"]  # the code the numbers describe
+
+
+def load(path):
+    with open(path, encoding="utf-8") as f:
+        return json.load(f)
+
+
+def variant(report, name):
+    return next((v for v in report["variants"] if v["name"] == name), None)
+
+
+def f1(x):
+    return f"{x:.1f}"
+
+
+def section(main, abl):
+    paper = dict(zip(main["paper"]["counts"], zip(main["paper"]["gtx_980_ti"], main["paper"]["gtx_950m"])))
+    orbit, fixed = variant(main, "default"), variant(main, "fixed_camera")
+    fixed_rows = {r["trees"]: r for r in fixed["rows"]} if fixed else {}
+    out = [f"Measured by `tools/bench/publish.sh` at revision `{main['revision']}` on {main['device']} "
+           f"({main['driver']}), CPU {main['cpu']}, LP_NUM_THREADS {main['lp_num_threads'] or 'unset'}, "
+           f"{main['width']}×{main['height']}, {main['frames']} timed frames a row, {main['build_type']} build. "
+           "**FPS (orbit)** is the default: the camera orbits the forest, every frame a new view "
+           "that pays its LOD split and impostor bake — the column to read beside the paper's. "
+           "**FPS (fixed)** keeps the first view for the whole row (the bake reused): the cost of "
+           "re-rendering one still view.",
+           "",
+           "| trees | elements | draw calls | primitives | clouds | FPS (orbit) | frame ms mean / p95 | pose ms | device ms | of which bake | FPS (fixed) | SSIM vs no-LOD | GTX 980 Ti | GTX 950M |",
+           "|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|"]
+    for r in orbit["rows"]:
+        p1, p2 = (f"{paper[r['trees']][0]:.0f}", f"{paper[r['trees']][1]:.0f}") if r["trees"] in paper else ("", "")
+        if not r["reached"]:
+            out.append(f"| {r['trees']} | not reached within the time budget | | | | | | | | | | | {p1} | {p2} |")
+            continue
+        fr = fixed_rows.get(r["trees"])
+        fixed_fps = f1(fr["fps"]) if fr and fr["reached"] else "–"
+        ssim = f"{r['ssim']:.3f}" if r["ssim"] >= 0 else "–"
+        out.append(f"| {r['trees']} | {r['elements']} | {r['draw_calls']} | {r['primitives']} | {r['clouds']} | "
+                   f"{f1(r['fps'])} | {f1(r['frame_ms']['mean'])} / {f1(r['frame_ms']['p95'])} | {f1(r['cpu_ms']['pose'])} | "
+                   f"{f1(r['device_ms'])} | {f1(r['bake_device_ms'])} | {fixed_fps} | {ssim} | {p1} | {p2} |")
+    names = [v["name"] for v in abl["variants"][1:]]
+    counts = ",".join(str(r["trees"]) for r in abl["variants"][0]["rows"])
+    out += ["",
+            f"Ablations (`sylva bench --ablations --no-fixed-camera --counts {counts} --frames {abl['frames']}`, orbit), "
+            "FPS and ratio to the default of the same run:",
+            "",
+            "| trees | default | " + " | ".join(names) + " |",
+            "|---:|---:|" + "---:|" * len(names)]
+    for d in abl["variants"][0]["rows"]:
+        cells = [f1(d["fps"]) if d["reached"] else "not reached"]
+        for n in names:
+            row = next((x for x in variant(abl, n)["rows"] if x["trees"] == d["trees"]), None)
+            if row is None:
+                cells.append("not run")
+            elif not row["reached"]:
+                cells.append("not reached")
+            else:
+                cells.append(f"{f1(row['fps'])} (×{row.get('fps_ratio', 0):.2f})")
+        out.append(f"| {d['trees']} | " + " | ".join(cells) + " |")
+    return "\n".join(out) + "\n"
+
+
+def split_readme(text):
+    a, b = text.find(BEGIN), text.find(END)
+    if a < 0 or b < a:
+        sys.exit(f"benchmark_docs: README.md lacks the markers {BEGIN!r} … {END!r}")
+    return text[: a + len(BEGIN)] + "\n", text[a + len(BEGIN) + 1 : b], text[b:]
+
+
+def git(*args):
+    return subprocess.run(["git", "-C", ROOT, *args], capture_output=True, text=True)
+
+
+def main():
+    mode = sys.argv[1] if len(sys.argv) > 1 else "--check"
+    main_r, abl = load(MAIN), load(ABLATIONS)
+    with open(README, encoding="utf-8") as f:
+        text = f.read()
+    head, current, tail = split_readme(text)
+    wanted = section(main_r, abl)
+    if mode == "--write":
+        with open(README, "w", encoding="utf-8") as f:
+            f.write(head + wanted + tail)
+        print("benchmark_docs: README.md's benchmark section rewritten")
+        return 0
+    failed = []
+    for path, r in ((MAIN, main_r), (ABLATIONS, abl)):
+        if r["revision"].endswith("-modified") or r["revision"] == "unknown":
+            failed.append(f"{os.path.relpath(path, ROOT)} was measured at revision {r['revision']}, not a clean one")
+    if main_r["revision"] != abl["revision"]:
+        failed.append(f"the reports name different revisions ({main_r['revision']}, {abl['revision']}): one publish.sh run makes both")
+    if current != wanted:
+        failed.append("README.md's benchmark section is not what docs/benchmark/*.json give (tools/bench/benchmark_docs.py --write)")
+    rev = main_r["revision"].removesuffix("-modified")
+    if git("cat-file", "-e", rev + "^{commit}").returncode == 0:
+        changed = git("diff", "--name-only", rev, "--", *DESCRIBED).stdout.split()
+        if changed:
+            failed.append(f"the code the numbers describe changed since {rev} ({', '.join(changed[:6])}"
+                          f"{' …' if len(changed) > 6 else ''}): re-run tools/bench/publish.sh")
+    else:
+        print(f"benchmark_docs: revision {rev} is not in this clone's history; its freshness is not checked")
+    for f in failed:
+        print("FAIL:", f)
+    print(f"benchmark_docs: {'ok' if not failed else 'stale'} (measured at {main_r['revision']})")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
