@@ -10,16 +10,19 @@ sylva_target_defaults(sylva_render_tests)
 include(GoogleTest)
 gtest_discover_tests(sylva_render_tests PROPERTIES LABELS render DISCOVERY_TIMEOUT 60)
 
-# No Vulkan driver at all: a clear error, not a crash.
+# No Vulkan driver at all, or no device of the name asked: a clear error and exit status 1,
+# not a crash (tests/expect_failure.cmake checks the status and the message both).
 add_test(NAME cli_without_vulkan_device
-  COMMAND $<TARGET_FILE:sylva> render ${SYLVA_ASSETS_DIR}/scenes/default.json -o ${CMAKE_CURRENT_BINARY_DIR}/none.png)
+  COMMAND ${CMAKE_COMMAND} -DEXPECT_RC=1 "-DEXPECT_OUTPUT=sylva: no Vulkan device: the Vulkan loader found no driver"
+          -P ${PROJECT_SOURCE_DIR}/tests/expect_failure.cmake --
+          $<TARGET_FILE:sylva> render ${SYLVA_ASSETS_DIR}/scenes/default.json -o ${CMAKE_CURRENT_BINARY_DIR}/none.png)
 set_tests_properties(cli_without_vulkan_device PROPERTIES LABELS render
-  ENVIRONMENT "VK_ICD_FILENAMES=/nonexistent/icd.json;VK_DRIVER_FILES=/nonexistent/icd.json"
-  PASS_REGULAR_EXPRESSION "no Vulkan device")
+  ENVIRONMENT "VK_ICD_FILENAMES=/nonexistent/icd.json;VK_DRIVER_FILES=/nonexistent/icd.json")
 add_test(NAME cli_unknown_device
-  COMMAND $<TARGET_FILE:sylva> render ${SYLVA_ASSETS_DIR}/scenes/default.json --device no-such-gpu -o ${CMAKE_CURRENT_BINARY_DIR}/none.png)
-set_tests_properties(cli_unknown_device PROPERTIES LABELS render
-  PASS_REGULAR_EXPRESSION "no Vulkan device matches 'no-such-gpu' \\(devices: 0: ")
+  COMMAND ${CMAKE_COMMAND} -DEXPECT_RC=1 "-DEXPECT_OUTPUT=no Vulkan device matches 'no-such-gpu' \\(devices: 0: "
+          -P ${PROJECT_SOURCE_DIR}/tests/expect_failure.cmake --
+          $<TARGET_FILE:sylva> render ${SYLVA_ASSETS_DIR}/scenes/default.json --device no-such-gpu -o ${CMAKE_CURRENT_BINARY_DIR}/none.png)
+set_tests_properties(cli_unknown_device PROPERTIES LABELS render)
 add_test(NAME cli_renders_every_example_scene
   COMMAND ${CMAKE_COMMAND} -DSYLVA=$<TARGET_FILE:sylva> -DSCENES=${SYLVA_ASSETS_DIR}/scenes
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/examples -P ${CMAKE_CURRENT_SOURCE_DIR}/render_examples.cmake)
