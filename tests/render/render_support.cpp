@@ -89,7 +89,7 @@ void expect_matches_golden(const std::string& name, const Rgba8& actual, int thr
     const std::filesystem::path golden = std::filesystem::path(SYLVA_GOLDEN_DIR) / (name + ".png");
     auto in = OIIO::ImageInput::open(golden.string());
     ASSERT_TRUE(in) << "no golden image " << golden << "; look at " << (out_dir / (name + ".actual.png"))
-                    << " and approve it with tests/render/approve.sh";
+                    << " and approve it with tests/render/approve.sh " << name;
     const auto& spec = in->spec();
     ASSERT_EQ(std::uint32_t(spec.width), actual.width);
     ASSERT_EQ(std::uint32_t(spec.height), actual.height);

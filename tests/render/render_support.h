@@ -41,8 +41,8 @@ void write_artifact(const std::string& name, const Rgba8& img);
 
 // Golden-image check: a pixel is bad when a channel differs by more than `threshold`;
 // at most `allowed_bad_fraction` of the pixels may be bad. Always writes the actual image
-// to out/NAME.actual.png; on failure also out/NAME.diff.png. tests/render/approve.sh
-// copies the actual images over the goldens.
+// to out/NAME.actual.png; on failure also out/NAME.diff.png. `tests/render/approve.sh
+// NAME...` copies the actual images of the goldens named over them (only those).
 void expect_matches_golden(const std::string& name, const Rgba8& actual, int threshold = 10,
                            double allowed_bad_fraction = 0.002);
 

@@ -49,7 +49,7 @@ TEST_F(RenderTest, BatchingDoesNotChangeThePicture) {
     EXPECT_EQ(ia.image().rgba_half, ib.image().rgba_half);
 }
 
-TEST_F(RenderTest, AutoBatchingFollowsTheDevice) {
+TEST_F(RenderTest, DefaultBatchingIsInstanced) {
     const auto r = test::render_json(R"({"forest": {"trees": 2}, "image": {"width": 64, "height": 64}})");
     EXPECT_EQ(r.stats.batching, "instanced");
 }

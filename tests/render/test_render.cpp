@@ -16,14 +16,12 @@ bool is_sky(const render::RenderedImage& img, std::size_t i) { return img.id[i] 
 }  // namespace
 
 TEST_F(RenderTest, DefaultForestMatchesGolden) {
-    if (!test::golden_device()) GTEST_SKIP() << "goldens are made on lavapipe";
-    const auto r = test::render_json(kSmall);
+    const auto r = test::render_golden_json(kSmall);
     test::expect_matches_golden("forest-320x180", test::to_rgba8(r.image()));
 }
 
 TEST_F(RenderTest, MsaaForestMatchesGolden) {
-    if (!test::golden_device()) GTEST_SKIP() << "goldens are made on lavapipe";
-    const auto r = test::render_json(
+    const auto r = test::render_golden_json(
         R"({"seed": 4, "forest": {"trees": 30, "species": [{"name": "spruce"}, {"name": "birch"}]},
             "image": {"width": 320, "height": 180, "msaa": 4}})");
     EXPECT_FALSE(r.image().has_aux);
@@ -111,8 +109,21 @@ TEST_F(RenderTest, ReportsTheDeviceWithEveryFrame) {
 }
 
 TEST_F(RenderTest, ImagesOfAnySizeWithinTheLimit) {
-    const auto r = test::render_json(R"({"forest": {"trees": 2}, "image": {"width": 17, "height": 311}})");
-    EXPECT_EQ(r.image().width, 17u);
-    EXPECT_EQ(r.image().height, 311u);
-    EXPECT_EQ(r.image().rgba_half.size(), 17u * 311u * 4u);
+    // The smallest, odd sizes, and the largest side (16 to 4096) each way. A fixed camera:
+    // the automatic one fits the forest into the horizontal field of view.
+    for (const auto& [w, h] : {std::pair{16u, 16u}, {17u, 311u}, {311u, 17u}, {4096u, 16u}, {16u, 4096u}}) {
+        const auto r = test::render_json(R"({"forest": {"trees": 2}, "camera": {"position": [-20, 6, -20], "target": [0, 3, 0]},
+                                             "image": {"width": )" + std::to_string(w) + R"(, "height": )" + std::to_string(h) + "}}");
+        const auto& img = r.image();
+        ASSERT_EQ(img.width, w);
+        ASSERT_EQ(img.height, h);
+        EXPECT_EQ(img.rgba_half.size(), std::size_t(w) * h * 4u) << w << "x" << h;
+        ASSERT_EQ(img.id.size(), std::size_t(w) * h) << w << "x" << h;
+        ASSERT_EQ(img.depth.size(), std::size_t(w) * h) << w << "x" << h;
+        // A real frame at every size: sky above, something hit below.
+        std::size_t sky = 0;
+        for (const float d : img.depth) sky += std::isinf(d);
+        EXPECT_GT(sky, 0u) << w << "x" << h;
+        EXPECT_LT(sky, img.depth.size()) << w << "x" << h;
+    }
 }

@@ -1,4 +1,7 @@
 // The service end to end: renders, representations, ETags, metrics, probes.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -47,12 +50,47 @@ TEST(Http, RenderAnswersAPngOfTheRequestedSizeShowingTrees) {
     const auto img = decode(res->body, "frame.png");
     ASSERT_EQ(img.width, 320);
     ASSERT_EQ(img.height, 200);
-    // Trees: many distinct colours and dark bark pixels below the horizon, not a flat frame.
+    // Not a flat frame: many distinct colours.
     std::set<std::uint32_t> colours;
     for (std::size_t i = 0; i < img.pixels.size(); i += 4)
         colours.insert((std::uint32_t(img.pixels[i] * 255) << 16) | (std::uint32_t(img.pixels[i + 1] * 255) << 8) |
                        std::uint32_t(img.pixels[i + 2] * 255));
     EXPECT_GT(colours.size(), 500u);
+    // Trees: the same request as EXR says which pixels show a tree (its id channel) and
+    // which the sky (no id, no depth). They cover a real part of the frame, and in the PNG
+    // they are darker than the sky they stand against.
+    auto exr = test::post_scene(c, kScene, {{"Accept", "image/x-exr"}});
+    ASSERT_TRUE(exr);
+    ASSERT_EQ(exr->status, 200) << exr->body;
+    const auto ids = decode(exr->body, "frame.exr");
+    ASSERT_EQ(ids.width, img.width);
+    ASSERT_EQ(ids.height, img.height);
+    const auto channel = [&](const char* name) {
+        return int(std::find(ids.names.begin(), ids.names.end(), name) - ids.names.begin());
+    };
+    const int id = channel("id"), z = channel("Z");
+    ASSERT_LT(id, ids.channels);
+    ASSERT_LT(z, ids.channels);
+    double tree_light = 0.0, sky_light = 0.0;
+    std::size_t tree_px = 0, sky_px = 0;
+    for (std::size_t p = 0; p < std::size_t(img.width) * std::size_t(img.height); ++p) {
+        const float* px = &img.pixels[4 * p];
+        const double light = (px[0] + px[1] + px[2]) / 3.0;
+        if (ids.pixels[std::size_t(ids.channels) * p + std::size_t(id)] != 0.0f) {
+            tree_light += light;
+            ++tree_px;
+        } else if (std::isinf(ids.pixels[std::size_t(ids.channels) * p + std::size_t(z)])) {
+            sky_light += light;
+            ++sky_px;
+        }
+    }
+    const std::size_t frame_px = std::size_t(img.width) * std::size_t(img.height);
+    std::printf("trees on %.1f %% of the frame, sky on %.1f %%; mean light %.3f on the trees, %.3f in the sky\n",
+                100.0 * double(tree_px) / double(frame_px), 100.0 * double(sky_px) / double(frame_px),
+                tree_px ? tree_light / double(tree_px) : 0.0, sky_px ? sky_light / double(sky_px) : 0.0);
+    ASSERT_GT(tree_px, frame_px / 50) << "trees on under 2 % of the frame";
+    ASSERT_GT(sky_px, frame_px / 50);
+    EXPECT_LT(tree_light / double(tree_px), 0.8 * sky_light / double(sky_px)) << "tree pixels are darker than the sky";
     // Headers: timing, frame time, version, assets, ETag, Vary.
     EXPECT_NE(res->get_header_value("Server-Timing").find("render;dur="), std::string::npos);
     for (const char* phase : {"parse", "grow", "pose", "render", "readback", "encode"})

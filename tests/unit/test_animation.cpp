@@ -202,8 +202,26 @@ TEST(Animation, WindMovesSmoothlyAndDeterministically) {
     }
     EXPECT_GT(travel, 0.01f) << "the tip moves";
     EXPECT_LT(biggest_step, 0.05f) << "no jumps between frames 10 ms apart";
-    EXPECT_EQ(vertex(pose(s, w, 1.25f), 0, last, tree, 3), vertex(pose(s, w, 1.25f), 0, last, tree, 3));
-    (void)e;
+    // Deterministic: the pose at a time is a function of the stand, the wind and the time
+    // alone. A frame object that posed other times first, and a stand grown afresh from the
+    // same seeds, give the same bits as a fresh pose.
+    const auto fresh = pose(s, w, 1.25f);
+    model::FrameInstances reused;
+    for (float t : {7.0f, 0.3f, 1.2f}) reused.pose(default_elements(), {s.trees, s.placements, s.rest, w, t});
+    reused.pose(default_elements(), {s.trees, s.placements, s.rest, w, 1.25f});
+    const auto regrown = pose(stand("birch", {{0, 0, 0}}, 2), w, 1.25f);
+    for (const model::FrameInstances* other : {static_cast<const model::FrameInstances*>(&reused), &regrown}) {
+        ASSERT_EQ(other->palette().size(), fresh.palette().size());
+        for (std::size_t j = 0; j < fresh.palette().size(); ++j) {
+            EXPECT_EQ(other->palette()[j].rotation, fresh.palette()[j].rotation) << j;
+            EXPECT_EQ(other->palette()[j].translation, fresh.palette()[j].translation) << j;
+        }
+        ASSERT_EQ(other->instances().size(), fresh.instances().size());
+        for (std::size_t i = 0; i < fresh.instances().size(); ++i)
+            for (int r = 0; r < 3; ++r) EXPECT_EQ(other->instances()[i].rows[r], fresh.instances()[i].rows[r]) << i;
+        for (std::uint32_t v = 0; v < e.mesh.positions.size(); ++v)
+            EXPECT_EQ(vertex(*other, 0, last, tree, v), vertex(fresh, 0, last, tree, v)) << v;
+    }
 }
 
 TEST(Animation, GustsTravelAcrossTheForest) {

@@ -32,10 +32,16 @@ TEST(Cli, GrowJsonIsValidAndDeterministic) {
     o.species = "oak";
     o.seed = 9;
     o.json = true;
-    std::ostringstream a, b;
+    // The same options give the same text, also after growing another tree in between;
+    // another seed gives other text (so the equality is not of a constant).
+    std::ostringstream a, between, b;
     app::cmd_grow(assets(), o, a);
+    app::GrowOptions other = o;
+    other.seed = 10;
+    app::cmd_grow(assets(), other, between);
     app::cmd_grow(assets(), o, b);
     EXPECT_EQ(a.str(), b.str());
+    EXPECT_NE(a.str(), between.str());
     const auto j = nlohmann::json::parse(a.str());
     EXPECT_EQ(j["species"], "oak");
     EXPECT_GT(j["elements"].get<int>(), 10);

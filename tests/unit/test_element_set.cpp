@@ -1,11 +1,16 @@
 // The shipped element set: it loads, and has the structure method §1–§5 asks for.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <functional>
+#include <iterator>
 #include <map>
 #include <set>
 #include <tuple>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "sylva/model/error.h"
 
@@ -88,12 +93,75 @@ TEST(ElementSet, ForkHasARealCrotchNotTwoCylinders) {
         boundary += count == 1;
     }
     EXPECT_EQ(boundary, 18);  // exactly the three open hexagons: root and two leaf faces
+    EXPECT_NE(std::count(Y.mesh.polygon_types.begin(), Y.mesh.polygon_types.end(), model::PolygonType::Crotch), 0)
+        << "the fork has crotch quads";
+    // One piece: every quad reaches every other across shared edges.
+    std::vector<std::size_t> group(Y.mesh.quads.size());
+    for (std::size_t q = 0; q < group.size(); ++q) group[q] = q;
+    std::function<std::size_t(std::size_t)> root = [&](std::size_t q) { return group[q] == q ? q : group[q] = root(group[q]); };
+    std::map<std::pair<std::tuple<long, long, long>, std::tuple<long, long, long>>, std::size_t> first_quad;
+    for (std::size_t q = 0; q < Y.mesh.quads.size(); ++q)
+        for (int i = 0; i < 4; ++i) {
+            auto a = key(Y.mesh.quads[q][i]), b = key(Y.mesh.quads[q][(i + 1) % 4]);
+            if (b < a) std::swap(a, b);
+            const auto [it, fresh] = first_quad.emplace(std::make_pair(a, b), q);
+            if (!fresh) group[root(q)] = root(it->second);
+        }
+    std::set<std::size_t> pieces;
+    for (std::size_t q = 0; q < group.size(); ++q) pieces.insert(root(q));
+    EXPECT_EQ(pieces.size(), 1u);
 }
 
 TEST(ElementSet, ContentHashIsStableAndSensitive) {
+    // Stable: the same files give the same hash, loaded again and from another folder.
     const auto again = model::ElementSet::load(test::assets_dir() / "elements");
     EXPECT_EQ(again.content_hash(), default_elements().content_hash());
     EXPECT_NE(again.content_hash(), 0u);
+    auto copy_of_the_set = [](const std::filesystem::path& to) {
+        for (const auto& f : std::filesystem::directory_iterator(test::assets_dir() / "elements"))
+            std::filesystem::copy_file(f.path(), to / f.path().filename());
+    };
+    {
+        test::TempDir dir;
+        copy_of_the_set(dir.path());
+        EXPECT_EQ(model::ElementSet::load(dir.path()).content_hash(), default_elements().content_hash());
+    }
+    // Sensitive: a one-byte change to any one loaded file (each sidecar, mesh and buffer)
+    // changes it, while the set still loads.
+    std::vector<std::string> names;
+    for (const auto& f : std::filesystem::directory_iterator(test::assets_dir() / "elements"))
+        names.push_back(f.path().filename().string());
+    std::sort(names.begin(), names.end());
+    ASSERT_EQ(names.size(), 3 * default_elements().size()) << "a sidecar, a glTF and its buffer per element";
+    std::set<std::uint64_t> hashes{default_elements().content_hash()};
+    for (const auto& name : names) {
+        SCOPED_TRACE(name);
+        test::TempDir dir;
+        copy_of_the_set(dir.path());
+        const auto file = dir.path() / name;
+        std::string bytes;
+        {
+            std::ifstream in(file, std::ios::binary);
+            bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+        }
+        ASSERT_FALSE(bytes.empty());
+        if (name.ends_with(".json") || name.ends_with(".gltf")) {
+            bytes += '\n';  // JSON: one more whitespace byte
+        } else {
+            // A buffer: the lowest mantissa byte of the first texture coordinate.
+            const auto gltf = nlohmann::json::parse(std::ifstream(dir.path() / (name.substr(0, name.size() - 4) + ".gltf")));
+            const auto& accessor = gltf["accessors"][gltf["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"].get<int>()];
+            const auto& view = gltf["bufferViews"][accessor["bufferView"].get<int>()];
+            const std::size_t at = view.value("byteOffset", std::size_t(0)) + accessor.value("byteOffset", std::size_t(0));
+            ASSERT_LT(at, bytes.size());
+            bytes[at] = static_cast<char>(bytes[at] ^ 1);
+        }
+        std::ofstream(file, std::ios::binary | std::ios::trunc) << bytes;
+        const auto changed = model::ElementSet::load(dir.path());
+        EXPECT_NE(changed.content_hash(), default_elements().content_hash());
+        hashes.insert(changed.content_hash());
+    }
+    EXPECT_EQ(hashes.size(), names.size() + 1) << "every change gives its own hash";
 }
 
 TEST(ElementSet, MissingFolderIsAClearError) {

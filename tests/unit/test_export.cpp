@@ -35,5 +35,13 @@ TEST(Export, UnwritablePathIsAClearError) {
     m.normals = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
     m.uvs = {{0, 0}, {1, 0}, {0, 1}};
     m.indices = {0, 1, 2};
-    EXPECT_THROW(model::export_tree_glb(m, "/nonexistent/dir/t.glb", "t"), model::ModelError);
+    try {
+        model::export_tree_glb(m, "/nonexistent/dir/t.glb", "t");
+        FAIL() << "an unwritable path must be refused";
+    } catch (const model::ModelError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("cannot export"), std::string::npos) << what;
+        EXPECT_NE(what.find("/nonexistent/dir/t.glb"), std::string::npos) << "names the path: " << what;
+    }
+    EXPECT_FALSE(std::filesystem::exists("/nonexistent/dir/t.glb"));
 }

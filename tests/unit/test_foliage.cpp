@@ -1,6 +1,7 @@
 // Foliage (method §6) on the CPU side: the leaf cloud asset, the anchors, posed clouds.
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -23,21 +24,36 @@ TEST(LeafCloud, TheShippedCloudIsAUnitClusterOfLeafQuads) {
     EXPECT_GE(c.indices.size() / 6, 100u) << "a cluster, not a few cards";
     EXPECT_GT(c.radius, 0.8f);
     EXPECT_LE(c.radius, 1.05f);
+    ASSERT_EQ(c.uvs.size(), c.positions.size());
     for (const auto& uv : c.uvs) {
         EXPECT_GE(uv.x, 0.0f);
+        EXPECT_LE(uv.x, 1.0f);
+        EXPECT_GE(uv.y, 0.0f);
         EXPECT_LE(uv.y, 1.0f);
     }
 }
 
 TEST(LeafCloud, AMissingOrBrokenFileIsRefusedByName) {
     test::TempDir dir;
-    const auto missing = dir.path() / "nothing.gltf";
-    try {
-        model::LeafCloud::load(missing);
-        FAIL() << "a missing file must be refused";
-    } catch (const model::AssetError& e) {
-        EXPECT_NE(std::string(e.what()).find("nothing.gltf"), std::string::npos) << e.what();
-    }
+    auto refusal = [](const std::filesystem::path& file) -> std::string {
+        try {
+            model::LeafCloud::load(file);
+        } catch (const model::AssetError& e) {
+            return e.what();
+        }
+        return "";
+    };
+    const std::string missing = refusal(dir.path() / "nothing.gltf");
+    EXPECT_NE(missing.find("nothing.gltf"), std::string::npos) << "a missing file must be refused by name: " << missing;
+    const auto garbage = dir.path() / "garbage.gltf";
+    std::ofstream(garbage) << "{\"asset\": {\"version\": \"2.0\"}, \"meshes\": [";
+    const std::string broken = refusal(garbage);
+    EXPECT_NE(broken.find("garbage.gltf"), std::string::npos) << "a broken file must be refused by name: " << broken;
+    // Well-formed glTF that holds no mesh: not a leaf cloud either.
+    const auto other = dir.path() / "other.gltf";
+    std::ofstream(other) << R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": []}], "scene": 0})";
+    const std::string empty = refusal(other);
+    EXPECT_NE(empty.find("other.gltf"), std::string::npos) << "a glTF without a mesh must be refused by name: " << empty;
 }
 
 struct Grown {
@@ -63,24 +79,60 @@ Grown grove() {
     return g;
 }
 
+model::RuleSet branching_rules(const std::string& foliage) {
+    return model::RuleSet::parse(R"({
+      "format": "sylva-species/1", "name": "branching",
+      "trunk": {"element": "I", "radius_m": [0.2, 0.2]},
+      "seal_element": "tip",)" + foliage + R"(
+      "limits": {"max_depth": 7, "max_elements": 300},
+      "rules": {"I": [{"choices": [{"kind": "element", "element": "Y", "weight": 1}]}],
+                "Y": [{"choices": [{"kind": "element", "element": "I", "weight": 1}]},
+                      {"choices": [{"kind": "element", "element": "I", "weight": 1}]}]}
+    })", "branching.json", default_elements());
+}
+
 TEST(Foliage, AnchorsComeFromTheRulesAndNeverSitOnTheTrunk) {
     const Grown g = grove();
     std::size_t clouds = 0;
-    for (const auto& t : g.trees) {
-        EXPECT_FALSE(t.foliage.empty()) << "every shipped species carries leaves";
-        for (const auto& f : t.foliage) {
-            ASSERT_LT(f.instance, t.instances.size());
-            const auto& inst = t.instances[f.instance];
+    for (std::size_t t = 0; t < g.trees.size(); ++t) {
+        const auto& tree = g.trees[t];
+        const auto& rules = default_species().species()[std::size_t(g.placements[t].species)];
+        EXPECT_FALSE(tree.foliage.empty()) << "every shipped species carries leaves";
+        for (const auto& f : tree.foliage) {
+            ASSERT_LT(f.instance, tree.instances.size());
+            const auto& inst = tree.instances[f.instance];
             const auto& e = default_elements()[inst.element];
             ASSERT_LT(f.anchor, e.foliage_anchors.size());
             EXPECT_NE(f.instance, 0u) << "never on the trunk base";
             // On a side branch, or on an end piece (a branch end: no leaf faces).
             EXPECT_TRUE(inst.order > 0 || e.leaf_faces.empty()) << e.name << " at order 0";
-            EXPECT_GT(f.size, 0.0f);
+            // The species' cloud size times the anchor's, within ±20 % of variety.
+            const float nominal = rules.foliage_size * e.foliage_anchors[f.anchor].size;
+            EXPECT_GE(f.size, 0.8f * nominal * (1.0f - 1e-6f)) << rules.name;
+            EXPECT_LE(f.size, 1.2f * nominal * (1.0f + 1e-6f)) << rules.name;
         }
-        clouds += t.foliage.size();
+        clouds += tree.foliage.size();
     }
     EXPECT_GT(clouds, 100u);
+    // The same branching with and without foliage rules: no rule, no leaves; with one,
+    // leaves on every anchor from the rule's branch order on, at the rule's size.
+    const auto bare = model::grow_tree(default_elements(), branching_rules(""), 0, 3);
+    EXPECT_TRUE(bare.foliage.empty());
+    const auto leafy = model::grow_tree(default_elements(), branching_rules(R"(
+      "foliage": {"size": 1.5, "min_order": 2, "anchor_probability": 1},)"), 0, 3);
+    ASSERT_EQ(leafy.instances.size(), bare.instances.size()) << "foliage rules do not change the branching";
+    std::size_t anchors_from_order_2 = 0;
+    for (const auto& inst : leafy.instances)
+        if (inst.order >= 2) anchors_from_order_2 += default_elements()[inst.element].foliage_anchors.size();
+    ASSERT_GT(anchors_from_order_2, 0u);
+    EXPECT_EQ(leafy.foliage.size(), anchors_from_order_2);
+    for (const auto& f : leafy.foliage) {
+        const auto& inst = leafy.instances[f.instance];
+        EXPECT_GE(inst.order, 2);
+        const float nominal = 1.5f * default_elements()[inst.element].foliage_anchors[f.anchor].size;
+        EXPECT_GE(f.size, 0.8f * nominal * (1.0f - 1e-6f));
+        EXPECT_LE(f.size, 1.2f * nominal * (1.0f + 1e-6f));
+    }
 }
 
 TEST(Foliage, CloudsFollowTheWindPoseAndVaryBySeed) {
@@ -120,7 +172,9 @@ TEST(Foliage, CloudsFollowTheWindPoseAndVaryBySeed) {
 }
 
 TEST(Foliage, EachCloudHangsOnItsAnchor) {
-    // With no wind the cloud centre is the anchor pushed out by half the radius.
+    // With no wind (and no rest pose: every joint at rest) the cloud centre is the anchor
+    // pushed out along the anchor normal by half the cloud's radius, in world space; the
+    // radius is the cloud size in trunk radii.
     const Grown g = grove();
     model::FrameInstances f;
     f.pose(default_elements(), {g.trees, g.placements, {}, {}, 0.0f});
@@ -128,15 +182,23 @@ TEST(Foliage, EachCloudHangsOnItsAnchor) {
     for (std::size_t t = 0; t < g.trees.size(); ++t)
         for (const auto& fi : g.trees[t].foliage) {
             const auto& inst = g.trees[t].instances[fi.instance];
-            const auto& e = default_elements()[inst.element];
+            const auto& anchor = default_elements()[inst.element].foliage_anchors[fi.anchor];
             const auto& rec = f.instances()[f.record_of(t, fi.instance)];
-            // The element's own origin in world space, and its size.
-            const glm::vec3 origin(rec.rows[0].w, rec.rows[1].w, rec.rows[2].w);
-            const float scale = glm::length(glm::vec3(rec.rows[0].x, rec.rows[1].x, rec.rows[2].x));
-            const float reach = scale * glm::length(e.bounds_max - e.bounds_min) * inst.stretch;
+            // The anchor in the element's stretched space, then through the record's world
+            // matrix (a similarity); the normal with the inverse transpose of the stretch.
+            const glm::vec4 p(anchor.position.x, anchor.position.y * rec.stretch, anchor.position.z, 1.0f);
+            const glm::vec3 at(glm::dot(rec.rows[0], p), glm::dot(rec.rows[1], p), glm::dot(rec.rows[2], p));
+            const glm::vec3 n = glm::normalize(glm::vec3(anchor.normal.x, anchor.normal.y / rec.stretch, anchor.normal.z));
+            const glm::vec3 out = glm::normalize(glm::vec3(glm::dot(glm::vec3(rec.rows[0]), n), glm::dot(glm::vec3(rec.rows[1]), n),
+                                                           glm::dot(glm::vec3(rec.rows[2]), n)));
             const auto& cloud = f.foliage()[c++];
-            EXPECT_LT(glm::length(glm::vec3(cloud.centre_radius) - origin), reach + cloud.centre_radius.w);
+            const float radius = fi.size * g.placements[t].scale * g.trees[t].trunk_radius_m;
+            EXPECT_NEAR(cloud.centre_radius.w, radius, 1e-5f * radius);
+            const glm::vec3 expected = at + out * (0.5f * radius);
+            EXPECT_LT(glm::length(glm::vec3(cloud.centre_radius) - expected), 1e-4f * std::max(1.0f, glm::length(expected)))
+                << "tree " << t << " cloud " << c - 1;
         }
+    EXPECT_EQ(c, f.foliage().size());
 }
 
 }  // namespace

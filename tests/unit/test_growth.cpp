@@ -199,10 +199,20 @@ TEST(Growth, SpeciesGrowVisiblyDifferentCrowns) {
 }
 
 TEST(Growth, FoliageNeverOnTheTrunk) {
+    // The trunk is the order-0 chain from the base up; leaves grow on side branches, and
+    // on the trunk only at its end piece (the leader's tip).
+    const auto& set = default_elements();
     for (const auto& name : default_species().names()) {
-        const auto tree = grow(name, 2);
-        EXPECT_FALSE(tree.foliage.empty()) << name;
-        for (const auto& f : tree.foliage) EXPECT_GT(tree.instances[f.instance].order + tree.instances[f.instance].depth, 0) << name;
-        for (const auto& f : tree.foliage) EXPECT_NE(f.instance, 0u) << name;
+        for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+            const auto tree = grow(name, seed);
+            EXPECT_FALSE(tree.foliage.empty()) << name;
+            for (const auto& f : tree.foliage) {
+                ASSERT_LT(f.instance, tree.instances.size());
+                const auto& inst = tree.instances[f.instance];
+                EXPECT_NE(f.instance, 0u) << name << " seed " << seed;
+                EXPECT_TRUE(inst.order > 0 || set[inst.element].leaf_faces.empty())
+                    << name << " seed " << seed << ": leaves on trunk element " << f.instance << " (" << set[inst.element].name << ")";
+            }
+        }
     }
 }

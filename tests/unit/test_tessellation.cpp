@@ -51,17 +51,49 @@ TEST(Tessellation, EdgeParametersAreSymmetricAndContinuous) {
         for (std::size_t i = 0; i < t.size(); ++i) EXPECT_NEAR(t[i], 1.0f - t[t.size() - 1 - i], 1e-6f) << level;
     }
     EXPECT_EQ(model::edge_parameters(1.0f).size(), 2u) << "level 1: a straight edge";
-    // Just above an odd integer the new segments are near zero length: no jump.
-    const auto a = model::edge_parameters(3.0001f);
-    EXPECT_LT(a[1], 1e-3f);
+    // Continuous over the whole range: a small step of the level moves every generated
+    // vertex a little. Where the level passes an odd integer two vertices appear, next to
+    // the ends (new segments of near zero length, no jump); the others stay where they were.
+    constexpr float kStep = 1.0f / 128.0f;
+    int births = 0;
+    for (int k = 0; k < 63 * 128; ++k) {
+        const float level = 1.0f + float(k) * kStep;
+        const auto a = model::edge_parameters(level);
+        auto b = model::edge_parameters(level + kStep);
+        ASSERT_TRUE(b.size() == a.size() || b.size() == a.size() + 2) << level;
+        if (b.size() == a.size() + 2) {
+            ++births;
+            EXPECT_LT(b[1], 2.0f * kStep) << level;
+            EXPECT_GT(b[b.size() - 2], 1.0f - 2.0f * kStep) << level;
+            b.erase(b.end() - 2);
+            b.erase(b.begin() + 1);
+        }
+        for (std::size_t i = 0; i < a.size(); ++i) ASSERT_NEAR(a[i], b[i], kStep) << "level " << level << " vertex " << i;
+    }
+    EXPECT_EQ(births, 32) << "one pair at each odd level from 1 to 63";
 }
 
 TEST(Tessellation, PhongKeepsCornersAndFlatQuadsAndRoundsTubes) {
     const std::array<glm::vec3, 4> flat{glm::vec3(0, 0, 0), glm::vec3(1, 0, 0), glm::vec3(1, 1, 0), glm::vec3(0, 1, 0)};
     const std::array<glm::vec3, 4> up{glm::vec3(0, 0, 1), glm::vec3(0, 0, 1), glm::vec3(0, 0, 1), glm::vec3(0, 0, 1)};
-    EXPECT_EQ(model::phong_quad(flat, up, 0, 0, 0.75f), flat[0]);
-    EXPECT_EQ(model::phong_quad(flat, up, 1, 1, 0.75f), flat[2]);
-    EXPECT_NEAR(model::phong_quad(flat, up, 0.3f, 0.6f, 0.75f).z, 0.0f, 1e-7f);
+    // Corners: (u, v) = (0, 0), (1, 0), (1, 1), (0, 1) are p0, p1, p2, p3, on any quad.
+    const std::array<glm::vec3, 4> bent{glm::vec3(0, 0, 0), glm::vec3(1, 0, 0.2f), glm::vec3(1.1f, 1, 0), glm::vec3(0, 0.9f, -0.3f)};
+    const std::array<glm::vec3, 4> tilted{glm::normalize(glm::vec3(0.3f, 0, 1)), glm::normalize(glm::vec3(0, 0.4f, 1)),
+                                          glm::normalize(glm::vec3(-0.2f, 0, 1)), glm::normalize(glm::vec3(0, -0.5f, 1))};
+    const float corner_uv[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    for (int c = 0; c < 4; ++c) {
+        EXPECT_EQ(model::phong_quad(flat, up, corner_uv[c][0], corner_uv[c][1], 0.75f), flat[std::size_t(c)]) << c;
+        const glm::vec3 p = model::phong_quad(bent, tilted, corner_uv[c][0], corner_uv[c][1], 0.75f);
+        EXPECT_LT(glm::length(p - bent[std::size_t(c)]), 1e-6f) << c;
+    }
+    // A flat quad with its face normal stays flat, and is the bilinear patch, everywhere.
+    for (float u = 0.0f; u <= 1.0f; u += 0.125f)
+        for (float v = 0.0f; v <= 1.0f; v += 0.125f) {
+            const glm::vec3 p = model::phong_quad(flat, up, u, v, 0.75f);
+            EXPECT_NEAR(p.z, 0.0f, 1e-7f) << u << " " << v;
+            EXPECT_NEAR(p.x, u, 1e-6f) << u << " " << v;
+            EXPECT_NEAR(p.y, v, 1e-6f) << u << " " << v;
+        }
     // One side of a hexagonal tube of radius 1 with radial normals: the mid point bulges
     // outward toward the circle (chord distance cos 30° = 0.866).
     const glm::vec3 a(1, 0, 0), b(0.5f, 0, -0.8660254f);

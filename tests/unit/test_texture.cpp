@@ -66,13 +66,26 @@ TEST(Quilting, CutFollowsALowErrorValley) {
 }
 
 TEST(Quilting, PlaceBlockKeepsTheCanvasLeftOfTheCut) {
-    Image canvas(8, 4), block(8, 4);
-    for (auto& p : canvas.pixels) p = glm::vec3(1.0f);
-    for (auto& p : block.pixels) p = glm::vec3(0.0f);
-    place_block(canvas, block, 0, 0, 3, 0);
-    for (int y = 0; y < 4; ++y) {
-        EXPECT_EQ(canvas.at(7, y), glm::vec3(0.0f)) << "beyond the overlap the block wins";
-    }
+    // A 12 × 5 canvas and an 8 × 5 block placed at x = 2 with 4 overlapping columns. Block
+    // and canvas agree on one pixel per row, a connected valley that wanders through the
+    // overlap, so the minimum-error cut follows it. Every pixel is checked: left of the cut
+    // and outside the block the canvas stays, from the cut on the block is copied.
+    constexpr int kW = 12, kH = 5, kX0 = 2, kLeft = 4;
+    const int valley[kH] = {2, 1, 0, 1, 2};  // block columns
+    Image canvas(kW, kH), block(8, kH);
+    for (int y = 0; y < kH; ++y)
+        for (int x = 0; x < kW; ++x) canvas.at(x, y) = glm::vec3(1.0f, float(x) / kW, float(y) / kH);
+    for (int y = 0; y < kH; ++y)
+        for (int x = 0; x < block.width; ++x)
+            block.at(x, y) = x == valley[y] ? canvas.at(kX0 + x, y) : glm::vec3(0.0f, float(x) / 8.0f, 0.5f);
+    const Image before = canvas;
+    place_block(canvas, block, kX0, 0, kLeft, 0);
+    for (int y = 0; y < kH; ++y)
+        for (int x = 0; x < kW; ++x) {
+            const int bx = x - kX0;
+            const bool kept = bx < valley[y] || bx >= block.width;
+            EXPECT_EQ(canvas.at(x, y), kept ? before.at(x, y) : block.at(bx, y)) << "x " << x << " y " << y;
+        }
 }
 
 TEST(WangTiles, TilesThatShareAnEdgeColourContinueEachOther) {
@@ -83,29 +96,42 @@ TEST(WangTiles, TilesThatShareAnEdgeColourContinueEachOther) {
     const int T = p.tile_size, C = p.colours;
     ASSERT_EQ(set.tiles.size(), std::size_t(3 * C * C * C * C * p.variants));
     // Across a north/south edge: the upper tile's last row and the lower tile's first row
-    // are the same row of the same exemplar strip when their colours agree.
-    double matched = 0, random = 0;
-    int nm = 0, nr = 0;
-    model::Pcg32 rng(9);
-    for (const auto& upper : set.tiles)
-        for (int k = 0; k < 6; ++k) {
-            const auto& lower = set.tiles[rng.below(std::uint32_t(set.tiles.size()))];
-            std::vector<glm::vec3> a, b;
-            for (int x = T / 8; x < T - T / 8; ++x) {  // away from the corners
-                a.push_back(upper.image.at(x, T - 1));
-                b.push_back(lower.image.at(x, 0));
-            }
-            if (upper.s == lower.n) {
-                matched += seam_mse(a, b);
+    // are the same row of the same exemplar strip when their colours agree; across an
+    // east/west edge, the left tile's last column and the right tile's first column.
+    struct Seams {
+        double matched = 0, random = 0;
+        int nm = 0, nr = 0;
+        void add(bool agree, double mse) {
+            if (agree) {
+                matched += mse;
                 ++nm;
             } else {
-                random += seam_mse(a, b);
+                random += mse;
                 ++nr;
             }
         }
-    ASSERT_GT(nm, 20);
-    ASSERT_GT(nr, 20);
-    EXPECT_LT(matched / nm, 0.25 * random / nr) << "matched " << matched / nm << " vs unmatched " << random / nr;
+    } north_south, east_west;
+    model::Pcg32 rng(9);
+    for (const auto& first : set.tiles)
+        for (int k = 0; k < 6; ++k) {
+            const auto& second = set.tiles[rng.below(std::uint32_t(set.tiles.size()))];
+            std::vector<glm::vec3> a, b, l, r;
+            for (int i = T / 8; i < T - T / 8; ++i) {  // away from the corners
+                a.push_back(first.image.at(i, T - 1));
+                b.push_back(second.image.at(i, 0));
+                l.push_back(first.image.at(T - 1, i));
+                r.push_back(second.image.at(0, i));
+            }
+            north_south.add(first.s == second.n, seam_mse(a, b));
+            east_west.add(first.e == second.w, seam_mse(l, r));
+        }
+    for (const auto* seams : {&north_south, &east_west}) {
+        const char* which = seams == &north_south ? "north/south" : "east/west";
+        ASSERT_GT(seams->nm, 20) << which;
+        ASSERT_GT(seams->nr, 20) << which;
+        EXPECT_LT(seams->matched / seams->nm, 0.25 * seams->random / seams->nr)
+            << which << ": matched " << seams->matched / seams->nm << " vs unmatched " << seams->random / seams->nr;
+    }
 }
 
 TEST(WangTiles, EachColourHasItsOwnBorderStrip) {
