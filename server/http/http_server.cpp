@@ -132,6 +132,34 @@ HttpServer::~HttpServer() {
     stop();
 }
 
+bool HttpServer::authorized(const Request& req, Response& res) const {
+    if (req.path.rfind("/v1/", 0) != 0 || config_.api_token.empty()) return true;
+    if (api::constant_time_equal(api::bearer_token(req.get_header_value("Authorization")), config_.api_token)) return true;
+    res.set_header("WWW-Authenticate", "Bearer");
+    send_error(res, {401, "unauthorized", "a valid bearer token is required for /v1/*", ""});
+    return false;
+}
+
+bool HttpServer::refuse_post(const Request& req, Response& res) const {
+    if (!authorized(req, res)) return true;
+    if (!json_content_type(req.get_header_value("Content-Type"))) {
+        send_error(res, {415, "unsupported_media_type",
+                         "Content-Type must be application/json, got '" + req.get_header_value("Content-Type") + "'", ""});
+        return true;
+    }
+    if (!service_->ready()) {
+        res.set_header("Retry-After", "5");
+        send_error(res, {503, "not_ready", "the render worker is not ready", ""});
+        return true;
+    }
+    if (service_->full()) {
+        res.set_header("Retry-After", "1");
+        send_error(res, {503, "queue_full", "the render queue is full (" + std::to_string(config_.queue) + " jobs)", ""});
+        return true;
+    }
+    return false;
+}
+
 void HttpServer::routes() {
     httplib::Server& s = *server_;
     const int threads = std::max(1, config_.http_threads);
@@ -151,45 +179,27 @@ void HttpServer::routes() {
         res.set_header("X-Request-ID", api::request_id(req.get_header_value("X-Request-ID")));
         res.set_header("X-Sylva-Version", version);
         res.set_header("X-Sylva-Assets", assets);
-        if (req.path.rfind("/v1/", 0) == 0 && !config_.api_token.empty()) {
-            const std::string auth = req.get_header_value("Authorization");
-            if (!api::constant_time_equal(api::bearer_token(auth), config_.api_token)) {
-                res.set_header("WWW-Authenticate", "Bearer");
-                send_error(res, {401, "unauthorized", "a valid bearer token is required for /v1/*", ""});
-                return httplib::Server::HandlerResponse::Handled;
-            }
-        }
-        if (req.method == "POST" && (req.path == "/v1/render" || req.path == "/v1/benchmark")) {
-            // Refuse before the body is read.
+        const bool post_body = req.method == "POST" && (req.path == "/v1/render" || req.path == "/v1/benchmark");
+        // A refusal here is answered before the body is read, and what is left of the body
+        // on a kept-alive connection would be read as the next request: only what cannot
+        // wait for the body is refused here (a GET's token; a body without a length or over
+        // the limit, answered with Connection: close). Everything else is refused by
+        // refuse_post() in the route, after the body (at most --max-body) was read.
+        if (!post_body && !authorized(req, res)) return httplib::Server::HandlerResponse::Handled;
+        if (post_body) {
             const std::string te = req.get_header_value("Transfer-Encoding");
-            if (!te.empty()) {
-                send_error(res, {411, "length_required", "chunked request bodies are not accepted: send Content-Length", ""});
-                return httplib::Server::HandlerResponse::Handled;
-            }
-            if (!req.has_header("Content-Length")) {
-                send_error(res, {411, "length_required", "Content-Length is required", ""});
+            if (!te.empty() || !req.has_header("Content-Length")) {
+                res.set_header("Connection", "close");
+                send_error(res, {411, "length_required",
+                                 !te.empty() ? "chunked request bodies are not accepted: send Content-Length" : "Content-Length is required", ""});
                 return httplib::Server::HandlerResponse::Handled;
             }
             const std::string cl = req.get_header_value("Content-Length");
             const unsigned long long length = std::strtoull(cl.c_str(), nullptr, 10);
             if (length > config_.max_body) {
+                res.set_header("Connection", "close");
                 send_error(res, {413, "payload_too_large",
                                  "the body has " + cl + " bytes, more than the limit of " + std::to_string(config_.max_body), ""});
-                return httplib::Server::HandlerResponse::Handled;
-            }
-            if (!json_content_type(req.get_header_value("Content-Type"))) {
-                send_error(res, {415, "unsupported_media_type",
-                                 "Content-Type must be application/json, got '" + req.get_header_value("Content-Type") + "'", ""});
-                return httplib::Server::HandlerResponse::Handled;
-            }
-            if (!service_->ready()) {
-                res.set_header("Retry-After", "5");
-                send_error(res, {503, "not_ready", "the render worker is not ready", ""});
-                return httplib::Server::HandlerResponse::Handled;
-            }
-            if (service_->full()) {
-                res.set_header("Retry-After", "1");
-                send_error(res, {503, "queue_full", "the render queue is full (" + std::to_string(config_.queue) + " jobs)", ""});
                 return httplib::Server::HandlerResponse::Handled;
             }
         }
@@ -197,6 +207,7 @@ void HttpServer::routes() {
     });
 
     s.Post("/v1/render", [this, version, assets](const Request& req, Response& res) {
+        if (refuse_post(req, res)) return;
         const auto t0 = Clock::now();
         const auto deadline = t_start + std::chrono::seconds(config_.request_timeout_s);
         scene::SceneSpec spec;
@@ -300,6 +311,7 @@ void HttpServer::routes() {
     // waits its turn and renders wait for it; its time budget is capped by
     // --bench-max-seconds (a row started within the budget runs to its end).
     s.Post("/v1/benchmark", [this](const Request& req, Response& res) {
+        if (refuse_post(req, res)) return;
         const auto deadline = t_start + std::chrono::seconds(config_.request_timeout_s);
         nlohmann::json body;
         try {

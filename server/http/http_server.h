@@ -13,6 +13,8 @@
 
 namespace httplib {
 class Server;
+struct Request;
+struct Response;
 }
 
 namespace sylva::http {
@@ -60,6 +62,11 @@ public:
 
 private:
     void routes();
+    // The bearer token of /v1/* (when one is set): false, and 401 answered, without it.
+    bool authorized(const httplib::Request& req, httplib::Response& res) const;
+    // What refuses a POST once its body is read: the token, the media type, a worker
+    // not ready, a full queue. True when it answered.
+    bool refuse_post(const httplib::Request& req, httplib::Response& res) const;
     const model::ElementSet& elements_;
     const model::SpeciesLibrary& species_;
     std::uint64_t assets_hash_;

@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <future>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -107,6 +108,47 @@ TEST(HttpErrors, OversizeBodyIs413BeforeTheBodyIsRead) {
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_NE(reply.find("HTTP/1.1 413"), std::string::npos) << reply;
     EXPECT_LT(secs, 2.0);
+}
+
+// A refusal on a kept-alive connection leaves it in step: a client that writes its headers
+// and its body apart (as Python's http.client and browsers do) gets the refusal, then the
+// answer to its next request — the refused body is not read as a request of its own.
+TEST(HttpErrors, ARefusedBodyIsNotReadAsTheNextRequest) {
+    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons(static_cast<std::uint16_t>(test::shared_server().port()));
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+    timeval tv{10, 0};
+    ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+    auto send_text = [&](const std::string& t) { ASSERT_EQ(::send(fd, t.data(), t.size(), 0), static_cast<ssize_t>(t.size())); };
+    auto read_reply = [&] {  // one reply: headers and a Content-Length body
+        std::string out;
+        char buf[4096];
+        for (;;) {
+            const auto head = out.find("\r\n\r\n");
+            if (head != std::string::npos) {
+                const auto cl = out.find("Content-Length: ");
+                const std::size_t length = cl == std::string::npos ? 0 : std::stoul(out.substr(cl + 16));
+                if (out.size() >= head + 4 + length) return out;
+            }
+            const auto n = ::recv(fd, buf, sizeof buf, 0);
+            if (n <= 0) return out;
+            out.append(buf, static_cast<std::size_t>(n));
+        }
+    };
+    const std::string body = R"({"forest": {"trees": 1}, "image": {"width": 32, "height": 32}})";
+    send_text("POST /v1/render HTTP/1.1\r\nHost: x\r\nContent-Type: text/plain\r\nContent-Length: " + std::to_string(body.size()) +
+              "\r\n\r\n");
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    send_text(body);
+    const std::string refused = read_reply();
+    EXPECT_EQ(refused.rfind("HTTP/1.1 415", 0), 0u) << refused;
+    send_text("GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n");
+    const std::string next = read_reply();
+    EXPECT_EQ(next.rfind("HTTP/1.1 200", 0), 0u) << "the next request on the connection: " << next;
+    ::close(fd);
 }
 
 TEST(HttpErrors, ChunkedBodiesAreRefused) {

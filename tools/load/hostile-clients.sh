@@ -6,13 +6,28 @@
 # Header flood, endless request line, slow client, too many connections, oversize and
 # chunked bodies; after each, a normal render through the proxy must still answer 200, and
 # at the end the resident memory of Sylva and of nginx must be bounded (RSS_LIMIT_MB each).
-# Exit 0 passed, 1 failed, 77 skipped (no nginx).
+# The cases that nginx must cut off (endless request line, slow client) are timed: a
+# connection still open when the client gives up fails the case, with its time printed.
+# Exit 0 passed, 1 failed, 77 skipped (nginx, curl or python3 missing; with
+# SYLVA_REQUIRE_TOOLS=1 a missing tool fails instead).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 sylva=${1:-$root/build/release/server/sylva}
 rss_limit_mb=${RSS_LIMIT_MB:-1024}
+missing() {
+  if [ "${SYLVA_REQUIRE_TOOLS:-0}" = 1 ]; then
+    echo "FAIL: no $1 (deploy/packages-build.txt) and SYLVA_REQUIRE_TOOLS=1" >&2
+    exit 1
+  fi
+  echo "SKIP: no $1 (deploy/packages-build.txt)"
+  exit 77
+}
 nginx=$(command -v nginx || echo /usr/sbin/nginx)
-[ -x "$nginx" ] || { echo "SKIP: no nginx (deploy/packages-build.txt)"; exit 77; }
+[ -x "$nginx" ] || missing nginx
+command -v curl >/dev/null 2>&1 || missing curl
+command -v python3 >/dev/null 2>&1 || missing python3
+[ -x "$sylva" ] || { echo "FAIL: no server binary at $sylva" >&2; exit 1; }
+start=$(date +%s)
 
 t=$(mktemp -d)
 sylva_port=$((20000 + RANDOM % 10000))
@@ -82,9 +97,10 @@ def render_ok():
         return r.status
 
 def case(name, expected, got, t0):
+    dt = time.time() - t0
     ok = got in expected
     after = render_ok()
-    print(f"{name}: answered {got} in {time.time() - t0:.1f} s (expected {sorted(map(str, expected))}); next render {after}")
+    print(f"{name}: answered {got} in {dt:.1f} s (expected {sorted(map(str, expected))}); next render {after}")
     if not ok or after != 200:
         failed.append(name)
 
@@ -93,20 +109,32 @@ t0 = time.time()
 hdrs = b"".join(b"X-Flood-%d: %s\r\n" % (i, b"a" * 1024) for i in range(200))
 case("header flood", {400, 431, 494}, exchange(b"GET /healthz HTTP/1.1\r\nHost: x\r\n" + hdrs + b"\r\n"), t0)
 
-# Endless request line: 1 MiB of path, never terminated.
+# Endless request line: 1 MiB of path, never terminated. nginx answers 414 once the line
+# outgrows large_client_header_buffers (8 KiB), at the latest it closes the connection at
+# client_header_timeout (10 s); "closed" means nginx closed or reset it. A connection still
+# open when the client gives up (20 s) was never cut off: the case fails, with its time.
 t0 = time.time()
-s = conn()
+s = conn(timeout=20)
 got = None
 try:
     s.sendall(b"GET /" + b"a" * (1 << 20))
 except (BrokenPipeError, ConnectionResetError):
     pass
-try:
-    got = status_of(s.recv(65536))
-except (ConnectionResetError, socket.timeout):
-    got = "closed"
+except socket.timeout:
+    got = "not cut off"
+if got is None:
+    try:
+        got = status_of(s.recv(65536)) or "closed"
+    except ConnectionResetError:
+        got = "closed"
+    except socket.timeout:
+        got = "not cut off"
 s.close()
+elapsed = time.time() - t0
 case("endless request line", {414, 400, "closed"}, got, t0)
+if elapsed > 12:
+    print(f"endless request line: FAILED: the connection was open for {elapsed:.1f} s (nginx's client_header_timeout is 10 s)")
+    failed.append("endless request line (not cut off)")
 
 # Slow client: one header byte every 2 s; client_header_timeout (10 s) ends it.
 t0 = time.time()
@@ -118,12 +146,15 @@ try:
         time.sleep(2)
         s.sendall(b"X")
     got = status_of(s.recv(65536)) or "closed"
-except (BrokenPipeError, ConnectionResetError, socket.timeout):
+except (BrokenPipeError, ConnectionResetError):
     got = "closed"
+except socket.timeout:
+    got = "not cut off"
 s.close()
 elapsed = time.time() - t0
 case("slow client", {408, "closed"}, got, t0)
 if elapsed > 25:
+    print(f"slow client: FAILED: the connection was open for {elapsed:.1f} s (nginx's client_header_timeout is 10 s)")
     failed.append("slow client (not cut off)")
 
 # Too many connections: 80 parallel renders from one address; limit_conn 32 answers 429.
@@ -164,4 +195,5 @@ s_mb=$(rss_mb $sylva_pid); n_mb=$(rss_mb $(nginx_pids))
 echo "end: Sylva RSS $s_mb MiB, nginx RSS $n_mb MiB (limit $rss_limit_mb MiB each)"
 kill -0 $sylva_pid || { echo "FAIL: Sylva died"; exit 1; }
 [ "$s_mb" -lt "$rss_limit_mb" ] && [ "$n_mb" -lt "$rss_limit_mb" ] || { echo "FAIL: resident memory over the limit"; exit 1; }
+echo "hostile-clients: wall time $(($(date +%s) - start)) s"
 exit $rc
