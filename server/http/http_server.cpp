@@ -114,6 +114,11 @@ void serve_static(const StaticFile& f, const Request& req, Response& res) {
 HttpServer::HttpServer(const model::ElementSet& elements, const model::SpeciesLibrary& species, std::uint64_t assets_hash,
                        ServerConfig config, const texture::BarkLibrary* bark, const model::Foliage* foliage)
     : elements_(elements), species_(species), assets_hash_(assets_hash), config_(std::move(config)) {
+    // spdlog makes its registry and default logger on first use, as a function-local static
+    // inside libspdlog: made here, on the constructing thread, before the HTTP threads that
+    // log, rather than by whichever of them logs first (ThreadSanitizer cannot see the
+    // library's initialisation guard, only this thread's start of the others).
+    spdlog::default_logger_raw();
     api::RenderServiceOptions so;
     so.device = config_.device;
     so.queue = config_.queue;

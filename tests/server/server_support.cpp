@@ -17,6 +17,12 @@ TestServer::TestServer(http::ServerConfig config) {
     thread_ = std::thread([this] { server_->listen(); });
     if (!server_->service().wait_until_started(std::chrono::seconds(60)))
         ADD_FAILURE() << "render worker did not start: " << server_->service().start_error();
+    // One exchange on this thread before a test starts client threads: cpp-httplib's client
+    // builds function-local statics (the response-line regex) on first use, and builds them
+    // here rather than on several client threads at once (ThreadSanitizer cannot see the
+    // library's initialisation guard).
+    auto probe = client().Get("/healthz");
+    if (!probe) ADD_FAILURE() << "no answer from the test server's /healthz";
 }
 
 TestServer::~TestServer() {
