@@ -13,7 +13,7 @@ function(sylva_add_shader target symbol source)
   foreach(d IN LISTS ARG_DEFINES)
     list(APPEND defs -D${d})
   endforeach()
-  file(GLOB includes ${PROJECT_SOURCE_DIR}/shaders/include/*.glsl)
+  file(GLOB includes ${PROJECT_SOURCE_DIR}/shaders/include/*.glsl ${PROJECT_SOURCE_DIR}/shaders/include/*.h)
   add_custom_command(
     OUTPUT ${cpp}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/shaders

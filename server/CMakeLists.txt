@@ -1,10 +1,11 @@
 # sylva_api: the service's plain functions (negotiation, ETags, errors, metrics, OpenAPI,
-# the render queue) — no HTTP library in here, unit-tested directly.
+# the render queue over render::Renderer) — no HTTP library and no Vulkan in here,
+# unit-tested directly (the queue with a fake renderer).
 add_library(sylva_api STATIC api/src/errors.cpp api/src/negotiate.cpp api/src/etag.cpp api/src/util.cpp
   api/src/metrics.cpp api/src/render_service.cpp api/src/openapi.cpp)
 add_library(sylva::api ALIAS sylva_api)
 target_include_directories(sylva_api PUBLIC api/include)
-target_link_libraries(sylva_api PUBLIC sylva::render sylva::scene PRIVATE nlohmann_json::nlohmann_json PkgConfig::XXHASH)
+target_link_libraries(sylva_api PUBLIC sylva::frame sylva::model sylva::scene PRIVATE nlohmann_json::nlohmann_json PkgConfig::XXHASH)
 sylva_target_defaults(sylva_api)
 
 # sylva_http: cpp-httplib wiring. Debian's cpp-httplib is a compiled library whose
@@ -17,7 +18,7 @@ sylva_embed_text(playground_js_cpp kPlaygroundJs ${CMAKE_CURRENT_SOURCE_DIR}/htt
 sylva_embed_text(playground_css_cpp kPlaygroundCss ${CMAKE_CURRENT_SOURCE_DIR}/http/playground/playground.css)
 add_library(sylva_http STATIC http/http_server.cpp ${playground_html_cpp} ${playground_js_cpp} ${playground_css_cpp})
 target_include_directories(sylva_http PUBLIC http)
-target_link_libraries(sylva_http PUBLIC sylva::api PkgConfig::HTTPLIB PRIVATE sylva::bench sylva::image spdlog::spdlog nlohmann_json::nlohmann_json)
+target_link_libraries(sylva_http PUBLIC sylva::api sylva::frame PkgConfig::HTTPLIB PRIVATE sylva::bench sylva::image spdlog::spdlog nlohmann_json::nlohmann_json)
 target_compile_definitions(sylva_http PRIVATE SYLVA_VERSION="${PROJECT_VERSION}")
 sylva_target_defaults(sylva_http)
 

@@ -8,7 +8,7 @@
 #include "include/lighting.glsl"
 #include "include/foliage.glsl"
 
-layout(set = 2, binding = 1) uniform sampler2DArray impostors;
+layout(set = SYLVA_SET_FOLIAGE, binding = SYLVA_BINDING_IMPOSTORS) uniform sampler2DArray impostors;
 
 layout(location = 0) in vec3 v_world;
 layout(location = 1) in vec2 v_uv;

@@ -7,7 +7,7 @@
 #include "include/lighting.glsl"
 #include "include/foliage.glsl"
 
-layout(set = 2, binding = 0) uniform sampler2D leaf_texture;
+layout(set = SYLVA_SET_FOLIAGE, binding = SYLVA_BINDING_LEAF_TEXTURE) uniform sampler2D leaf_texture;
 
 layout(location = 0) in vec3 v_world;
 layout(location = 1) in vec3 v_normal;

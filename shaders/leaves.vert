@@ -20,7 +20,7 @@ layout(location = 5) out float v_offset;     // bake: depth along the bake direc
 layout(location = 6) flat out vec3 v_dir;    // bake: the bake direction
 
 #ifdef SYLVA_BAKE
-layout(push_constant) uniform Bake { layout(offset = 48) uint layer; } bake;
+layout(push_constant) uniform Bake { layout(offset = SYLVA_PUSH_BAKE_OFFSET) uint layer; } bake;
 #endif
 
 void main() {

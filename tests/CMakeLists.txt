@@ -11,6 +11,15 @@ function(sylva_tool_test)
   endforeach()
 endfunction()
 
+# The module graph of CONTRIBUTING.md: what each target's sources include and its CMake files
+# link (tools/check/module_graph.py), and the checker itself on fake trees.
+find_program(SYLVA_CHECK_PYTHON python3 REQUIRED)
+add_test(NAME module_graph
+  COMMAND ${SYLVA_CHECK_PYTHON} ${PROJECT_SOURCE_DIR}/tools/check/module_graph.py --root ${PROJECT_SOURCE_DIR})
+add_test(NAME module_graph_self_test
+  COMMAND ${SYLVA_CHECK_PYTHON} ${PROJECT_SOURCE_DIR}/tools/check/module_graph.py --self-test)
+set_tests_properties(module_graph module_graph_self_test PROPERTIES LABELS fast)
+
 add_subdirectory(unit)
 add_subdirectory(render)
 add_subdirectory(server)

@@ -5,7 +5,7 @@ sylva_embed_text(report_schema_cpp kBenchmarkReportSchemaText ${PROJECT_SOURCE_D
 add_library(sylva_bench STATIC src/benchmark.cpp src/report.cpp ${request_schema_cpp} ${report_schema_cpp})
 add_library(sylva::bench ALIAS sylva_bench)
 target_include_directories(sylva_bench PUBLIC include)
-target_link_libraries(sylva_bench PUBLIC sylva::render sylva::scene nlohmann_json::nlohmann_json PRIVATE sylva::image)
+target_link_libraries(sylva_bench PUBLIC sylva::frame sylva::model sylva::scene nlohmann_json::nlohmann_json PRIVATE sylva::image)
 # The git revision, refreshed at every build.
 set(revision_cpp ${CMAKE_CURRENT_BINARY_DIR}/revision.cpp)
 add_custom_target(sylva_revision

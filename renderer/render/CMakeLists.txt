@@ -1,10 +1,15 @@
-# sylva_render: draws FrameInstances offscreen with Vulkan (sky, ground, instanced elements)
-# and reads the frame back. Shaders are compiled at build time and embedded.
+# sylva_render: the Vulkan renderer behind render::Renderer (sylva_frame). Resources
+# (element meshes, bark textures, foliage, per-frame buffers, render targets, layouts,
+# pipelines) and passes (impostor bake, forest, readback), one file each under src/;
+# ForestRenderer runs them. Shaders are compiled at build time and embedded; what they
+# share with the C++ is shaders/include/shared.h.
 find_package(Vulkan REQUIRED)
-add_library(sylva_render STATIC src/forest_renderer.cpp src/render_scene.cpp src/cost.cpp)
+add_library(sylva_render STATIC src/forest_renderer.cpp src/layouts.cpp src/element_meshes.cpp src/bark_textures.cpp
+  src/foliage_resources.cpp src/frame_resources.cpp src/render_targets.cpp src/pipelines.cpp src/impostor_bake_pass.cpp
+  src/forest_pass.cpp src/readback_pass.cpp)
 add_library(sylva::render ALIAS sylva_render)
-target_include_directories(sylva_render PUBLIC include PRIVATE src)
-target_link_libraries(sylva_render PUBLIC sylva::vk sylva::model sylva::scene sylva::texture)
+target_include_directories(sylva_render PUBLIC include PRIVATE src ${PROJECT_SOURCE_DIR})
+target_link_libraries(sylva_render PUBLIC sylva::frame sylva::vk sylva::model sylva::scene sylva::texture)
 sylva_target_defaults(sylva_render VULKAN)
 sylva_add_shader(sylva_render kBranchVert branch.vert)
 sylva_add_shader(sylva_render kBranchTessVert branch_tess.vert)

@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "sylva/bench/benchmark.h"
+#include "sylva/render/forest_renderer.h"
 #include "sylva/vk/context.h"
 
 namespace sylva::app {
@@ -20,10 +21,14 @@ int cmd_bench(const Assets& assets, const BenchCommandOptions& c, std::ostream& 
     bench::Options o = bench::parse_options(body, 3600.0);
     o.no_lod_max_trees = c.no_lod_max_trees;
     auto ctx = vk::Context::create({c.device, false});
-    render::ForestRenderer renderer(*ctx, assets.elements, assets.species, &assets.bark, &assets.foliage);
+    render::ForestRenderer renderer(*ctx, assets.elements, assets.species, &assets.bark, &assets.foliage,
+                                    render::pipeline_cache_file(cache_dir(), ctx->info()));
     renderer.prepare_bark();
+    const auto& su = renderer.startup();
     std::fprintf(stderr, "sylva bench: %s, %u×%u, %u frames a row, budget %.0f s\n", ctx->info().name.c_str(), o.width, o.height,
                  o.frames, o.time_budget_s);
+    std::fprintf(stderr, "  renderer ready in %.0f ms (warm-up frames %.0f ms; pipeline cache %zu bytes loaded, %zu saved)\n",
+                 su.build_ms, su.warmup_ms, su.pipeline_cache_loaded, su.pipeline_cache_saved);
     const auto report = bench::run(renderer, assets.elements, assets.species, o, [](const bench::VariantResult& v, const bench::Row& r) {
         if (r.reached)
             std::fprintf(stderr, "  %-16s %5u trees: %8.2f FPS (%.1f ms a frame, %llu elements, %llu draw calls)\n",

@@ -104,9 +104,11 @@ int main(int argc, char** argv) {
         if (render_cmd->parsed()) return sylva::app::cmd_render(assets, render, std::cout);
         if (bench_cmd->parsed()) return sylva::app::cmd_bench(assets, bench, std::cout);
         if (serve_cmd->parsed()) {
+            // Every flag given on the command line wins over its environment variable.
             std::vector<std::string> given;
-            for (const char* f : {"--host", "--port", "--metrics-port", "--workers", "--queue", "--max-body", "--request-timeout"})
-                if (serve_cmd->count(f)) given.push_back(f);
+            for (const CLI::Option* o : serve_cmd->get_options())
+                if (o->count() > 0)
+                    for (const auto& name : o->get_lnames()) given.push_back("--" + name);
             sylva::app::apply_environment(serve, given);
             return sylva::app::cmd_serve(assets, serve);
         }

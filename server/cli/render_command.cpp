@@ -7,7 +7,8 @@
 #include <sstream>
 
 #include "sylva/image/encode.h"
-#include "sylva/render/render_scene.h"
+#include "sylva/frame/scene_plan.h"
+#include "sylva/render/forest_renderer.h"
 #include "sylva/scene/scene.h"
 #include "sylva/vk/context.h"
 
@@ -75,7 +76,8 @@ int cmd_render(const Assets& assets, const RenderOptions& opt, std::ostream& out
 
     spec.need_aux = by_name == scene::OutputFormat::Exr;
     auto ctx = vk::Context::create({opt.device, opt.validation});
-    render::ForestRenderer renderer(*ctx, assets.elements, assets.species, &assets.bark, &assets.foliage);
+    render::ForestRenderer renderer(*ctx, assets.elements, assets.species, &assets.bark, &assets.foliage,
+                                    render::pipeline_cache_file(cache_dir(), ctx->info()));
     const render::SceneResult r = render::render_scene(renderer, assets.elements, assets.species, spec);
     std::size_t total = 0;
     if (by_name == scene::OutputFormat::Gif) {

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include <httplib.h>
+#include "sylva/render/forest_renderer.h"
 #include <spdlog/spdlog.h>
 
 namespace sylva::app {
@@ -46,7 +47,8 @@ void apply_environment(http::ServerConfig& c, const std::vector<std::string>& gi
 }
 
 int cmd_serve(const Assets& assets, const http::ServerConfig& config) {
-    http::HttpServer server(assets.elements, assets.species, assets.hash(), config, &assets.bark, &assets.foliage);
+    http::HttpServer server(assets.elements, assets.species, assets.hash(), config,
+                            render::vulkan_renderer_factory(assets.elements, assets.species, &assets.bark, &assets.foliage, cache_dir()));
     const int port = server.bind();
     spdlog::info("sylva {} listening on http://{}:{}{}", SYLVA_VERSION, config.host, port,
                  server.metrics_port() >= 0 ? " (metrics on port " + std::to_string(server.metrics_port()) + ")" : "");

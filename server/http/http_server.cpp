@@ -112,7 +112,7 @@ void serve_static(const StaticFile& f, const Request& req, Response& res) {
 }  // namespace
 
 HttpServer::HttpServer(const model::ElementSet& elements, const model::SpeciesLibrary& species, std::uint64_t assets_hash,
-                       ServerConfig config, const texture::BarkLibrary* bark, const model::Foliage* foliage)
+                       ServerConfig config, render::RendererFactory factory)
     : elements_(elements), species_(species), assets_hash_(assets_hash), config_(std::move(config)) {
     // spdlog makes its registry and default logger on first use, as a function-local static
     // inside libspdlog: made here, on the constructing thread, before the HTTP threads that
@@ -120,11 +120,10 @@ HttpServer::HttpServer(const model::ElementSet& elements, const model::SpeciesLi
     // library's initialisation guard, only this thread's start of the others).
     spdlog::default_logger_raw();
     api::RenderServiceOptions so;
-    so.device = config_.device;
+    so.factory = std::move(factory);
+    so.renderer.device = config_.device;
+    so.renderer.validation = config_.validation;
     so.queue = config_.queue;
-    so.validation = config_.validation;
-    so.bark = bark;
-    so.foliage = foliage;
     so.fault_injection = config_.fault_injection;
     so.recovery_delay_s = config_.recovery_delay_s;
     so.deadline_s = config_.request_timeout_s;
@@ -259,7 +258,14 @@ void HttpServer::routes() {
             }
             fault = *f;
         }
-        auto future = service_->submit(spec, deadline, fault);
+        // Everything that can refuse the scene is decided here, before it is queued.
+        render::ScenePlan plan;
+        if (const auto refused = service_->plan(spec, plan)) {
+            if (refused->status == 503) res.set_header("Retry-After", "1");
+            send_error(res, *refused);
+            return;
+        }
+        auto future = service_->submit(std::move(plan), deadline, fault);
         api::RenderOutcome out;
         if (!await_outcome(*service_, future, res, out)) return;
         const auto& r = out.result;
@@ -344,7 +350,7 @@ void HttpServer::routes() {
         }
         auto report = std::make_shared<bench::Report>();
         auto future = service_->submit_task(
-            [report, options](render::ForestRenderer& renderer, const model::ElementSet& elements, const model::SpeciesLibrary& species) {
+            [report, options](render::Renderer& renderer, const model::ElementSet& elements, const model::SpeciesLibrary& species) {
                 *report = bench::run(renderer, elements, species, options);
             },
             deadline);

@@ -1,6 +1,7 @@
 #pragma once
 // Sylva's HTTP service on cpp-httplib: thin handlers over the plain functions of
-// sylva_api. One RenderService (one worker) owns the Vulkan device.
+// sylva_api. One RenderService (one worker) owns the renderer, which the factory makes
+// (the Vulkan one in `sylva serve`).
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -44,7 +45,7 @@ struct ServerConfig {
 class HttpServer {
 public:
     HttpServer(const model::ElementSet& elements, const model::SpeciesLibrary& species, std::uint64_t assets_hash,
-               ServerConfig config, const texture::BarkLibrary* bark = nullptr, const model::Foliage* foliage = nullptr);
+               ServerConfig config, render::RendererFactory factory);
     ~HttpServer();
     HttpServer(const HttpServer&) = delete;
     HttpServer& operator=(const HttpServer&) = delete;

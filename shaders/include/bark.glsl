@@ -1,14 +1,15 @@
+#include "shared.h"
 // Wang-tile bark (method §5): the tile of a quad from its edges' colours, as
 // texture::choose_tile does on the CPU — same hash, same constants, same layer order.
 struct QuadData {
     uvec4 edges;  // S, E, N, W edge identities; bit 31: an attachment-face edge
     vec4 base;    // u, v of the quad's first corner; z polygon type
 };
-layout(std430, set = 0, binding = 4) readonly buffer Quads { QuadData quads[]; };
+layout(std430, set = SYLVA_SET_FRAME, binding = SYLVA_BINDING_QUADS) readonly buffer Quads { QuadData quads[]; };
 // Set 1: the tile configuration the scene chose (one texture array per tile size × colours).
-layout(set = 1, binding = 0) uniform sampler2DArray bark_tiles;
+layout(set = SYLVA_SET_BARK, binding = SYLVA_BINDING_BARK_TILES) uniform sampler2DArray bark_tiles;
 layout(push_constant) uniform BarkDraw {
-    layout(offset = 32) uint quad_base;  // first quad of the element being drawn
+    layout(offset = SYLVA_PUSH_BARK_OFFSET) uint quad_base;  // first quad of the element being drawn
     uint prims_per_quad;                 // 2 for triangle pairs, 1 for patches
 } draw;
 

@@ -1,9 +1,10 @@
+#include "shared.h"
 // Leaf clouds (method §6): model::FoliageData, 32 bytes a cloud, and the impostor basis.
 struct Cloud {
     vec4 centre_radius;  // world centre, radius in metres
     uvec4 meta;          // x tree index + 1 | species << 24, y seed, z yaw variant, w tint (float bits)
 };
-layout(std430, set = 0, binding = 5) readonly buffer Clouds { Cloud clouds[]; };
+layout(std430, set = SYLVA_SET_FRAME, binding = SYLVA_BINDING_CLOUDS) readonly buffer Clouds { Cloud clouds[]; };
 
 const float kYawStep = 1.5707963;  // a quarter turn a variant
 

@@ -1,5 +1,6 @@
-// Per-frame constants, shared by every pipeline (renderer/render/src/frame_uniforms.h).
-layout(set = 0, binding = 0, std140) uniform Frame {
+#include "shared.h"
+// Per-frame constants, shared by every pipeline (renderer/render/src/gpu_types.h, FrameUniforms).
+layout(set = SYLVA_SET_FRAME, binding = SYLVA_BINDING_FRAME, std140) uniform Frame {
     mat4 view_proj;
     mat4 inv_view_proj;
     vec4 camera_pos;      // xyz
@@ -8,10 +9,10 @@ layout(set = 0, binding = 0, std140) uniform Frame {
     vec4 sky_colour;      // rgb zenith, w ambient strength
     vec4 horizon_colour;  // rgb, w haze density per metre
     vec4 ground;          // rgb albedo, w half size of the ground quad
-    vec4 bark[16];        // per species: rgb bark tint, w first texture layer of its exemplar
+    vec4 bark[SYLVA_MAX_SPECIES];        // per species: rgb bark tint, w first texture layer of its exemplar
     uvec4 bark_params;    // x edge colours, y variants, z 1 when bark tiles are loaded, w diagnostic (BarkDiagnostic)
-    vec4 leaf[16];        // per species: rgb leaf colour (linear)
-    vec4 impostor_dirs[9];  // the bake directions (unit, world), one per impostor bucket
+    vec4 leaf[SYLVA_MAX_SPECIES];        // per species: rgb leaf colour (linear)
+    vec4 impostor_dirs[SYLVA_MAX_IMPOSTOR_DIRECTIONS];  // the bake directions (unit, world), one per impostor bucket
     uvec4 impostor_params;  // x directions, y yaw variants, z 1 for flat billboards (no depth)
     vec4 cloud;             // x the leaf cloud's radius (model units)
 } frame;

@@ -1,3 +1,4 @@
+#include "shared.h"
 // One element instance (model::InstanceData, 64 bytes) and the joint palette
 // (model::JointPose, 32 bytes a joint).
 struct Instance {
@@ -10,8 +11,8 @@ struct JointPose {
     vec4 rotation;     // quaternion xyzw
     vec4 translation;  // xyz
 };
-layout(std430, set = 0, binding = 1) readonly buffer Instances { Instance inst[]; };
-layout(std430, set = 0, binding = 2) readonly buffer Palette { JointPose joints[]; };
+layout(std430, set = SYLVA_SET_FRAME, binding = SYLVA_BINDING_INSTANCES) readonly buffer Instances { Instance inst[]; };
+layout(std430, set = SYLVA_SET_FRAME, binding = SYLVA_BINDING_PALETTE) readonly buffer Palette { JointPose joints[]; };
 
 vec3 quat_rotate(vec4 q, vec3 v) {
     vec3 t = 2.0 * cross(q.xyz, v);

@@ -6,7 +6,8 @@
 
 #include "sylva/model/element_set.h"
 #include "sylva/model/rule_set.h"
-#include "sylva/render/render_scene.h"
+#include "sylva/frame/scene_plan.h"
+#include "sylva/render/forest_renderer.h"
 #include "sylva/scene/scene.h"
 #include "sylva/vk/context.h"
 #include "sylva/texture/bark_library.h"

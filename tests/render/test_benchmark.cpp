@@ -6,7 +6,7 @@
 #include "render_support.h"
 #include "sylva/bench/benchmark.h"
 #include "sylva/model/frame_instances.h"
-#include "sylva/render/cost.h"
+#include "sylva/frame/cost.h"
 #include "sylva/scene/json_schema.h"
 
 using namespace sylva;

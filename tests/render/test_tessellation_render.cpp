@@ -39,7 +39,7 @@ Posed posed(const glm::vec3& eye, const glm::vec3& target, float max_level, std:
     p.params.light = p.spec.light;
     p.params.width = w;
     p.params.height = h;
-    p.params.tess = render::default_tessellation(test::env().ctx->info());
+    p.params.tess = render::default_tessellation(test::env().renderer->caps());
     p.params.tess.max_level = max_level;
     p.params.tess.full_detail_distance = 100.0f;
     p.params.tess.lod_distance = 200.0f;

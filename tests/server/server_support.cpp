@@ -1,5 +1,7 @@
 #include "server_support.h"
 
+#include "sylva/render/forest_renderer.h"
+
 #include <chrono>
 
 namespace sylva::test {
@@ -12,7 +14,9 @@ const app::Assets& assets() {
 TestServer::TestServer(http::ServerConfig config) {
     config.host = "127.0.0.1";
     config.port = 0;
-    server_ = std::make_unique<http::HttpServer>(assets().elements, assets().species, assets().hash(), config, &assets().bark, &assets().foliage);
+    server_ = std::make_unique<http::HttpServer>(
+        assets().elements, assets().species, assets().hash(), config,
+        render::vulkan_renderer_factory(assets().elements, assets().species, &assets().bark, &assets().foliage, {}));
     port_ = server_->bind();
     thread_ = std::thread([this] { server_->listen(); });
     if (!server_->service().wait_until_started(std::chrono::seconds(60)))

@@ -14,8 +14,10 @@ add_executable(sylva_unit_tests
   test_animation.cpp
   test_tessellation.cpp
   test_texture.cpp
+  test_frame.cpp
+  test_render_service.cpp
 )
-target_link_libraries(sylva_unit_tests PRIVATE sylva::model sylva::scene sylva::api sylva::texture sylva_elementgen
+target_link_libraries(sylva_unit_tests PRIVATE sylva::model sylva::scene sylva::frame sylva::api sylva::texture sylva_elementgen
   assimp::assimp nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(sylva_unit_tests PRIVATE SYLVA_TEST_ASSETS="${SYLVA_ASSETS_DIR}")
 sylva_target_defaults(sylva_unit_tests)

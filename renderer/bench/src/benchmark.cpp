@@ -10,7 +10,7 @@
 
 #include "sylva/image/encode.h"
 #include "sylva/model/frame_instances.h"
-#include "sylva/render/render_scene.h"
+#include "sylva/frame/scene_plan.h"
 #include "sylva/scene/forest_builder.h"
 
 #ifndef SYLVA_BUILD_TYPE
@@ -69,10 +69,10 @@ scene::SceneSpec row_scene(std::uint32_t trees, const Options& o, const Variant&
 
 }  // namespace
 
-Report run(render::ForestRenderer& renderer, const model::ElementSet& elements, const model::SpeciesLibrary& species,
+Report run(render::Renderer& renderer, const model::ElementSet& elements, const model::SpeciesLibrary& species,
            const Options& o, const std::function<void(const VariantResult&, const Row&)>& progress) {
     const auto start = Clock::now();
-    const auto& info = renderer.context().info();
+    const auto& info = renderer.caps();
     Report rep;
     rep.device = info.name;
     rep.driver = info.driver;

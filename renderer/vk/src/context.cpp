@@ -1,3 +1,5 @@
+// The headless Vulkan context: instance, device selection, device and queue, one-shot
+// submission, fault injection, debug names and validation messages (see context.h).
 #include "sylva/vk/context.h"
 
 #include <algorithm>
@@ -113,19 +115,37 @@ std::string driver_string(VkPhysicalDevice dev, const VkPhysicalDeviceProperties
     return s.str();
 }
 
+// A device feature Sylva enables when present, and the DeviceInfo flag that records it.
+struct FeatureUse {
+    VkBool32 VkPhysicalDeviceFeatures::*feature;
+    bool DeviceInfo::*recorded;
+};
+constexpr FeatureUse kFeatures[] = {
+    {&VkPhysicalDeviceFeatures::tessellationShader, &DeviceInfo::tessellation},
+    // gl_PrimitiveID in fragment shaders (the bark tile of a quad) needs the Geometry capability.
+    {&VkPhysicalDeviceFeatures::geometryShader, &DeviceInfo::geometry_shader},
+    {&VkPhysicalDeviceFeatures::pipelineStatisticsQuery, &DeviceInfo::pipeline_statistics},
+    {&VkPhysicalDeviceFeatures::multiDrawIndirect, &DeviceInfo::multi_draw_indirect},
+    {&VkPhysicalDeviceFeatures::fillModeNonSolid, &DeviceInfo::fill_mode_non_solid},
+    {&VkPhysicalDeviceFeatures::samplerAnisotropy, &DeviceInfo::anisotropy},
+};
+
 }  // namespace
 
 std::vector<std::string> Context::list_devices() {
     bool dbg = false;
-    VkInstance instance = make_instance(false, &dbg);
+    // The instance is destroyed however enumeration ends (it throws on a driver error).
+    struct Instance {
+        VkInstance handle;
+        ~Instance() { vkDestroyInstance(handle, nullptr); }
+    } instance{make_instance(false, &dbg)};
     std::vector<std::string> out;
-    const auto devs = physical_devices(instance);
+    const auto devs = physical_devices(instance.handle);
     for (std::size_t i = 0; i < devs.size(); ++i) {
         VkPhysicalDeviceProperties p;
         vkGetPhysicalDeviceProperties(devs[i], &p);
         out.push_back(std::to_string(i) + ": " + p.deviceName + " (" + type_name(p.deviceType) + ")");
     }
-    vkDestroyInstance(instance, nullptr);
     return out;
 }
 
@@ -154,6 +174,8 @@ std::unique_ptr<Context> Context::create(const ContextOptions& options) {
         mi.pfnUserCallback = &Context::on_message;
         mi.pUserData = ctx.get();
         check(create_messenger(ctx->instance_, &mi, nullptr, &ctx->messenger_), "vkCreateDebugUtilsMessengerEXT");
+        ctx->set_object_name_ = reinterpret_cast<PFN_vkSetDebugUtilsObjectNameEXT>(
+            vkGetInstanceProcAddr(ctx->instance_, "vkSetDebugUtilsObjectNameEXT"));
     }
 
     const auto devs = physical_devices(ctx->instance_);
@@ -193,10 +215,14 @@ std::unique_ptr<Context> Context::create(const ContextOptions& options) {
     info.type = type_name(props.deviceType);
     info.is_cpu = props.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU;
     info.api_version = props.apiVersion;
-    info.tessellation = features.tessellationShader;
-    info.pipeline_statistics = features.pipelineStatisticsQuery;
-    info.multi_draw_indirect = features.multiDrawIndirect;
-    info.anisotropy = features.samplerAnisotropy;
+    // The features Sylva enables where the device has them, and records in DeviceInfo: one
+    // list, so what is enabled and what is recorded cannot drift apart.
+    VkPhysicalDeviceFeatures enabled{};
+    for (const FeatureUse& f : kFeatures)
+        if (features.*f.feature) {
+            enabled.*f.feature = VK_TRUE;
+            info.*f.recorded = true;
+        }
     info.limits = props.limits;
     for (std::uint32_t h = 0; h < ctx->memory_.memoryHeapCount; ++h)
         if (ctx->memory_.memoryHeaps[h].flags & VK_MEMORY_HEAP_DEVICE_LOCAL_BIT)
@@ -219,14 +245,6 @@ std::unique_ptr<Context> Context::create(const ContextOptions& options) {
     qi.queueFamilyIndex = ctx->queue_family_;
     qi.queueCount = 1;
     qi.pQueuePriorities = &priority;
-    VkPhysicalDeviceFeatures enabled{};
-    enabled.tessellationShader = features.tessellationShader;
-    // gl_PrimitiveID in fragment shaders (the bark tile of a quad) needs the Geometry capability.
-    enabled.geometryShader = features.geometryShader;
-    enabled.pipelineStatisticsQuery = features.pipelineStatisticsQuery;
-    enabled.multiDrawIndirect = features.multiDrawIndirect;
-    enabled.fillModeNonSolid = features.fillModeNonSolid;
-    enabled.samplerAnisotropy = features.samplerAnisotropy;
     VkDeviceCreateInfo di{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
     di.queueCreateInfoCount = 1;
     di.pQueueCreateInfos = &qi;
@@ -264,7 +282,7 @@ std::uint32_t Context::memory_type(std::uint32_t type_bits, VkMemoryPropertyFlag
     throw VulkanError(VK_ERROR_OUT_OF_DEVICE_MEMORY, "no memory type with the required properties");
 }
 
-void Context::submit_and_wait(const std::function<void(VkCommandBuffer)>& record) {
+void Context::submit_and_wait(const std::function<void(CommandList&)>& record) {
     VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
     ai.commandPool = pool_;
     ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
@@ -280,7 +298,8 @@ void Context::submit_and_wait(const std::function<void(VkCommandBuffer)>& record
     VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
     bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     check(vkBeginCommandBuffer(cmd, &bi), "vkBeginCommandBuffer");
-    record(cmd);
+    CommandList list(cmd);
+    record(list);
     check(vkEndCommandBuffer(cmd), "vkEndCommandBuffer");
     VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
     si.commandBufferCount = 1;
@@ -316,6 +335,15 @@ VkResult Context::take_fault(FaultCall call) const {
     if (!fault_.compare_exchange_strong(armed, 0)) return VK_SUCCESS;  // taken by another call
     ++faults_fired_;
     return static_cast<VkResult>(static_cast<std::int32_t>(static_cast<std::uint32_t>(armed >> 32)));
+}
+
+void Context::set_name(VkObjectType type, std::uint64_t handle, const char* name) const {
+    if (!set_object_name_ || !name || handle == 0) return;
+    VkDebugUtilsObjectNameInfoEXT ni{VK_STRUCTURE_TYPE_DEBUG_UTILS_OBJECT_NAME_INFO_EXT};
+    ni.objectType = type;
+    ni.objectHandle = handle;
+    ni.pObjectName = name;
+    set_object_name_(device_, &ni);
 }
 
 std::vector<std::string> Context::validation_problems() const {

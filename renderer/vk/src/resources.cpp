@@ -1,3 +1,4 @@
+// Buffers, images, shader modules and layer views with their memory (see resources.h).
 #include "sylva/vk/resources.h"
 
 namespace sylva::vk {
@@ -16,13 +17,14 @@ VkDeviceMemory allocate(const Context& ctx, const VkMemoryRequirements& req, VkM
 }
 }  // namespace
 
-Buffer::Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, bool host_visible)
+Buffer::Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, bool host_visible, const char* name)
     : device_(ctx.device()), size_(size) {
     VkBufferCreateInfo bi{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
     bi.size = size;
     bi.usage = usage;
     bi.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
     check(vkCreateBuffer(device_, &bi, nullptr, &buffer_), "vkCreateBuffer");
+    ctx.set_name(VK_OBJECT_TYPE_BUFFER, buffer_, name);
     try {
         VkMemoryRequirements req;
         vkGetBufferMemoryRequirements(device_, buffer_, &req);
@@ -72,6 +74,7 @@ Image::Image(const Context& ctx, const ImageDesc& desc) : device_(ctx.device()),
     ii.usage = desc.usage;
     ii.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
     check(vkCreateImage(device_, &ii, nullptr, &image_), "vkCreateImage");
+    ctx.set_name(VK_OBJECT_TYPE_IMAGE, image_, desc.name);
     try {
         VkMemoryRequirements req;
         vkGetImageMemoryRequirements(device_, image_, &req);
@@ -83,6 +86,7 @@ Image::Image(const Context& ctx, const ImageDesc& desc) : device_(ctx.device()),
         vi.format = desc.format;
         vi.subresourceRange = {desc.aspect, 0, desc.mips, 0, desc.layers};
         check(vkCreateImageView(device_, &vi, nullptr, &view_), "vkCreateImageView");
+        ctx.set_name(VK_OBJECT_TYPE_IMAGE_VIEW, view_, desc.name);
     } catch (...) {
         release();
         throw;
@@ -121,6 +125,18 @@ Unique<VkShaderModule> create_shader_module(const Context& ctx, const std::uint3
     if (r == VK_SUCCESS) r = vkCreateShaderModule(ctx.device(), &ci, nullptr, &m);
     check(r, "vkCreateShaderModule");
     return {ctx.device(), m, vkDestroyShaderModule};
+}
+
+Unique<VkImageView> create_layer_view(const Context& ctx, const Image& image, std::uint32_t layer, const char* name) {
+    VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+    vi.image = image.get();
+    vi.viewType = VK_IMAGE_VIEW_TYPE_2D;
+    vi.format = image.desc().format;
+    vi.subresourceRange = {image.desc().aspect, 0, 1, layer, 1};
+    VkImageView view;
+    check(vkCreateImageView(ctx.device(), &vi, nullptr, &view), "vkCreateImageView");
+    ctx.set_name(VK_OBJECT_TYPE_IMAGE_VIEW, view, name);
+    return {ctx.device(), view, vkDestroyImageView};
 }
 
 }  // namespace sylva::vk

@@ -1,7 +1,7 @@
+// The render queue and its worker: planning on the caller's thread, the bounded queue,
+// deadlines, the renderer's creation and re-creation after device faults, and the
+// translation of failures into API errors (see render_service.h).
 #include "sylva/api/render_service.h"
-
-#include "sylva/vk/context.h"
-#include "sylva/vk/error.h"
 
 namespace sylva::api {
 
@@ -16,6 +16,7 @@ std::optional<Fault> parse_fault(const std::string& name) {
 RenderService::RenderService(const model::ElementSet& elements, const model::SpeciesLibrary& species,
                              RenderServiceOptions options)
     : elements_(elements), species_(species), options_(std::move(options)) {
+    if (!options_.factory) throw std::invalid_argument("RenderService needs a renderer factory");
     worker_ = std::thread([this] { run(); });
 }
 
@@ -36,15 +37,15 @@ bool RenderService::wait_until_started(std::chrono::milliseconds timeout) {
 
 std::string RenderService::device() const {
     std::lock_guard<std::mutex> lock(mutex_);
-    return device_;
+    return profile_ ? profile_->caps.name : std::string();
 }
 std::string RenderService::driver() const {
     std::lock_guard<std::mutex> lock(mutex_);
-    return driver_;
+    return profile_ ? profile_->caps.driver : std::string();
 }
 std::string RenderService::device_type() const {
     std::lock_guard<std::mutex> lock(mutex_);
-    return type_;
+    return profile_ ? profile_->caps.type : std::string();
 }
 
 bool RenderService::full() const {
@@ -62,90 +63,123 @@ render::CostBudget RenderService::budget() const {
     return budget_;
 }
 
-std::optional<std::future<RenderOutcome>> RenderService::submit(scene::SceneSpec spec, Deadline deadline, Fault fault) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (!ready() || stop_ || queue_.size() >= options_.queue) return std::nullopt;
-    Job job{std::move(spec), {}, options_.fault_injection ? fault : Fault::None, deadline, std::chrono::steady_clock::now(), {}};
-    auto future = job.promise.get_future();
-    queue_.push_back(std::move(job));
-    ++in_flight_;
-    cv_.notify_one();
-    return future;
-}
-
-std::optional<std::future<RenderOutcome>> RenderService::submit_task(Task task, Deadline deadline) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (!ready() || stop_ || queue_.size() >= options_.queue) return std::nullopt;
-    Job job{{}, std::move(task), Fault::None, deadline, std::chrono::steady_clock::now(), {}};
-    auto future = job.promise.get_future();
-    queue_.push_back(std::move(job));
-    ++in_flight_;
-    cv_.notify_one();
-    return future;
-}
-
-bool RenderService::create_device(std::unique_ptr<vk::Context>& ctx, std::unique_ptr<render::ForestRenderer>& renderer) {
-    renderer.reset();
-    ctx.reset();
-    try {
-        ctx = vk::Context::create({options_.device, options_.validation});
-        if (shader_fault_pending_) {
-            // The renderer about to be built loads its shaders: the first module fails.
-            shader_fault_pending_ = false;
-            ctx->inject_fault(vk::FaultCall::CreateShaderModule, VK_ERROR_INVALID_SHADER_NV);
-        }
-        renderer = std::make_unique<render::ForestRenderer>(*ctx, elements_, species_, options_.bark, options_.foliage);
-        renderer->prepare_bark();
-        std::lock_guard<std::mutex> lock(mutex_);
-        device_ = ctx->info().name;
-        driver_ = ctx->info().driver;
-        type_ = ctx->info().type;
-        budget_ = render::default_budget(ctx->info(), options_.deadline_s);
-        start_error_.clear();
-        return true;
-    } catch (const std::exception& e) {
-        const bool injected = ctx && ctx->faults_fired() > 0;
-        renderer.reset();
-        ctx.reset();
-        std::lock_guard<std::mutex> lock(mutex_);
-        start_error_ = std::string(e.what()) + (injected ? " [injected fault]" : "");
-        return false;
-    }
-}
-
 std::string RenderService::start_error() const {
     std::lock_guard<std::mutex> lock(mutex_);
     return start_error_;
 }
 
-namespace {
+std::optional<ApiError> RenderService::plan(const scene::SceneSpec& spec, render::ScenePlan& out) const {
+    std::shared_ptr<const render::DeviceProfile> profile;
+    render::CostBudget budget;
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        profile = profile_;
+        budget = budget_;
+    }
+    if (!profile) return ApiError{503, "not_ready", "the render worker is not ready", ""};
+    try {
+        out = render::plan_scene(*profile, elements_, species_, spec, render::BarkDiagnostic::None,
+                                 options_.admission ? &budget : nullptr);
+    } catch (const render::OverBudget& e) {
+        const auto& i = e.issues().front();
+        return ApiError{422, "over_budget", i.message, i.field};
+    } catch (const scene::SceneError& e) {
+        const auto& i = e.issues().front();
+        return ApiError{422, "invalid_scene", i.message, i.field};
+    } catch (const std::bad_alloc&) {
+        return ApiError{503, "out_of_memory", "a host allocation failed; the request was dropped", ""};
+    }
+    return std::nullopt;
+}
 
-// Arms a job's fault on the device, at the call where the job's work will meet it.
-void arm(vk::Context& ctx, Fault fault) {
-    switch (fault) {
-        case Fault::DeviceLost: ctx.inject_fault(vk::FaultCall::QueueSubmit, VK_ERROR_DEVICE_LOST); break;
-        case Fault::DeviceMemory: ctx.inject_fault(vk::FaultCall::AllocateMemory, VK_ERROR_OUT_OF_DEVICE_MEMORY); break;
-        case Fault::HostMemory: ctx.inject_fault(vk::FaultCall::QueueSubmit, VK_ERROR_OUT_OF_HOST_MEMORY); break;
-        case Fault::ShaderLoad: ctx.inject_fault(vk::FaultCall::QueueSubmit, VK_ERROR_DEVICE_LOST); break;
-        case Fault::None: break;
+std::optional<std::future<RenderOutcome>> RenderService::enqueue(Job job) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!ready() || stop_ || queue_.size() >= options_.queue) return std::nullopt;
+    job.queued = std::chrono::steady_clock::now();
+    auto future = job.promise.get_future();
+    queue_.push_back(std::move(job));
+    ++in_flight_;
+    cv_.notify_one();
+    return future;
+}
+
+std::optional<std::future<RenderOutcome>> RenderService::submit(render::ScenePlan plan, Deadline deadline, Fault fault) {
+    Job job;
+    job.plan = std::move(plan);
+    job.fault = options_.fault_injection ? fault : Fault::None;
+    job.deadline = deadline;
+    return enqueue(std::move(job));
+}
+
+std::optional<std::future<RenderOutcome>> RenderService::submit_task(Task task, Deadline deadline) {
+    Job job;
+    job.task = std::move(task);
+    job.deadline = deadline;
+    return enqueue(std::move(job));
+}
+
+bool RenderService::create_renderer(std::unique_ptr<render::Renderer>& renderer) {
+    renderer.reset();
+    render::RendererOptions ro = options_.renderer;
+    ro.fail_shader_load = shader_fault_pending_;
+    shader_fault_pending_ = false;
+    try {
+        renderer = options_.factory(ro);
+        auto profile = std::make_shared<const render::DeviceProfile>(render::profile_of(*renderer));
+        std::lock_guard<std::mutex> lock(mutex_);
+        budget_ = render::default_budget(profile->caps, options_.deadline_s);
+        profile_ = std::move(profile);
+        start_error_.clear();
+        return true;
+    } catch (const std::exception& e) {
+        renderer.reset();
+        std::lock_guard<std::mutex> lock(mutex_);
+        start_error_ = e.what();
+        return false;
     }
 }
 
-const char* error_code(VkResult r) {
-    switch (r) {
-        case VK_ERROR_DEVICE_LOST: return "device_lost";
-        case VK_ERROR_OUT_OF_DEVICE_MEMORY: return "device_out_of_memory";
-        case VK_ERROR_OUT_OF_HOST_MEMORY: return "out_of_memory";
-        default: return "device_error";
+RenderOutcome RenderService::execute(render::Renderer& renderer, Job& job) {
+    RenderOutcome out;
+    const std::uint64_t fired = renderer.faults_fired();
+    try {
+        renderer.arm_fault(job.fault);
+        if (job.fault == Fault::ShaderLoad) shader_fault_pending_ = true;
+        if (job.task) job.task(renderer, elements_, species_);
+        else out.result = render::render_plan(renderer, elements_, std::move(job.plan));
+        if (renderer.fault_armed()) {
+            // The job made no such call: say so rather than let the fault wait for the
+            // next job.
+            renderer.clear_fault();
+            shader_fault_pending_ = false;
+            out.result = {};
+            out.error = ApiError{500, "fault_not_met", "the injected fault's call was not made by this request", ""};
+        }
+    } catch (const render::OverBudget& e) {
+        const auto& i = e.issues().front();
+        out.error = ApiError{422, "over_budget", i.message, i.field};
+    } catch (const scene::SceneError& e) {
+        const auto& i = e.issues().front();
+        out.error = ApiError{422, "invalid_scene", i.message, i.field};
+    } catch (const render::DeviceError& e) {
+        // Any device error leaves the device in doubt (a frame's state half updated):
+        // re-create it.
+        device_down_ = true;
+        const bool injected = renderer.faults_fired() > fired;
+        out.error = ApiError{503, render::to_string(e.kind()),
+                             std::string(e.what()) + (injected ? " [injected fault]" : "") + "; the device is being re-created", ""};
+    } catch (const std::bad_alloc&) {
+        out.error = ApiError{503, "out_of_memory", "a host allocation failed; the request was dropped", ""};
+    } catch (const std::exception& e) {
+        out.error = ApiError{500, "internal", e.what(), ""};
     }
+    renderer.clear_fault();
+    return out;
 }
-
-}  // namespace
 
 void RenderService::run() {
-    std::unique_ptr<vk::Context> ctx;
-    std::unique_ptr<render::ForestRenderer> renderer;
-    if (create_device(ctx, renderer)) started_ = true;
+    std::unique_ptr<render::Renderer> renderer;
+    if (create_renderer(renderer)) started_ = true;
     else failed_ = true;
     started_cv_.notify_all();
 
@@ -157,7 +191,7 @@ void RenderService::run() {
             cv_.wait_for(lock, std::chrono::duration<double>(options_.recovery_delay_s), [&] { return stop_; });
             if (stop_) break;
             lock.unlock();
-            if (create_device(ctx, renderer)) {
+            if (create_renderer(renderer)) {
                 ++recoveries_;
                 device_down_ = false;
             }
@@ -172,49 +206,14 @@ void RenderService::run() {
         }
         RenderOutcome out;
         const auto now = std::chrono::steady_clock::now();
-        out.queue_ms = std::chrono::duration<double, std::milli>(now - job.queued).count();
         if (!renderer) {
             out.error = ApiError{503, "device_unavailable", "the render device is not available: " + start_error(), ""};
         } else if (now > job.deadline) {
             out.error = ApiError{503, "deadline_exceeded", "the request waited past its deadline in the render queue", ""};
         } else {
-            const std::uint64_t fired = ctx->faults_fired();
-            try {
-                arm(*ctx, job.fault);
-                if (job.fault == Fault::ShaderLoad) shader_fault_pending_ = true;
-                const render::CostBudget budget = this->budget();
-                if (job.task) job.task(*renderer, elements_, species_);
-                else
-                    out.result = render::render_scene(*renderer, elements_, species_, job.spec, render::BarkDiagnostic::None,
-                                                      options_.admission ? &budget : nullptr);
-                if (ctx->fault_armed()) {
-                    // The job made no such call: say so rather than let the fault wait for
-                    // the next job.
-                    ctx->clear_fault();
-                    shader_fault_pending_ = false;
-                    out.result = {};
-                    out.error = ApiError{500, "fault_not_met", "the injected fault's call was not made by this request", ""};
-                }
-            } catch (const render::OverBudget& e) {
-                const auto& i = e.issues().front();
-                out.error = ApiError{422, "over_budget", i.message, i.field};
-            } catch (const scene::SceneError& e) {
-                const auto& i = e.issues().front();
-                out.error = ApiError{422, "invalid_scene", i.message, i.field};
-            } catch (const vk::VulkanError& e) {
-                // Any device error leaves the device in doubt (a frame's state half
-                // updated): re-create it.
-                device_down_ = true;
-                const bool injected = ctx->faults_fired() > fired;
-                out.error = ApiError{503, error_code(e.result()),
-                                     std::string(e.what()) + (injected ? " [injected fault]" : "") + "; the device is being re-created", ""};
-            } catch (const std::bad_alloc&) {
-                out.error = ApiError{503, "out_of_memory", "a host allocation failed; the request was dropped", ""};
-            } catch (const std::exception& e) {
-                out.error = ApiError{500, "internal", e.what(), ""};
-            }
-            ctx->clear_fault();
+            out = execute(*renderer, job);
         }
+        out.queue_ms = std::chrono::duration<double, std::milli>(now - job.queued).count();
         --in_flight_;
         job.promise.set_value(std::move(out));
     }

@@ -23,7 +23,7 @@
 
 #include "sylva/model/element_set.h"
 #include "sylva/model/rule_set.h"
-#include "sylva/render/forest_renderer.h"
+#include "sylva/frame/renderer.h"
 #include "sylva/scene/scene.h"
 
 namespace sylva::bench {
@@ -94,7 +94,7 @@ struct Report {
 };
 
 // Runs the benchmark on `renderer`. `progress` (may be empty) is called after each row.
-Report run(render::ForestRenderer& renderer, const model::ElementSet& elements, const model::SpeciesLibrary& species,
+Report run(render::Renderer& renderer, const model::ElementSet& elements, const model::SpeciesLibrary& species,
            const Options& options, const std::function<void(const VariantResult&, const Row&)>& progress = {});
 
 // The report as JSON (schema/benchmark.schema.json), a markdown table (with the paper's

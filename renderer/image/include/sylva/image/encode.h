@@ -1,9 +1,12 @@
 #pragma once
+// Encoding frames in memory (PNG 8-bit sRGB, EXR half RGBA + Z + id, animated GIF) and
+// loading the image assets (bark exemplars into Wang-tile libraries, the foliage) with
+// OpenImageIO. No Vulkan: frames arrive as render::RenderedImage.
 #include <cstdint>
 #include <string>
 #include <vector>
 
-#include "sylva/render/forest_renderer.h"
+#include "sylva/frame/rendered_image.h"
 
 namespace sylva::image {
 

@@ -12,6 +12,7 @@
 
 #include <vulkan/vulkan.h>
 
+#include "sylva/vk/commands.h"
 #include "sylva/vk/error.h"
 
 namespace sylva::vk {
@@ -22,9 +23,12 @@ struct DeviceInfo {
     std::string type;       // "cpu", "discrete-gpu", ...
     std::uint32_t api_version = 0;
     bool is_cpu = false;
+    // Optional features, enabled on the device when present (context.cpp's kFeatures).
     bool tessellation = false;
+    bool geometry_shader = false;  // gl_PrimitiveID in fragment shaders
     bool pipeline_statistics = false;
     bool multi_draw_indirect = false;
+    bool fill_mode_non_solid = false;
     bool anisotropy = false;
     VkPhysicalDeviceLimits limits{};
     std::uint64_t heap_bytes = 0;  // largest device-local heap
@@ -68,7 +72,15 @@ public:
     std::uint32_t memory_type(std::uint32_t type_bits, VkMemoryPropertyFlags props) const;
 
     // Records with `record` into a fresh primary command buffer, submits it and waits.
-    void submit_and_wait(const std::function<void(VkCommandBuffer)>& record);
+    void submit_and_wait(const std::function<void(CommandList&)>& record);
+
+    // Names a Vulkan object for validation messages and debuggers (VK_EXT_debug_utils,
+    // enabled with validation; otherwise nothing is done).
+    void set_name(VkObjectType type, std::uint64_t handle, const char* name) const;
+    template <class T>
+    void set_name(VkObjectType type, T handle, const char* name) const {
+        set_name(type, reinterpret_cast<std::uint64_t>(handle), name);
+    }
 
     // Fault injection (tests): arms `result` for the next `call` (one at a time; arming
     // again replaces it). The call is not made; its caller sees `result` as from the
@@ -92,6 +104,7 @@ private:
                                                      void* user);
     VkInstance instance_ = VK_NULL_HANDLE;
     VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
+    PFN_vkSetDebugUtilsObjectNameEXT set_object_name_ = nullptr;
     VkPhysicalDevice physical_ = VK_NULL_HANDLE;
     VkDevice device_ = VK_NULL_HANDLE;
     VkQueue queue_ = VK_NULL_HANDLE;

@@ -1,6 +1,8 @@
 #pragma once
-// Move-only owners of Vulkan objects. Each frees its object (and memory) on destruction;
-// the caller makes sure the GPU is done with it (Sylva waits on a fence per frame).
+// Move-only owners of Vulkan objects: Unique (any device-owned handle), Buffer and Image
+// (with their memory and view), shader modules and layer views. Each frees its object on
+// destruction; the caller makes sure the GPU is done with it (Sylva waits on a fence per
+// frame). Every object carries a debug name.
 #include <cstdint>
 #include <utility>
 
@@ -48,7 +50,8 @@ class Buffer {
 public:
     Buffer() = default;
     // host_visible: mapped, coherent memory (uploads, readback); else device-local.
-    Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, bool host_visible);
+    // `name` labels the buffer in validation messages.
+    Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, bool host_visible, const char* name = "buffer");
     ~Buffer();
     Buffer(Buffer&& o) noexcept { *this = std::move(o); }
     Buffer& operator=(Buffer&& o) noexcept;
@@ -78,6 +81,7 @@ struct ImageDesc {
     std::uint32_t mips = 1;
     std::uint32_t layers = 1;
     bool array = false;  // view as a 2D array (texture arrays)
+    const char* name = "image";  // in validation messages
 };
 
 class Image {
@@ -104,5 +108,8 @@ private:
 };
 
 Unique<VkShaderModule> create_shader_module(const Context& ctx, const std::uint32_t* code, std::size_t bytes);
+
+// A 2D view of one layer of mip 0 of `image` (a render target of one array layer).
+Unique<VkImageView> create_layer_view(const Context& ctx, const Image& image, std::uint32_t layer, const char* name);
 
 }  // namespace sylva::vk

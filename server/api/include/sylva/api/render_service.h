@@ -1,7 +1,12 @@
 #pragma once
-// One render worker owns the Vulkan device. HTTP threads submit validated scenes into a
-// bounded queue and wait for the frame; a full queue refuses at once, and a job whose
-// deadline passed while it waited is dropped, not rendered.
+// One render worker owns the renderer (the device). HTTP threads plan a scene first —
+// everything that can refuse it (schema-valid but unknown bark, a tessellation level over
+// the device's limit, too many instances, the cost over budget) is decided then, from the
+// device's profile known since start-up — and only then submit the plan into a bounded
+// queue and wait for the frames; a full queue refuses at once, and a job whose deadline
+// passed while it waited is dropped, not rendered. The renderer comes from a
+// render::RendererFactory (Vulkan in the service, a fake in tests), which the worker calls
+// again to re-create the device after a fault.
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -15,12 +20,11 @@
 #include <thread>
 
 #include "sylva/api/errors.h"
+#include "sylva/frame/renderer.h"
+#include "sylva/frame/scene_plan.h"
 #include "sylva/model/element_set.h"
 #include "sylva/model/rule_set.h"
-#include "sylva/render/render_scene.h"
 #include "sylva/scene/scene.h"
-#include "sylva/texture/bark_library.h"
-#include "sylva/vk/context.h"
 
 namespace sylva::api {
 
@@ -33,35 +37,32 @@ struct RenderOutcome {
 };
 
 // Faults a test can inject into one job (RenderServiceOptions::fault_injection), armed in
-// the Vulkan layer (vk::Context::inject_fault) so the job meets them at the call itself:
-// the device lost at the frame's vkQueueSubmit, device memory exhausted at the job's next
-// vkAllocateMemory (a new image size allocates targets), host memory exhausted at
-// vkQueueSubmit, and the device lost at submit with a shader module that then fails to
-// load when the device is re-created. A fault the job never meets answers 500
-// fault_not_met.
-enum class Fault { None, DeviceLost, DeviceMemory, HostMemory, ShaderLoad };
+// the renderer (render::Renderer::arm_fault) so the job meets them at the call itself: the
+// device lost at the frame's submit, device memory exhausted at the job's next allocation
+// (a new image size allocates targets), host memory exhausted at submit, and the device
+// lost at submit with a shader module that then fails to load when the device is
+// re-created. A fault the job never meets answers 500 fault_not_met.
+using Fault = render::Fault;
 std::optional<Fault> parse_fault(const std::string& name);  // device_lost, device_memory, host_memory, shader_load
 
 struct RenderServiceOptions {
-    std::string device;        // as vk::ContextOptions::device
+    render::RendererFactory factory;  // required
+    render::RendererOptions renderer; // device and validation the factory is asked for
     std::size_t queue = 8;     // jobs waiting (the one being rendered not counted)
-    bool validation = false;
-    const texture::BarkLibrary* bark = nullptr;  // outlives the service
-    const model::Foliage* foliage = nullptr;     // outlives the service
     bool fault_injection = false;  // honour submit()'s fault (tests only)
     // After a device fault the worker re-creates the device (and renderer) this long after
     // the failed job, and again after each failed try; not ready meanwhile.
     double recovery_delay_s = 1.0;
     // Admission by cost (render::admit): requests over the device's budget get 422. The
-    // work budget is half of this deadline.
+    // work budget is a third of this deadline.
     bool admission = true;
     double deadline_s = 60.0;
 };
 
 class RenderService {
 public:
-    // Starts the worker, which creates the Vulkan context and warms every pipeline before
-    // ready() turns true. The assets must outlive the service.
+    // Starts the worker, which makes the renderer (warming every pipeline) before ready()
+    // turns true. The assets must outlive the service.
     RenderService(const model::ElementSet& elements, const model::SpeciesLibrary& species, RenderServiceOptions options);
     ~RenderService();  // finishes queued jobs, then stops the worker
     RenderService(const RenderService&) = delete;
@@ -79,12 +80,16 @@ public:
     std::string driver() const;
     std::string device_type() const;
 
+    // Plans `spec` on the calling thread against the device's profile: the error that
+    // refuses it (422 invalid_scene or over_budget naming the field, 503 not_ready before
+    // the first device is up, 503 out_of_memory), else nullopt and `plan` is filled.
+    std::optional<ApiError> plan(const scene::SceneSpec& spec, render::ScenePlan& plan) const;
     // nullopt when the queue is full (or the service drains or is not ready).
-    std::optional<std::future<RenderOutcome>> submit(scene::SceneSpec spec, Deadline deadline, Fault fault = Fault::None);
+    std::optional<std::future<RenderOutcome>> submit(render::ScenePlan plan, Deadline deadline, Fault fault = Fault::None);
     // Any other work on the device (the benchmark) as one job of the same queue: `task`
     // runs on the worker with the renderer and the assets; what it throws becomes the
     // outcome's error as for a render. The outcome's result stays empty.
-    using Task = std::function<void(render::ForestRenderer&, const model::ElementSet&, const model::SpeciesLibrary&)>;
+    using Task = std::function<void(render::Renderer&, const model::ElementSet&, const model::SpeciesLibrary&)>;
     std::optional<std::future<RenderOutcome>> submit_task(Task task, Deadline deadline);
     bool full() const;
     std::size_t queue_depth() const;
@@ -94,15 +99,17 @@ public:
 
 private:
     struct Job {
-        scene::SceneSpec spec;
-        Task task;  // set: run it instead of rendering spec
+        render::ScenePlan plan;
+        Task task;  // set: run it instead of rendering the plan
         Fault fault = Fault::None;
         Deadline deadline;
         std::chrono::steady_clock::time_point queued;
         std::promise<RenderOutcome> promise;
     };
     void run();
-    bool create_device(std::unique_ptr<vk::Context>& ctx, std::unique_ptr<render::ForestRenderer>& renderer);
+    bool create_renderer(std::unique_ptr<render::Renderer>& renderer);
+    std::optional<std::future<RenderOutcome>> enqueue(Job job);
+    RenderOutcome execute(render::Renderer& renderer, Job& job);
 
     const model::ElementSet& elements_;
     const model::SpeciesLibrary& species_;
@@ -116,9 +123,9 @@ private:
     bool shader_fault_pending_ = false;  // worker thread only
     std::atomic<std::size_t> recoveries_{0};
     render::CostBudget budget_;
+    std::shared_ptr<const render::DeviceProfile> profile_;  // of the current renderer
     std::atomic<std::size_t> in_flight_{0};
     std::string start_error_;
-    std::string device_, driver_, type_;
     std::thread worker_;
 };
 

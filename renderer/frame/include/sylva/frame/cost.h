@@ -7,7 +7,8 @@
 
 #include "sylva/model/element_set.h"
 #include "sylva/model/frame_instances.h"
-#include "sylva/render/forest_renderer.h"
+#include "sylva/frame/device_caps.h"
+#include "sylva/frame/frame_params.h"
 #include "sylva/scene/scene.h"
 
 namespace sylva::render {
@@ -39,7 +40,7 @@ struct CostBudget {
 // work (the estimate is of a quiet machine; a third leaves room for a busy one). Rates:
 // lavapipe about 3 M primitives/s and 60 M shaded pixels/s (measured on 2 cores, see
 // docs/benchmark.md); GPUs 300× and 100× that.
-CostBudget default_budget(const vk::DeviceInfo& device, double deadline_s);
+CostBudget default_budget(const DeviceCaps& device, double deadline_s);
 
 CostEstimate estimate_cost(const model::ElementSet& elements, const model::FrameInstances& frame, const FrameParams& params,
                            std::uint32_t frames, std::uint32_t leaf_triangles, const CostBudget& rates);

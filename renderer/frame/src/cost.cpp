@@ -1,4 +1,6 @@
-#include "sylva/render/cost.h"
+// Admission by cost: the device budget, the cost estimate of a frame and the admission
+// check (see cost.h).
+#include "sylva/frame/cost.h"
 
 #include <cstdio>
 #include <string>
@@ -15,7 +17,7 @@ std::string fmt(const char* f, double v) {
 
 }  // namespace
 
-CostBudget default_budget(const vk::DeviceInfo& device, double deadline_s) {
+CostBudget default_budget(const DeviceCaps& device, double deadline_s) {
     CostBudget b;
     b.device_bytes = device.heap_bytes / 4 * 3;
     b.work_ms = deadline_s * 1000.0 / 3.0;

@@ -1,0 +1,45 @@
+#pragma once
+// What the renderer's policy needs to know of a device, without Vulkan: its names, whether
+// it is a CPU, its optional features and the limits requests are checked against. The
+// Vulkan renderer fills it from the physical device; a fake renderer (tests) makes one up.
+// Device policy (pure functions of these caps, unit-tested without a device): the default
+// tessellation and element level of detail.
+#include <cstdint>
+#include <string>
+
+#include "sylva/model/tessellation.h"
+
+namespace sylva::render {
+
+struct DeviceCaps {
+    std::string name;
+    std::string driver;      // driver name and version as the driver reports them
+    std::string type;        // "cpu", "discrete-gpu", ...
+    bool is_cpu = false;
+    bool tessellation = false;
+    std::uint32_t max_tessellation_level = 1;  // maxTessellationGenerationLevel (1 without tessellation)
+    bool pipeline_statistics = false;
+    bool timestamps = false;
+    bool anisotropy = false;
+    float max_anisotropy = 1.0f;
+    std::uint64_t heap_bytes = 0;  // largest device-local heap
+};
+
+// Element level of detail and culling of a frame (FrameParams::lod; model::LodView).
+struct LodPolicy {
+    float coarse_px = 0.0f;
+    float cull_px = 0.0f;
+    bool frustum = true;
+};
+
+// The device's default tessellation: tessellation is costly on lavapipe (about 2·L² more
+// triangles a quad, a few million triangles a second), so CPU devices get a low level and a
+// short reach. Max level within the device limit; 1 (off) without tessellation.
+model::TessellationParams default_tessellation(const DeviceCaps& device);
+
+// The device's default element LOD: thin elements cost lavapipe as much as thick ones
+// (geometry, not fill, is its wall), so CPU devices switch to the coarse mesh and cull
+// sooner than GPUs.
+LodPolicy default_lod(const DeviceCaps& device);
+
+}  // namespace sylva::render

@@ -1,0 +1,78 @@
+#pragma once
+// What one frame is asked to draw (FrameParams), the documented limits every renderer
+// enforces, and the level-of-detail view a frame's culling uses. No Vulkan.
+#include <cstdint>
+
+#include <glm/glm.hpp>
+
+#include "sylva/frame/device_caps.h"
+#include "sylva/model/frame_instances.h"
+#include "sylva/model/tessellation.h"
+#include "sylva/scene/forest_builder.h"
+#include "sylva/scene/scene.h"
+
+namespace sylva::render {
+
+// Largest frame: both sides ≤ 4096 (schema). At 4096² the targets and readback buffers take
+// about 0.6 GiB (1 sample) or 1 GiB (4× MSAA), within lavapipe's 2 GiB heap.
+inline constexpr std::uint32_t kMaxImageSide = 4096;
+// One storage buffer of instances must fit maxStorageBufferRange (128 MiB on lavapipe):
+// 64-byte records, so 2 097 152 element instances per frame.
+inline constexpr std::size_t kMaxInstancesPerFrame = (128u << 20) / sizeof(model::InstanceData);
+// The joint palette likewise: 32-byte joint poses, 4 194 304 joints per frame.
+inline constexpr std::size_t kMaxJointsPerFrame = (128u << 20) / sizeof(model::JointPose);
+// Leaf clouds likewise: 32-byte records, 4 194 304 a frame.
+inline constexpr std::size_t kMaxCloudsPerFrame = (128u << 20) / sizeof(model::FoliageData);
+// Impostor textures: 16 to 1024 texels a side.
+inline constexpr std::uint32_t kMinImpostorSize = 16, kMaxImpostorSize = 1024;
+
+// Diagnostics of the bark, for measuring its seams (tests/render): RandomTiles gives every
+// quad edge a colour of its own (the two quads at an edge disagree, as with unmatched
+// tiles); QuadIds writes each quad's identity as flat colour instead of shading; Albedo
+// writes the bark texels unlit; RandomAlbedo both.
+enum class BarkDiagnostic : std::uint32_t { None = 0, RandomTiles = 1, QuadIds = 2, Albedo = 3, RandomAlbedo = 4 };
+
+struct FrameParams {
+    scene::CameraMatrices camera;
+    scene::SceneSpec::Light light;
+    std::uint32_t width = 1280;
+    std::uint32_t height = 720;
+    std::uint32_t msaa = 1;
+    scene::Batching batching = scene::Batching::Instanced;
+    float far_m = 2000.0f;
+    // Near instances (FrameInstances::near_ranges) go through the tessellation pipeline
+    // with these parameters; far ones through the plain one.
+    bool tessellate = false;
+    model::TessellationParams tess;
+    // Element level of detail and culling (model::LodView; see lod_view()).
+    using Lod = LodPolicy;
+    Lod lod;
+    // Bark: the tile configuration (an index into the renderer's BarkCatalogue::configs)
+    // and, when ≥ 0, one exemplar for every species instead of each species' own. See
+    // resolve_bark().
+    int bark_config = 0;
+    int bark_exemplar = -1;
+    BarkDiagnostic bark_diagnostic = BarkDiagnostic::None;
+    // Foliage (method §6). Impostors are baked each frame along `impostor_directions` view
+    // directions (1: the camera's central direction, as the method; 9: a 3×3 grid across
+    // the view, each cloud taking the nearest) × 4 yaw variants, `impostor_size` texels a side.
+    scene::FoliageMode foliage = scene::FoliageMode::Impostor;
+    std::uint32_t impostor_directions = 9;
+    std::uint32_t impostor_size = 128;
+    // Copy the frame back into RenderedImage (off in a benchmark's steady-state loop: the
+    // image then stays on the device and render() returns an empty image).
+    bool readback = true;
+    // The depth and tree-id outputs (EXR, tests; 1 sample only). Without them a frame
+    // writes one colour target instead of three.
+    bool aux = true;
+};
+
+// What FrameInstances::cull needs from the frame: camera, frustum planes, focal length in
+// pixels, tessellation reach (when tessellating) and the LOD thresholds.
+model::LodView lod_view(const FrameParams& params);
+
+// The limits of FrameParams and of the frame's instance counts every renderer enforces;
+// throws std::invalid_argument naming the limit. `bark_configs`: configurations loaded.
+void check_frame_limits(const model::FrameInstances& frame, const FrameParams& params, std::size_t bark_configs);
+
+}  // namespace sylva::render

@@ -1,0 +1,46 @@
+#pragma once
+// What a frame gives back: the image (linear half-float RGBA, and with one sample the view
+// distance and tree id of every pixel) and the frame's statistics. No Vulkan: the encoders
+// (sylva_image), the benchmark and the service use these without the device.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace sylva::render {
+
+struct RenderedImage {
+    std::uint32_t width = 0;
+    std::uint32_t height = 0;
+    std::vector<std::uint16_t> rgba_half;  // linear RGBA, half floats, row 0 at the top
+    bool has_aux = false;                  // depth and id (only with 1 sample)
+    std::vector<float> depth;              // view distance, metres; +inf where nothing was hit
+    std::vector<std::uint32_t> id;         // tree index + 1; 0 for ground and sky
+};
+
+struct FrameStats {
+    std::string device;
+    std::string driver;
+    std::string batching;       // "instanced" or "per_element"
+    std::uint32_t draw_calls = 0;
+    std::uint64_t instances = 0;
+    std::uint64_t triangles = 0;       // of the plain pipeline (CPU count) + tessellated primitives
+    std::uint64_t tessellated_instances = 0;
+    std::uint64_t patches = 0;         // quads sent through the tessellation pipeline
+    std::uint64_t primitives = 0;      // primitives the element draws produced
+    bool primitives_measured = false;  // from pipeline statistics queries, else a CPU count
+    std::uint64_t mesh_bytes = 0;      // vertex + index buffers of the element meshes
+    double upload_ms = 0.0;
+    double gpu_ms = 0.0;        // submit to fence (record included)
+    double record_ms = 0.0;     // recording the command buffer (CPU)
+    double wait_ms = 0.0;       // submit and fence wait (CPU wall)
+    double device_ms = -1.0;    // the frame's commands on the device (timestamp queries); −1 unsupported
+    double bake_device_ms = -1.0;  // of which the impostor bake
+    double readback_ms = 0.0;
+    std::uint64_t foliage_clouds = 0;     // leaf clouds drawn
+    std::uint64_t foliage_triangles = 0;  // of the clouds in the frame (impostors: 2 a cloud)
+    std::uint32_t impostor_layers = 0;    // impostor textures baked this frame
+    std::uint64_t coarse_instances = 0;   // drawn with the coarse mesh
+    std::uint64_t culled_instances = 0;   // outside the frustum or below the cull size
+};
+
+}  // namespace sylva::render

@@ -1,0 +1,78 @@
+#pragma once
+// The renderer interface: what the scene planner, the benchmark and the render service ask
+// of a device — its caps and loaded bark, one frame drawn, bark prepared, faults armed (the
+// service's fault injection). render::ForestRenderer (sylva_render, Vulkan) implements it;
+// tests implement it without a device. A RendererFactory makes one (the service re-creates
+// its renderer after a device fault).
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "sylva/frame/device_caps.h"
+#include "sylva/frame/frame_params.h"
+#include "sylva/frame/rendered_image.h"
+#include "sylva/texture/wang_tiles.h"
+
+namespace sylva::render {
+
+// The bark a renderer has loaded: exemplar names and tile configurations, in the order
+// FrameParams::bark_exemplar and bark_config index them.
+struct BarkCatalogue {
+    std::vector<std::string> exemplars;
+    std::vector<texture::WangParams> configs;
+};
+
+// A device failure, as the renderer's callers see it (the Vulkan result stays in the
+// message). Any of these leaves the device in doubt: its owner re-creates it.
+enum class DeviceErrorKind { DeviceLost, OutOfDeviceMemory, OutOfHostMemory, Other };
+const char* to_string(DeviceErrorKind kind);  // "device_lost", "device_out_of_memory", "out_of_memory", "device_error"
+
+class DeviceError : public std::runtime_error {
+public:
+    DeviceError(DeviceErrorKind kind, const std::string& what) : std::runtime_error(what), kind_(kind) {}
+    DeviceErrorKind kind() const { return kind_; }
+
+private:
+    DeviceErrorKind kind_;
+};
+
+// Faults a test can arm for the renderer's next matching call (the service's
+// X-Sylva-Fault): the device lost at the next submit, device memory exhausted at the next
+// allocation, host memory exhausted at the next submit. A renderer being created can be
+// told to fail its first shader module (RendererOptions::fail_shader_load).
+enum class Fault { None, DeviceLost, DeviceMemory, HostMemory, ShaderLoad };
+
+class Renderer {
+public:
+    virtual ~Renderer() = default;
+    virtual const DeviceCaps& caps() const = 0;
+    virtual const BarkCatalogue& bark() const = 0;
+    // Triangles of the leaf-cloud mesh (0 without foliage).
+    virtual std::uint32_t leaf_triangles() const = 0;
+    // Draws one frame (and reads it back unless params.readback is false). Throws
+    // DeviceError, or std::invalid_argument for frames over the documented limits.
+    virtual RenderedImage render(const model::FrameInstances& frame, const FrameParams& params, FrameStats& stats) = 0;
+    // Uploads every bark configuration now (a server does at start-up).
+    virtual void prepare_bark() = 0;
+    // Fault injection: arms `fault` (DeviceLost, DeviceMemory or HostMemory) for the next
+    // matching call; armed() tells whether it is still waiting, fired() how many have met
+    // their call since the renderer was made.
+    virtual void arm_fault(Fault fault) = 0;
+    virtual void clear_fault() = 0;
+    virtual bool fault_armed() const = 0;
+    virtual std::uint64_t faults_fired() const = 0;
+};
+
+struct RendererOptions {
+    std::string device;        // name substring or index; empty: $SYLVA_DEVICE, else a GPU, else lavapipe
+    bool validation = false;   // Vulkan validation layers
+    bool fail_shader_load = false;  // fault injection: the renderer's first shader module fails
+};
+
+// Makes a renderer (warm, bark prepared); throws what the device's creation throws.
+using RendererFactory = std::function<std::unique_ptr<Renderer>(const RendererOptions&)>;
+
+}  // namespace sylva::render

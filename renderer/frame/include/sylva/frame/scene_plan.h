@@ -1,0 +1,83 @@
+#pragma once
+// The whole way from a scene to its frames, in two halves. plan_scene() does everything
+// that can refuse a request — grows the forest, resolves the frame parameters against the
+// device's caps and loaded bark, poses and culls the first frame, estimates the cost and
+// admits it — without touching the device, so the service runs it before a job is queued
+// (nothing that can be refused waits in the queue). render_plan() draws the frames on a
+// Renderer. render_scene() is both, for the CLI and tests.
+#include <cstdint>
+#include <vector>
+
+#include "sylva/frame/cost.h"
+#include "sylva/frame/renderer.h"
+#include "sylva/model/element_set.h"
+#include "sylva/model/rule_set.h"
+#include "sylva/scene/forest_builder.h"
+#include "sylva/scene/scene.h"
+
+namespace sylva::render {
+
+// What planning needs of a device, as values (copied once a renderer is up; the planner
+// runs on other threads than the renderer's).
+struct DeviceProfile {
+    DeviceCaps caps;
+    BarkCatalogue bark;
+    std::uint32_t leaf_triangles = 0;
+};
+DeviceProfile profile_of(const Renderer& renderer);
+
+struct SceneTimings {
+    double grow_ms = 0.0;  // planting, growth and rest poses (once)
+    double pose_ms = 0.0;  // FrameInstances::pose, summed over the frames
+    double frame_ms = 0.0; // pose + upload + draw, mean over the frames
+};
+
+struct SceneResult {
+    std::vector<RenderedImage> frames;  // output.frames of them, at time + i / fps
+    const RenderedImage& image() const { return frames.front(); }
+    FrameStats stats;  // of the last frame (timings: the last frame's)
+    SceneTimings timings;
+    std::uint32_t trees = 0;
+    std::uint64_t elements = 0;
+    CostEstimate cost;  // estimated after the first frame's pose and LOD, before drawing
+};
+
+// A scene resolved, admitted and ready to draw: the forest, the frame parameters (camera
+// included), the first frame posed and culled, its cost.
+struct ScenePlan {
+    scene::SceneSpec spec;
+    scene::Forest forest;
+    FrameParams params;
+    model::FrameInstances first_frame;
+    CostEstimate cost;
+    double grow_ms = 0.0;
+    double first_pose_ms = 0.0;
+};
+
+// The scene's `bark` choice as FrameParams fields; throws scene::SceneError naming the
+// field when the exemplar or the tile configuration is not loaded.
+void resolve_bark(const BarkCatalogue& bark, const scene::SceneSpec::Bark& choice, FrameParams& params);
+
+// The frame parameters of a scene (size, light, batching, tessellation over the device's
+// defaults, bark, foliage); the camera is set per forest. Throws scene::SceneError for a
+// tessellation level over the device's limit or bark that is not loaded.
+FrameParams frame_params(const DeviceProfile& device, const scene::SceneSpec& spec);
+inline FrameParams frame_params(const Renderer& renderer, const scene::SceneSpec& spec) {
+    return frame_params(profile_of(renderer), spec);
+}
+
+// Throws scene::SceneError (unknown species, area too small, too many instances, bark or
+// tessellation the device does not have), OverBudget (the cost over `budget`, when given).
+ScenePlan plan_scene(const DeviceProfile& device, const model::ElementSet& elements, const model::SpeciesLibrary& species,
+                     const scene::SceneSpec& spec, BarkDiagnostic bark_diagnostic = BarkDiagnostic::None,
+                     const CostBudget* budget = nullptr);
+
+// Draws a plan's frames. Throws what Renderer::render throws.
+SceneResult render_plan(Renderer& renderer, const model::ElementSet& elements, ScenePlan plan);
+
+// plan_scene + render_plan.
+SceneResult render_scene(Renderer& renderer, const model::ElementSet& elements, const model::SpeciesLibrary& species,
+                         const scene::SceneSpec& spec, BarkDiagnostic bark_diagnostic = BarkDiagnostic::None,
+                         const CostBudget* budget = nullptr);
+
+}  // namespace sylva::render

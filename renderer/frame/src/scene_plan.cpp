@@ -1,0 +1,154 @@
+// Scene planning (forest, frame parameters, first frame, cost, admission) and drawing a
+// plan's frames over the Renderer interface; see scene_plan.h.
+#include "sylva/frame/scene_plan.h"
+
+#include <algorithm>
+#include <chrono>
+
+namespace sylva::render {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+model::PoseInput pose_input(const scene::Forest& forest, const scene::SceneSpec& spec) {
+    model::PoseInput input{forest.trees, forest.placements, forest.rest, {}, spec.time};
+    input.wind.direction = spec.wind.direction;
+    input.wind.strength = spec.wind.strength;
+    input.wind.gustiness = spec.wind.gustiness;
+    input.wind.turbulence = spec.wind.turbulence;
+    return input;
+}
+}  // namespace
+
+DeviceProfile profile_of(const Renderer& renderer) {
+    return {renderer.caps(), renderer.bark(), renderer.leaf_triangles()};
+}
+
+void resolve_bark(const BarkCatalogue& cat, const scene::SceneSpec::Bark& bark, FrameParams& p) {
+    p.bark_config = 0;
+    p.bark_exemplar = -1;
+    if (!bark.exemplar.empty()) {
+        const auto it = std::find(cat.exemplars.begin(), cat.exemplars.end(), bark.exemplar);
+        if (it == cat.exemplars.end()) {
+            std::string known;
+            for (const auto& n : cat.exemplars) known += (known.empty() ? "" : ", ") + n;
+            throw scene::SceneError("/bark/exemplar", "unknown bark exemplar '" + bark.exemplar + "' (loaded: " +
+                                                          (known.empty() ? "none" : known) + ")");
+        }
+        p.bark_exemplar = static_cast<int>(it - cat.exemplars.begin());
+    }
+    if (bark.tile_size == 0 && bark.edge_colours == 0) return;
+    if (cat.configs.empty())
+        throw scene::SceneError(bark.tile_size ? "/bark/tile_size" : "/bark/edge_colors", "no bark tiles are loaded");
+    const int size = bark.tile_size ? bark.tile_size : cat.configs[0].tile_size;
+    const int colours = bark.edge_colours ? bark.edge_colours : cat.configs[0].colours;
+    for (std::size_t i = 0; i < cat.configs.size(); ++i)
+        if (cat.configs[i].tile_size == size && cat.configs[i].colours == colours) {
+            p.bark_config = static_cast<int>(i);
+            return;
+        }
+    std::string known;
+    for (const auto& c : cat.configs)
+        known += (known.empty() ? "" : ", ") + std::to_string(c.tile_size) + " px × " + std::to_string(c.colours);
+    throw scene::SceneError(bark.tile_size ? "/bark/tile_size" : "/bark/edge_colors",
+                            "no bark tiles of " + std::to_string(size) + " px with " + std::to_string(colours) +
+                                " edge colours are loaded (loaded: " + known + ")");
+}
+
+FrameParams frame_params(const DeviceProfile& device, const scene::SceneSpec& spec) {
+    const DeviceCaps& caps = device.caps;
+    FrameParams p;
+    p.light = spec.light;
+    p.width = spec.image.width;
+    p.height = spec.image.height;
+    p.msaa = spec.image.msaa;
+    p.batching = spec.batching;
+    p.far_m = spec.camera.far_m;
+    // Tessellation: the device's defaults, overridden field by field by the scene.
+    p.tess = default_tessellation(caps);
+    const auto& st = spec.tessellation;
+    if (st.max_level >= 0.0f) {
+        const std::uint32_t limit = caps.tessellation ? caps.max_tessellation_level : 1u;
+        if (st.max_level > static_cast<float>(limit))
+            throw scene::SceneError("/quality/tessellation/max_level", "must be at most " + std::to_string(limit) + " on " +
+                                                                           caps.name + ", got " + std::to_string(st.max_level));
+        p.tess.max_level = st.max_level;
+    }
+    p.tess.alpha = st.alpha;
+    if (st.full_detail_distance >= 0.0f) p.tess.full_detail_distance = st.full_detail_distance;
+    if (st.half_distance >= 0.0f) p.tess.half_distance = st.half_distance;
+    if (st.lod_distance >= 0.0f) p.tess.lod_distance = st.lod_distance;
+    p.tessellate = p.tess.max_level > 1.0f;
+    p.lod = default_lod(caps);
+    if (spec.lod.coarse_px >= 0.0f) p.lod.coarse_px = spec.lod.coarse_px;
+    if (spec.lod.cull_px >= 0.0f) p.lod.cull_px = spec.lod.cull_px;
+    p.lod.frustum = spec.lod.frustum_cull;
+    resolve_bark(device.bark, spec.bark, p);
+    p.foliage = spec.foliage;
+    p.aux = spec.need_aux;
+    return p;
+}
+
+ScenePlan plan_scene(const DeviceProfile& device, const model::ElementSet& elements, const model::SpeciesLibrary& species,
+                     const scene::SceneSpec& spec, BarkDiagnostic bark_diagnostic, const CostBudget* budget) {
+    ScenePlan plan;
+    plan.spec = spec;
+    auto t0 = Clock::now();
+    plan.forest = scene::build_forest(spec, elements, species);
+    plan.grow_ms = ms_since(t0);
+    const scene::Forest& forest = plan.forest;
+    if (forest.elements > kMaxInstancesPerFrame || forest.joints > kMaxJointsPerFrame)
+        throw scene::SceneError("/forest/trees", "the forest has " + std::to_string(forest.elements) + " elements and " +
+                                                     std::to_string(forest.joints) + " joints, more than the " +
+                                                     std::to_string(kMaxInstancesPerFrame) + " and " +
+                                                     std::to_string(kMaxJointsPerFrame) + " one frame can draw; plant fewer trees");
+    plan.params = frame_params(device, spec);
+    plan.params.bark_diagnostic = bark_diagnostic;
+    // The first frame: posed, the camera framing its forest (it stays put for the later
+    // frames), culled, and its cost estimated before anything is drawn.
+    t0 = Clock::now();
+    plan.first_frame.pose(elements, pose_input(forest, spec));
+    plan.first_pose_ms = ms_since(t0);
+    plan.params.camera = scene::resolve_camera(spec, plan.first_frame.bounds_min(), plan.first_frame.bounds_max());
+    plan.first_frame.cull(elements, lod_view(plan.params));
+    const CostBudget rates = budget ? *budget : default_budget(device.caps, 60.0);
+    plan.cost = estimate_cost(elements, plan.first_frame, plan.params, spec.frames, device.leaf_triangles, rates);
+    if (budget) admit(plan.cost, *budget, device.caps.name);
+    return plan;
+}
+
+SceneResult render_plan(Renderer& renderer, const model::ElementSet& elements, ScenePlan plan) {
+    SceneResult out;
+    const scene::SceneSpec& spec = plan.spec;
+    out.timings.grow_ms = plan.grow_ms;
+    out.cost = plan.cost;
+    model::PoseInput input = pose_input(plan.forest, spec);
+    model::FrameInstances& frame = plan.first_frame;
+    out.frames.reserve(spec.frames);
+    double frame_ms = 0.0;
+    for (std::uint32_t i = 0; i < spec.frames; ++i) {
+        double pose_ms = plan.first_pose_ms;
+        if (i > 0) {
+            input.time = spec.time + static_cast<float>(i) / spec.fps;
+            const auto t0 = Clock::now();
+            frame.pose(elements, input);
+            pose_ms = ms_since(t0);
+            frame.cull(elements, lod_view(plan.params));
+        }
+        out.timings.pose_ms += pose_ms;
+        out.frames.push_back(renderer.render(frame, plan.params, out.stats));
+        frame_ms += pose_ms + out.stats.upload_ms + out.stats.gpu_ms;
+    }
+    out.timings.frame_ms = frame_ms / spec.frames;
+    out.trees = frame.trees();
+    out.elements = plan.forest.elements;
+    return out;
+}
+
+SceneResult render_scene(Renderer& renderer, const model::ElementSet& elements, const model::SpeciesLibrary& species,
+                         const scene::SceneSpec& spec, BarkDiagnostic bark_diagnostic, const CostBudget* budget) {
+    return render_plan(renderer, elements, plan_scene(profile_of(renderer), elements, species, spec, bark_diagnostic, budget));
+}
+
+}  // namespace sylva::render

@@ -1,0 +1,51 @@
+#pragma once
+// The bark on the device (method §5): per tile configuration (tile size × edge colours) the
+// Wang tiles of every exemplar as one sRGB texture array with CPU-filtered mipmaps, and the
+// descriptor set (set 1) that binds it. Configurations go up on first use or all at once
+// (prepare_all). Without a bark library one white layer, and the shaders use the species
+// colour alone.
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "sylva/frame/renderer.h"
+#include "sylva/model/rule_set.h"
+#include "sylva/texture/bark_library.h"
+#include "sylva/vk/descriptors.h"
+#include "sylva/vk/resources.h"
+#include "sylva/vk/sampler.h"
+
+namespace sylva::render {
+
+class BarkTextures {
+public:
+    struct Array {
+        vk::Image image;
+        glm::uvec4 params{2, 2, 0, 0};  // edge colours, variants, enabled
+        std::uint32_t layers_per_set = 0;
+        VkDescriptorSet set = VK_NULL_HANDLE;
+    };
+    // `library` may be null; else it outlives this. Every species' exemplar must be in it
+    // (std::invalid_argument otherwise).
+    BarkTextures(vk::Context& ctx, vk::SamplerCache& samplers, VkDescriptorSetLayout layout, const texture::BarkLibrary* library,
+                 const model::SpeciesLibrary& species);
+    const Array& ensure(std::size_t config);  // uploads it on first use
+    void prepare_all();
+    std::size_t configs() const { return arrays_.size(); }
+    const BarkCatalogue& catalogue() const { return catalogue_; }
+    // Per species: its exemplar's index in the library.
+    const std::vector<int>& species_exemplar() const { return species_exemplar_; }
+
+private:
+    vk::Context& ctx_;
+    VkDescriptorSetLayout layout_;
+    VkSampler sampler_ = VK_NULL_HANDLE;
+    vk::DescriptorPool pool_;
+    std::vector<Array> arrays_;
+    const texture::BarkLibrary* library_ = nullptr;
+    BarkCatalogue catalogue_;
+    std::vector<int> species_exemplar_;
+};
+
+}  // namespace sylva::render

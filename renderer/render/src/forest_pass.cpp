@@ -1,0 +1,94 @@
+// Recording of the forest pass (see forest_pass.h).
+#include "forest_pass.h"
+
+#include <limits>
+
+namespace sylva::render {
+
+vk::RenderPassDesc ForestPass::attachments(gpu::Config c) {
+    using vk::AttachmentRole;
+    using vk::Use;
+    vk::RenderPassDesc d;
+    const Use colour_use = c.resolves() ? Use::None : Use::TransferSrc;  // with MSAA the resolve target is read
+    d.attachments.push_back({AttachmentRole::Colour, gpu::kColourFormat, c.samples, colour_use, colour_use});
+    if (c.aux) {
+        d.attachments.push_back({AttachmentRole::Colour, gpu::kDistanceFormat, c.samples, Use::TransferSrc, Use::TransferSrc});
+        d.attachments.push_back({AttachmentRole::Colour, gpu::kIdFormat, c.samples, Use::TransferSrc, Use::TransferSrc});
+    }
+    d.attachments.push_back({AttachmentRole::Depth, gpu::kDepthFormat, c.samples, Use::None, Use::None});
+    if (c.resolves()) d.attachments.push_back({AttachmentRole::Resolve, gpu::kColourFormat, 1, Use::TransferSrc, Use::TransferSrc});
+    return d;
+}
+
+void ForestPass::record(vk::CommandList& cmd, const ForestPipelines& pipes, const RenderTargets& t, const ElementMeshes& meshes,
+                        const FoliageResources& foliage, const ForestPassInputs& in) {
+    const gpu::Config config = t.config;
+    VkClearValue clears[5]{};
+    std::uint32_t n = 0;
+    clears[n++].color = {{0.0f, 0.0f, 0.0f, 1.0f}};
+    if (config.aux) {
+        clears[n++].color.float32[0] = std::numeric_limits<float>::infinity();
+        clears[n++].color.uint32[0] = 0;
+    }
+    clears[n++].depthStencil = {1.0f, 0};
+    if (config.resolves()) clears[n++].color = {{0.0f, 0.0f, 0.0f, 1.0f}};
+    cmd.begin_render_pass(pipes.pass, t.framebuffer.get(), t.width, t.height, clears, n);
+    cmd.bind_sets(in.layout, in.sets, in.set_count);
+    // The sky last, shaded only where nothing else is (fill is what a frame of few trees
+    // costs on lavapipe). The ground stays first: drawn after the trees it crashes lavapipe
+    // 22.3's rasterizer thread (reproduced; not understood).
+    cmd.bind_pipeline(pipes.ground.get());
+    cmd.draw(6, 1);
+    cmd.bind_vertex_buffer(meshes.vertices.get());
+    cmd.bind_index_buffer(meshes.indices.get());
+    if (in.statistics) in.statistics->begin(cmd);
+    auto draw = [&](const std::vector<model::ElementRange>& ranges, DrawLod lod) {
+        for (std::size_t e = 0; e < ranges.size() && e < meshes.ranges.size(); ++e) {
+            const auto& r = ranges[e];
+            const auto& mesh = meshes.ranges[e];
+            if (!r.count) continue;
+            const bool patches = lod == DrawLod::Patches;
+            const std::uint32_t count = index_count(mesh, lod);
+            const std::uint32_t first = first_index(mesh, lod);
+            if (!count) continue;
+            // Coarse triangles are not quad halves: their bark tile is that of quad id/2,
+            // which at a few pixels across shows only the tiles' mean colour.
+            const gpu::BarkDrawConstants bark{meshes.quad_base[e], patches ? 1u : 2u};
+            cmd.push_constants(in.layout, VK_SHADER_STAGE_FRAGMENT_BIT, SYLVA_PUSH_BARK_OFFSET, sizeof bark, &bark);
+            if (in.batching == scene::Batching::Instanced) {
+                cmd.draw_indexed(count, r.count, first, mesh.vertex_offset, r.first);
+            } else {
+                for (std::uint32_t i = 0; i < r.count; ++i) cmd.draw_indexed(count, 1, first, mesh.vertex_offset, r.first + i);
+            }
+        }
+    };
+    const model::FrameInstances& frame = *in.frame;
+    cmd.bind_pipeline(pipes.branch.get());
+    draw(frame.far_ranges(), DrawLod::Full);
+    if (!in.tessellate) draw(frame.near_ranges(), DrawLod::Full);
+    draw(frame.coarse_ranges(), DrawLod::Coarse);
+    if (in.tessellate) {
+        cmd.bind_pipeline(pipes.branch_tess.get());
+        cmd.push_constants(in.layout, VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT | VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT,
+                           SYLVA_PUSH_TESSELLATION_OFFSET, sizeof in.tess, &in.tess);
+        draw(frame.near_ranges(), DrawLod::Patches);
+    }
+    if (in.statistics) in.statistics->end(cmd);
+    const auto cloud_count = static_cast<std::uint32_t>(frame.foliage().size());
+    if (in.leaves && !in.impostors) {
+        // The reference: the leaf-cloud mesh at every anchor, one instanced draw.
+        cmd.bind_pipeline(pipes.leaves.get());
+        cmd.bind_vertex_buffer(foliage.vertices.get());
+        cmd.bind_index_buffer(foliage.indices.get());
+        cmd.draw_indexed(foliage.index_count, cloud_count, 0, 0, 0);
+    } else if (in.impostors) {
+        // One camera-facing quad a cloud, one draw.
+        cmd.bind_pipeline(pipes.impostor.get());
+        cmd.draw(6, cloud_count);
+    }
+    cmd.bind_pipeline(pipes.sky.get());
+    cmd.draw(3, 1);
+    cmd.end_render_pass();
+}
+
+}  // namespace sylva::render

@@ -1,0 +1,87 @@
+// Frame uniforms, growable per-frame buffers and set 0 (see frame_resources.h).
+#include "frame_resources.h"
+
+#include <algorithm>
+
+namespace sylva::render {
+
+FrameResources::FrameResources(const vk::Context& ctx, VkDescriptorSetLayout layout, const vk::Buffer& quads) : ctx_(ctx) {
+    pool_ = vk::DescriptorPool(ctx, 1, {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}, {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4}}, "frame set");
+    set_ = pool_.allocate(layout, "set 0: frame");
+    uniforms_ = vk::Buffer(ctx, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true, "frame uniforms");
+    ensure(1024, 4096, 256);
+    vk::write_buffers(ctx, set_, {{SYLVA_BINDING_QUADS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, quads.get(), VK_WHOLE_SIZE}});
+}
+
+void FrameResources::ensure(std::size_t instance_count, std::size_t joint_count, std::size_t cloud_count) {
+    auto grow = [&](vk::Buffer& buf, std::size_t count, std::size_t stride, std::size_t cap_count, const char* name) {
+        const VkDeviceSize need = std::max<std::size_t>(count, 1) * stride;
+        if (buf.get() && buf.size() >= need) return false;
+        VkDeviceSize cap = buf.get() ? buf.size() : 0;
+        while (cap < need) cap = std::max<VkDeviceSize>(cap * 2, 64 * 1024);
+        cap = std::min<VkDeviceSize>(cap, cap_count * stride);
+        buf = vk::Buffer(ctx_, cap, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true, name);
+        return true;
+    };
+    const bool a = grow(instances_, instance_count, sizeof(model::InstanceData), kMaxInstancesPerFrame, "instances");
+    const bool b = grow(palette_, joint_count, sizeof(model::JointPose), kMaxJointsPerFrame, "joint palette");
+    const bool c = grow(clouds_, cloud_count, sizeof(model::FoliageData), kMaxCloudsPerFrame, "leaf clouds");
+    if (!a && !b && !c) return;
+    vk::write_buffers(ctx_, set_,
+                      {{SYLVA_BINDING_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, uniforms_.get(), sizeof(gpu::FrameUniforms)},
+                       {SYLVA_BINDING_INSTANCES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, instances_.get(), VK_WHOLE_SIZE},
+                       {SYLVA_BINDING_PALETTE, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, palette_.get(), VK_WHOLE_SIZE},
+                       {SYLVA_BINDING_CLOUDS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, clouds_.get(), VK_WHOLE_SIZE}});
+}
+
+void FrameResources::upload(const model::FrameInstances& frame, bool clouds) {
+    const auto& inst = frame.instances();
+    const auto& pal = frame.palette();
+    if (!inst.empty()) std::memcpy(instances_.mapped(), inst.data(), inst.size() * sizeof(model::InstanceData));
+    if (!pal.empty()) std::memcpy(palette_.mapped(), pal.data(), pal.size() * sizeof(model::JointPose));
+    if (clouds) std::memcpy(clouds_.mapped(), frame.foliage().data(), frame.foliage().size() * sizeof(model::FoliageData));
+}
+
+BakeKey FrameResources::write_uniforms(const FrameParams& p, const UniformInputs& in) {
+    gpu::FrameUniforms u{};
+    u.view_proj = p.camera.proj * p.camera.view;
+    u.inv_view_proj = glm::inverse(u.view_proj);
+    u.camera_pos = glm::vec4(p.camera.position, 1.0f);
+    u.sun_dir = glm::vec4(p.light.sun_direction, p.light.sun_intensity);
+    u.sun_colour = glm::vec4(p.light.sun_colour, 0.0f);
+    u.sky_colour = glm::vec4(p.light.sky_colour, p.light.ambient);
+    u.horizon_colour = glm::vec4(p.light.horizon_colour, p.light.haze);
+    u.ground = glm::vec4(p.light.ground_colour, p.far_m * 0.9f);
+    // Bark: the scene's configuration, and per species the first layer of its exemplar
+    // (or of the scene's exemplar for every species).
+    const std::vector<int>& exemplars = *in.species_exemplar;
+    for (std::size_t i = 0; i < gpu::kMaxSpecies; ++i) {
+        const int ex = p.bark_exemplar >= 0 ? p.bark_exemplar : (i < exemplars.size() ? exemplars[i] : 0);
+        u.bark[i] = glm::vec4(glm::vec3(in.bark_tint[i]), static_cast<float>(std::uint32_t(std::max(ex, 0)) * in.bark_layers_per_set));
+    }
+    u.bark_params = in.bark_params;
+    u.bark_params.w = static_cast<std::uint32_t>(p.bark_diagnostic);
+    for (std::size_t i = 0; i < gpu::kMaxSpecies; ++i) u.leaf[i] = in.leaf_colour[i];
+    // Impostor bake directions: the camera's central direction, or the directions through
+    // a 3×3 grid of points across the view (NDC ±2/3 and 0).
+    const std::uint32_t dirs = p.impostor_directions == 1 ? 1u : gpu::kMaxImpostorDirections;
+    for (std::uint32_t i = 0; i < dirs; ++i) {
+        const glm::vec2 ndc = dirs == 1 ? glm::vec2(0.0f) : glm::vec2(float(i % 3) - 1.0f, float(i / 3) - 1.0f) * (2.0f / 3.0f);
+        const glm::vec4 far_point = u.inv_view_proj * glm::vec4(ndc, 1.0f, 1.0f);
+        u.impostor_dirs[i] = glm::vec4(glm::normalize(glm::vec3(far_point) / far_point.w - p.camera.position), 0.0f);
+    }
+    u.impostor_params = glm::uvec4(dirs, model::kFoliageYawVariants, p.foliage == scene::FoliageMode::Billboard ? 1u : 0u, 0u);
+    u.cloud = glm::vec4(in.cloud_radius, 0.0f, 0.0f, 0.0f);
+    BakeKey key;
+    std::memset(&key, 0, sizeof key);
+    for (std::size_t i = 0; i < gpu::kMaxImpostorDirections; ++i) key.dirs[i] = u.impostor_dirs[i];
+    key.sun_dir = u.sun_dir;
+    key.sun_colour = u.sun_colour;
+    key.sky_colour = u.sky_colour;
+    key.ground = u.ground;
+    key.params = glm::uvec4(u.impostor_params.x, u.impostor_params.y, in.impostor_size, in.impostor_layers);
+    std::memcpy(uniforms_.mapped(), &u, sizeof u);
+    return key;
+}
+
+}  // namespace sylva::render

@@ -1,0 +1,55 @@
+#pragma once
+// Per-frame resources: the frame uniforms (FrameUniforms), the host-visible instance,
+// joint-palette and leaf-cloud buffers (grown by doubling, capped at one storage buffer's
+// range; never shrunk, so a steady stream of frames allocates nothing), and set 0 that
+// binds them with the element quads. Also what the last impostor bake depended on.
+#include <array>
+#include <cstdint>
+#include <cstring>
+
+#include <glm/glm.hpp>
+
+#include "gpu_types.h"
+#include "sylva/frame/frame_params.h"
+#include "sylva/vk/descriptors.h"
+#include "sylva/vk/resources.h"
+
+namespace sylva::render {
+
+// What a bake depends on (directions, light, layers): the bake is redone only when the
+// view direction or the light changes (method §6), not for every frame.
+struct BakeKey {
+    glm::vec4 dirs[gpu::kMaxImpostorDirections];
+    glm::vec4 sun_dir, sun_colour, sky_colour, ground;
+    glm::uvec4 params;
+    bool operator==(const BakeKey& o) const { return std::memcmp(this, &o, sizeof *this) == 0; }
+};
+
+// The per-species and per-frame values write_uniforms() needs beyond FrameParams.
+struct UniformInputs {
+    std::array<glm::vec4, gpu::kMaxSpecies> bark_tint{}, leaf_colour{};
+    const std::vector<int>* species_exemplar = nullptr;  // per species: its exemplar
+    glm::uvec4 bark_params{};                            // of the frame's bark configuration
+    std::uint32_t bark_layers_per_set = 0;
+    float cloud_radius = 1.0f;
+    std::uint32_t impostor_size = 0, impostor_layers = 0;
+};
+
+class FrameResources {
+public:
+    FrameResources(const vk::Context& ctx, VkDescriptorSetLayout layout, const vk::Buffer& quads);
+    // Grows the buffers for this many records and re-points set 0 when one was re-made.
+    void ensure(std::size_t instances, std::size_t joints, std::size_t clouds);
+    void upload(const model::FrameInstances& frame, bool clouds);
+    // Writes the frame uniforms; returns the bake key of this frame.
+    BakeKey write_uniforms(const FrameParams& params, const UniformInputs& in);
+    VkDescriptorSet set() const { return set_; }
+
+private:
+    const vk::Context& ctx_;
+    vk::DescriptorPool pool_;
+    VkDescriptorSet set_ = VK_NULL_HANDLE;
+    vk::Buffer uniforms_, instances_, palette_, clouds_;
+};
+
+}  // namespace sylva::render

@@ -1,0 +1,96 @@
+#pragma once
+// The renderer's GPU-side data layouts: target formats, the std140/std430 mirrors of the
+// shader structs, vertex formats, push constants, and the render-target configurations.
+// Binding numbers, push-constant offsets and array limits come from
+// shaders/include/shared.h, which the shaders include too; the static_asserts below tie
+// the C++ sizes to them.
+#include <cstddef>
+#include <cstdint>
+
+#include <glm/glm.hpp>
+#include <glm/gtc/type_precision.hpp>
+#include <vulkan/vulkan.h>
+
+#include "shaders/include/shared.h"
+
+namespace sylva::render::gpu {
+
+inline constexpr VkFormat kColourFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
+inline constexpr VkFormat kDistanceFormat = VK_FORMAT_R32_SFLOAT;
+inline constexpr VkFormat kIdFormat = VK_FORMAT_R32_UINT;
+inline constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
+// The impostor bake (method §6): directions × yaw variants layers of RGBA16F (lit colour,
+// alpha the depth offset along the direction in cloud radii; 4 where no leaf is).
+inline constexpr VkFormat kImpostorFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
+inline constexpr std::uint32_t kMaxImpostorDirections = SYLVA_MAX_IMPOSTOR_DIRECTIONS;
+inline constexpr std::uint32_t kMaxSpecies = SYLVA_MAX_SPECIES;
+
+// std140 mirror of shaders/include/frame.glsl.
+struct FrameUniforms {
+    glm::mat4 view_proj;
+    glm::mat4 inv_view_proj;
+    glm::vec4 camera_pos;
+    glm::vec4 sun_dir;
+    glm::vec4 sun_colour;
+    glm::vec4 sky_colour;
+    glm::vec4 horizon_colour;
+    glm::vec4 ground;
+    glm::vec4 bark[kMaxSpecies];  // rgb tint, w first texture layer of the species' exemplar
+    glm::uvec4 bark_params;       // x edge colours, y variants, z enabled, w BarkDiagnostic
+    glm::vec4 leaf[kMaxSpecies];  // per species: rgb leaf colour
+    glm::vec4 impostor_dirs[kMaxImpostorDirections];
+    glm::uvec4 impostor_params;  // x directions, y yaw variants, z flat billboards
+    glm::vec4 cloud;             // x leaf cloud radius
+};
+static_assert(sizeof(FrameUniforms) == 2 * 64 + 6 * 16 + kMaxSpecies * 16 + 16 + kMaxSpecies * 16 + kMaxImpostorDirections * 16 + 32,
+              "FrameUniforms must match frame.glsl's std140 layout");
+
+// Per quad of every element mesh (shaders/include/bark.glsl): edge identities S, E, N, W
+// and the quad's polygon type and base UV.
+struct QuadData {
+    glm::uvec4 edges;
+    glm::vec4 base;  // u, v of corner a; z polygon type
+};
+static_assert(sizeof(QuadData) == 32);
+
+struct Vertex {
+    glm::vec3 position;
+    glm::vec3 normal;
+    glm::vec2 uv;
+    glm::u16vec4 joints;
+    glm::vec4 weights;
+};
+
+struct LeafVertex {
+    glm::vec3 position;
+    glm::vec3 normal;
+    glm::vec2 uv;
+};
+static_assert(offsetof(LeafVertex, position) == offsetof(Vertex, position) && offsetof(LeafVertex, normal) == offsetof(Vertex, normal) &&
+              offsetof(LeafVertex, uv) == offsetof(Vertex, uv));
+
+// Push constants of the tessellation stages (shaders/include/tessellation.glsl).
+struct TessellationConstants {
+    float max_level, alpha, full_detail_distance, half_distance, lod_distance;
+};
+static_assert(sizeof(TessellationConstants) == SYLVA_PUSH_TESSELLATION_SIZE);
+static_assert(SYLVA_PUSH_TESSELLATION_OFFSET + SYLVA_PUSH_TESSELLATION_SIZE <= SYLVA_PUSH_BARK_OFFSET);
+// The bark draw: first quad of the element, primitives a quad.
+struct BarkDrawConstants {
+    std::uint32_t quad_base, prims_per_quad;
+};
+static_assert(sizeof(BarkDrawConstants) == SYLVA_PUSH_BARK_SIZE);
+static_assert(SYLVA_PUSH_BARK_OFFSET + SYLVA_PUSH_BARK_SIZE <= SYLVA_PUSH_BAKE_OFFSET);
+
+// Two render-target configurations: one sample with the depth and id outputs (what EXR
+// needs), or 4× MSAA colour only (resolved); and one sample colour only.
+struct Config {
+    std::uint32_t samples = 1;
+    bool aux = true;  // the depth and id outputs (1 sample only)
+    bool resolves() const { return samples > 1; }
+    std::uint32_t colour_attachments() const { return aux ? 3u : 1u; }
+    bool operator<(const Config& o) const { return samples != o.samples ? samples < o.samples : aux < o.aux; }
+    bool operator==(const Config& o) const { return samples == o.samples && aux == o.aux; }
+};
+
+}  // namespace sylva::render::gpu

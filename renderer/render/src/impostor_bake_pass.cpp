@@ -1,0 +1,32 @@
+// Recording of the impostor bake (see impostor_bake_pass.h).
+#include "impostor_bake_pass.h"
+
+#include "gpu_types.h"
+
+namespace sylva::render {
+
+vk::RenderPassDesc ImpostorBakePass::attachments() {
+    using vk::AttachmentRole;
+    using vk::Use;
+    return {{{AttachmentRole::Colour, gpu::kImpostorFormat, 1, Use::Sampled, Use::Sampled},
+             {AttachmentRole::Depth, gpu::kDepthFormat, 1, Use::None, Use::None}}};
+}
+
+void ImpostorBakePass::record(vk::CommandList& cmd, VkRenderPass pass, const FoliageResources& f, std::uint32_t layers, VkPipeline pipeline,
+                              VkPipelineLayout layout, const VkDescriptorSet* sets, std::uint32_t set_count) {
+    VkClearValue clears[2]{};
+    clears[0].color = {{0.0f, 0.0f, 0.0f, 4.0f}};  // alpha 4: no leaf
+    clears[1].depthStencil = {1.0f, 0};
+    for (std::uint32_t l = 0; l < layers; ++l) {
+        cmd.begin_render_pass(pass, f.impostor_framebuffers[l].get(), f.impostor_size, f.impostor_size, clears, 2);
+        cmd.bind_pipeline(pipeline);
+        cmd.bind_sets(layout, sets, set_count);
+        cmd.push_constants(layout, VK_SHADER_STAGE_VERTEX_BIT, SYLVA_PUSH_BAKE_OFFSET, SYLVA_PUSH_BAKE_SIZE, &l);
+        cmd.bind_vertex_buffer(f.vertices.get());
+        cmd.bind_index_buffer(f.indices.get());
+        cmd.draw_indexed(f.index_count, 1, 0, 0, 0);
+        cmd.end_render_pass();
+    }
+}
+
+}  // namespace sylva::render

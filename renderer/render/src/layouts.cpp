@@ -1,0 +1,36 @@
+// Descriptor set layouts and the shared pipeline layout (see layouts.h).
+#include "layouts.h"
+
+#include "gpu_types.h"
+#include "sylva/vk/descriptors.h"
+
+namespace sylva::render {
+
+Layouts::Layouts(const vk::Context& ctx) {
+    constexpr VkShaderStageFlags all = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT |
+                                       VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT | VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT;
+    frame = vk::create_set_layout(ctx,
+                                  {{SYLVA_BINDING_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, all},
+                                   {SYLVA_BINDING_INSTANCES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT},
+                                   {SYLVA_BINDING_PALETTE, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT},
+                                   {SYLVA_BINDING_QUADS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT},
+                                   {SYLVA_BINDING_CLOUDS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT}},
+                                  "set 0: frame");
+    bark = vk::create_set_layout(
+        ctx, {{SYLVA_BINDING_BARK_TILES, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT}}, "set 1: bark");
+    foliage = vk::create_set_layout(
+        ctx,
+        {{SYLVA_BINDING_LEAF_TEXTURE, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT},
+         {SYLVA_BINDING_IMPOSTORS, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT}},
+        "set 2: foliage");
+    static_assert(SYLVA_SET_FRAME == 0 && SYLVA_SET_BARK == 1 && SYLVA_SET_FOLIAGE == 2, "sets are bound in this order");
+    pipeline = vk::create_pipeline_layout(
+        ctx, {frame.get(), bark.get(), foliage.get()},
+        {{VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT | VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, SYLVA_PUSH_TESSELLATION_OFFSET,
+          SYLVA_PUSH_TESSELLATION_SIZE},
+         {VK_SHADER_STAGE_FRAGMENT_BIT, SYLVA_PUSH_BARK_OFFSET, SYLVA_PUSH_BARK_SIZE},
+         {VK_SHADER_STAGE_VERTEX_BIT, SYLVA_PUSH_BAKE_OFFSET, SYLVA_PUSH_BAKE_SIZE}},
+        "forest pipeline layout");
+}
+
+}  // namespace sylva::render

@@ -1,0 +1,90 @@
+// The forest and bake pipelines (see pipelines.h).
+#include "pipelines.h"
+
+#include <cstddef>
+
+#include "forest_pass.h"
+#include "impostor_bake_pass.h"
+#include "shaders.h"
+
+namespace sylva::render {
+
+namespace {
+
+enum class Vertices { None, Element, Leaf };
+
+void vertex_layout(vk::GraphicsPipelineDesc& d, Vertices kind) {
+    if (kind == Vertices::None) return;
+    d.vertex_stride = kind == Vertices::Leaf ? std::uint32_t(sizeof(gpu::LeafVertex)) : std::uint32_t(sizeof(gpu::Vertex));
+    d.attributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(gpu::Vertex, position)},
+                    {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(gpu::Vertex, normal)},
+                    {2, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(gpu::Vertex, uv)}};
+    if (kind == Vertices::Element) {
+        d.attributes.push_back({3, 0, VK_FORMAT_R16G16B16A16_UINT, offsetof(gpu::Vertex, joints)});
+        d.attributes.push_back({4, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(gpu::Vertex, weights)});
+    }
+    // Element quads are wound counter-clockwise seen from outside; the projection flips y
+    // for Vulkan, which keeps that winding counter-clockwise on screen. Leaves: both sides.
+    d.cull = kind == Vertices::Element ? VK_CULL_MODE_BACK_BIT : VK_CULL_MODE_NONE;
+}
+
+#define SYLVA_CODE(symbol) vk::ShaderCode{symbol, symbol##_size}
+
+}  // namespace
+
+Pipelines::Pipelines(const vk::Context& ctx, const vk::PipelineCache* cache, vk::RenderPassCache& passes, VkPipelineLayout layout,
+                     bool tessellation, bool foliage)
+    : ctx_(ctx), cache_(cache), passes_(passes), layout_(layout), tessellation_(tessellation), foliage_(foliage) {
+    if (!foliage) return;
+    bake_pass_ = passes.request(ImpostorBakePass::attachments(), "impostor bake");
+    vk::GraphicsPipelineDesc d;
+    d.name = "impostor bake";
+    d.vertex = SYLVA_CODE(kLeavesBakeVert);
+    d.fragment = SYLVA_CODE(kLeavesBakeFrag);
+    vertex_layout(d, Vertices::Leaf);
+    d.layout = layout;
+    d.pass = bake_pass_;
+    bake_ = vk::create_graphics_pipeline(ctx, cache, d);
+}
+
+const ForestPipelines& Pipelines::forest(gpu::Config c) {
+    auto it = forest_.find(c);
+    if (it != forest_.end()) return it->second;
+    ForestPipelines p;
+    p.pass = passes_.request(ForestPass::attachments(c), "forest");
+    const bool a = c.aux;
+    auto make = [&](const char* name, vk::ShaderCode vs, vk::ShaderCode fs, vk::ShaderCode fs_aux, Vertices kind, bool depth_write,
+                    bool tessellated = false) {
+        vk::GraphicsPipelineDesc d;
+        d.name = name;
+        d.vertex = vs;
+        d.fragment = a ? fs_aux : fs;
+        if (tessellated) {
+            d.tess_control = SYLVA_CODE(kBranchTesc);
+            d.tess_evaluation = SYLVA_CODE(kBranchTese);
+        }
+        vertex_layout(d, kind);
+        d.samples = c.samples;
+        // Without depth writes: the background (the sky, at the far plane), drawn last and
+        // shaded only where nothing else is.
+        d.depth_write = depth_write;
+        d.colour_attachments = c.colour_attachments();
+        d.layout = layout_;
+        d.pass = p.pass;
+        return vk::create_graphics_pipeline(ctx_, cache_, d);
+    };
+    p.sky = make("sky", SYLVA_CODE(kSkyVert), SYLVA_CODE(kSkyFrag), SYLVA_CODE(kSkyFragAux), Vertices::None, false);
+    p.ground = make("ground", SYLVA_CODE(kGroundVert), SYLVA_CODE(kGroundFrag), SYLVA_CODE(kGroundFragAux), Vertices::None, true);
+    p.branch = make("branches", SYLVA_CODE(kBranchVert), SYLVA_CODE(kBranchFrag), SYLVA_CODE(kBranchFragAux), Vertices::Element, true);
+    if (tessellation_)
+        p.branch_tess = make("branches tessellated", SYLVA_CODE(kBranchTessVert), SYLVA_CODE(kBranchFrag), SYLVA_CODE(kBranchFragAux),
+                             Vertices::Element, true, true);
+    if (foliage_) {
+        p.leaves = make("leaves", SYLVA_CODE(kLeavesVert), SYLVA_CODE(kLeavesFrag), SYLVA_CODE(kLeavesFragAux), Vertices::Leaf, true);
+        p.impostor = make("impostors", SYLVA_CODE(kImpostorVert), SYLVA_CODE(kImpostorFrag), SYLVA_CODE(kImpostorFragAux),
+                          Vertices::None, true);
+    }
+    return forest_.emplace(c, std::move(p)).first->second;
+}
+
+}  // namespace sylva::render

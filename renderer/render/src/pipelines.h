@@ -1,0 +1,40 @@
+#pragma once
+// The renderer's graphics pipelines: per render-target configuration the forest pass's
+// render pass and its pipelines (sky, ground, branches plain and tessellated, leaves as
+// geometry and as impostors), made on first use of the configuration; and the impostor
+// bake pass with its pipeline. All through the persisted pipeline cache.
+#include <map>
+
+#include "gpu_types.h"
+#include "sylva/vk/pipeline.h"
+#include "sylva/vk/render_pass.h"
+
+namespace sylva::render {
+
+struct ForestPipelines {
+    VkRenderPass pass = VK_NULL_HANDLE;
+    vk::Unique<VkPipeline> sky, ground, branch, branch_tess, leaves, impostor;
+};
+
+class Pipelines {
+public:
+    // `tessellation`: make the tessellated branch pipelines; `foliage`: the leaf ones and
+    // the bake. `cache` may be null.
+    Pipelines(const vk::Context& ctx, const vk::PipelineCache* cache, vk::RenderPassCache& passes, VkPipelineLayout layout,
+              bool tessellation, bool foliage);
+    const ForestPipelines& forest(gpu::Config config);
+    VkRenderPass bake_pass() const { return bake_pass_; }
+    VkPipeline bake() const { return bake_.get(); }
+
+private:
+    const vk::Context& ctx_;
+    const vk::PipelineCache* cache_;
+    vk::RenderPassCache& passes_;
+    VkPipelineLayout layout_;
+    bool tessellation_, foliage_;
+    std::map<gpu::Config, ForestPipelines> forest_;
+    VkRenderPass bake_pass_ = VK_NULL_HANDLE;
+    vk::Unique<VkPipeline> bake_;
+};
+
+}  // namespace sylva::render

@@ -1,0 +1,65 @@
+#pragma once
+// Graphics pipelines from a description (shader stages, vertex layout, topology,
+// rasterization, depth, colour attachments, the layout and pass), and the pipeline cache:
+// a VkPipelineCache loaded from a file at start-up and saved back, so a later start
+// compiles from the cache where the driver keeps one. Shader modules are made and freed
+// inside create_graphics_pipeline().
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+#include <vulkan/vulkan.h>
+
+#include "sylva/vk/context.h"
+#include "sylva/vk/resources.h"
+
+namespace sylva::vk {
+
+// SPIR-V words of one stage (embedded at build time).
+struct ShaderCode {
+    const unsigned char* code = nullptr;
+    std::size_t size = 0;
+    explicit operator bool() const { return code != nullptr; }
+};
+
+struct GraphicsPipelineDesc {
+    const char* name = "pipeline";
+    ShaderCode vertex, fragment;
+    ShaderCode tess_control, tess_evaluation;  // both or neither; patches of 4 control points
+    // One interleaved vertex buffer at binding 0 (stride 0: no vertex input).
+    std::uint32_t vertex_stride = 0;
+    std::vector<VkVertexInputAttributeDescription> attributes;
+    VkCullModeFlags cull = VK_CULL_MODE_NONE;  // front faces counter-clockwise
+    std::uint32_t samples = 1;
+    // Depth test always; with writes LESS, without (a background drawn last) LESS_OR_EQUAL.
+    bool depth_write = true;
+    std::uint32_t colour_attachments = 1;  // colour writes of all four channels, no blending
+    VkPipelineLayout layout = VK_NULL_HANDLE;
+    VkRenderPass pass = VK_NULL_HANDLE;
+};
+
+// Persists a VkPipelineCache. An empty path keeps it in memory only. Loading tolerates a
+// missing or foreign file (the driver checks the header and ignores data not its own).
+class PipelineCache {
+public:
+    PipelineCache(const Context& ctx, std::filesystem::path file);
+    ~PipelineCache();  // saves (errors ignored: a cache is an optimisation)
+    PipelineCache(const PipelineCache&) = delete;
+    PipelineCache& operator=(const PipelineCache&) = delete;
+    VkPipelineCache get() const { return cache_.get(); }
+    std::size_t loaded_bytes() const { return loaded_bytes_; }
+    // Writes the cache's data to the file (atomically: a temporary file renamed); returns
+    // the bytes written, 0 without a file.
+    std::size_t save() const;
+
+private:
+    const Context& ctx_;
+    std::filesystem::path file_;
+    Unique<VkPipelineCache> cache_;
+    std::size_t loaded_bytes_ = 0;
+};
+
+Unique<VkPipeline> create_graphics_pipeline(const Context& ctx, const PipelineCache* cache, const GraphicsPipelineDesc& desc);
+
+}  // namespace sylva::vk

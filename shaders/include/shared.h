@@ -1,0 +1,38 @@
+// What the C++ renderer and the GLSL shaders share: descriptor sets and bindings,
+// push-constant offsets, array limits. Included by both (GLSL through
+// GL_GOOGLE_include_directive, C++ by renderer/render/src/gpu_types.h), so a number
+// changed here changes on both sides. Plain #defines only: the GLSL preprocessor's subset.
+#ifndef SYLVA_SHADERS_SHARED_H
+#define SYLVA_SHADERS_SHARED_H
+
+// Set 0: per frame.
+#define SYLVA_SET_FRAME 0
+#define SYLVA_BINDING_FRAME 0      // uniform Frame (std140; frame.glsl, FrameUniforms)
+#define SYLVA_BINDING_INSTANCES 1  // model::InstanceData[]
+#define SYLVA_BINDING_PALETTE 2    // model::JointPose[]
+#define SYLVA_BINDING_QUADS 4      // QuadData[] of every element mesh
+#define SYLVA_BINDING_CLOUDS 5     // model::FoliageData[]
+// Set 1: the bark tile configuration the scene chose.
+#define SYLVA_SET_BARK 1
+#define SYLVA_BINDING_BARK_TILES 0
+// Set 2: foliage.
+#define SYLVA_SET_FOLIAGE 2
+#define SYLVA_BINDING_LEAF_TEXTURE 0
+#define SYLVA_BINDING_IMPOSTORS 1
+
+// Push constants (byte offsets): tessellation parameters (tessellation stages), the bark
+// draw (fragment: first quad, primitives a quad), the impostor layer being baked (vertex).
+#define SYLVA_PUSH_TESSELLATION_OFFSET 0
+#define SYLVA_PUSH_TESSELLATION_SIZE 20
+#define SYLVA_PUSH_BARK_OFFSET 32
+#define SYLVA_PUSH_BARK_SIZE 8
+#define SYLVA_PUSH_BAKE_OFFSET 48
+#define SYLVA_PUSH_BAKE_SIZE 4
+
+// Species the frame uniforms carry colours for: a renderer refuses a species library of
+// more (instances index these arrays by species).
+#define SYLVA_MAX_SPECIES 16
+// Impostor bake directions (1 or a 3×3 grid across the view).
+#define SYLVA_MAX_IMPOSTOR_DIRECTIONS 9
+
+#endif

@@ -1,0 +1,347 @@
+// RenderService over a fake renderer (no device): planning before the queue, the bounded
+// queue, deadlines, refusal reasons, fault injection and device recovery.
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "sylva/api/render_service.h"
+#include "test_support.h"
+
+namespace sylva {
+namespace {
+
+using namespace std::chrono_literals;
+
+// What the fake device does, shared by every renderer a factory makes.
+struct FakeDevice {
+    std::mutex mutex;
+    std::condition_variable cv;
+    bool hold = false;            // render() waits while set
+    int renders_started = 0;
+    int renders = 0;
+    int created = 0;
+    int fail_creations = 0;       // the next this many factory calls throw
+    std::vector<bool> shader_fault_requests;  // RendererOptions::fail_shader_load of each call
+    void release() {
+        std::lock_guard<std::mutex> lock(mutex);
+        hold = false;
+        cv.notify_all();
+    }
+    bool wait_started(int n) {
+        std::unique_lock<std::mutex> lock(mutex);
+        return cv.wait_for(lock, 5s, [&] { return renders_started >= n; });
+    }
+};
+
+class FakeRenderer final : public render::Renderer {
+public:
+    explicit FakeRenderer(FakeDevice& d) : dev_(d) {
+        caps_.name = "fake device";
+        caps_.driver = "fake driver 1";
+        caps_.type = "cpu";
+        caps_.is_cpu = true;
+        caps_.tessellation = true;
+        caps_.max_tessellation_level = 8;
+        caps_.heap_bytes = 2ull << 30;
+        bark_.exemplars = {"furrowed"};
+        bark_.configs = {texture::WangParams{64, 2, 2, 1}};
+    }
+    const render::DeviceCaps& caps() const override { return caps_; }
+    const render::BarkCatalogue& bark() const override { return bark_; }
+    std::uint32_t leaf_triangles() const override { return 300; }
+    render::RenderedImage render(const model::FrameInstances& frame, const render::FrameParams& p, render::FrameStats& stats) override {
+        render::check_frame_limits(frame, p, bark_.configs.size());
+        {
+            std::unique_lock<std::mutex> lock(dev_.mutex);
+            ++dev_.renders_started;
+            dev_.cv.notify_all();
+            dev_.cv.wait(lock, [&] { return !dev_.hold; });
+        }
+        // The fake's "allocation": new targets when the size changes; its "submit": every frame.
+        if (armed_ == render::Fault::DeviceMemory && (p.width != last_w_ || p.height != last_h_)) fire(render::DeviceErrorKind::OutOfDeviceMemory);
+        if (armed_ == render::Fault::DeviceLost || armed_ == render::Fault::ShaderLoad) fire(render::DeviceErrorKind::DeviceLost);
+        if (armed_ == render::Fault::HostMemory) fire(render::DeviceErrorKind::OutOfHostMemory);
+        last_w_ = p.width;
+        last_h_ = p.height;
+        stats.device = caps_.name;
+        stats.instances = frame.instances().size();
+        render::RenderedImage img;
+        img.width = p.width;
+        img.height = p.height;
+        img.rgba_half.assign(std::size_t(p.width) * p.height * 4, 0x3c00);
+        std::lock_guard<std::mutex> lock(dev_.mutex);
+        ++dev_.renders;
+        return img;
+    }
+    void prepare_bark() override {}
+    void arm_fault(render::Fault f) override { armed_ = f; }
+    void clear_fault() override { armed_ = render::Fault::None; }
+    bool fault_armed() const override { return armed_ != render::Fault::None; }
+    std::uint64_t faults_fired() const override { return fired_; }
+
+private:
+    [[noreturn]] void fire(render::DeviceErrorKind kind) {
+        armed_ = render::Fault::None;
+        ++fired_;
+        throw render::DeviceError(kind, std::string("fake call failed (") + render::to_string(kind) + ")");
+    }
+    FakeDevice& dev_;
+    render::DeviceCaps caps_;
+    render::BarkCatalogue bark_;
+    render::Fault armed_ = render::Fault::None;
+    std::uint64_t fired_ = 0;
+    std::uint32_t last_w_ = 0, last_h_ = 0;
+};
+
+api::RenderServiceOptions options(FakeDevice& dev) {
+    api::RenderServiceOptions o;
+    o.factory = [&dev](const render::RendererOptions& ro) -> std::unique_ptr<render::Renderer> {
+        std::lock_guard<std::mutex> lock(dev.mutex);
+        dev.shader_fault_requests.push_back(ro.fail_shader_load);
+        if (ro.fail_shader_load) throw render::DeviceError(render::DeviceErrorKind::Other, "fake shader module failed [injected fault]");
+        if (dev.fail_creations > 0) {
+            --dev.fail_creations;
+            throw std::runtime_error("no fake device today");
+        }
+        ++dev.created;
+        return std::make_unique<FakeRenderer>(dev);
+    };
+    o.queue = 2;
+    o.fault_injection = true;
+    o.recovery_delay_s = 0.01;
+    return o;
+}
+
+scene::SceneSpec small_scene(std::uint32_t w = 64, std::uint32_t h = 48) {
+    scene::SceneSpec s = scene::parse_scene(R"({"forest": {"trees": 2}})");
+    s.image.width = w;
+    s.image.height = h;
+    return s;
+}
+
+api::Deadline later() { return std::chrono::steady_clock::now() + 30s; }
+
+struct ServiceTest : ::testing::Test {
+    FakeDevice dev;
+    std::unique_ptr<api::RenderService> service;
+    void start(api::RenderServiceOptions o) {
+        service = std::make_unique<api::RenderService>(test::default_elements(), test::default_species(), std::move(o));
+        ASSERT_TRUE(service->wait_until_started(5s)) << service->start_error();
+    }
+    void SetUp() override {}
+    void TearDown() override {
+        dev.release();
+        service.reset();
+    }
+    render::ScenePlan plan(const scene::SceneSpec& s) {
+        render::ScenePlan p;
+        const auto refused = service->plan(s, p);
+        EXPECT_FALSE(refused) << (refused ? refused->message : "");
+        return p;
+    }
+    api::RenderOutcome render(const scene::SceneSpec& s, api::Fault fault = api::Fault::None) {
+        auto f = service->submit(plan(s), later(), fault);
+        EXPECT_TRUE(f.has_value());
+        return f ? f->get() : api::RenderOutcome{};
+    }
+};
+
+TEST_F(ServiceTest, RendersAPlanOnTheFactorysRenderer) {
+    start(options(dev));
+    EXPECT_EQ(service->device(), "fake device");
+    EXPECT_EQ(service->device_type(), "cpu");
+    const auto out = render(small_scene());
+    ASSERT_FALSE(out.error) << out.error->message;
+    ASSERT_EQ(out.result.frames.size(), 1u);
+    EXPECT_EQ(out.result.image().width, 64u);
+    EXPECT_EQ(out.result.trees, 2u);
+    EXPECT_GT(out.result.stats.instances, 0u);
+    EXPECT_EQ(dev.renders, 1);
+    // The budget comes from the fake's caps: three quarters of its 2 GiB heap.
+    EXPECT_EQ(service->budget().device_bytes, (2ull << 30) / 4 * 3);
+}
+
+TEST_F(ServiceTest, RefusesWhatCannotBeRenderedBeforeTheQueue) {
+    start(options(dev));
+    struct Case {
+        const char* scene;
+        int status;
+        const char* code;
+        const char* field;
+    } cases[] = {
+        {R"({"bark": {"exemplar": "plated"}})", 422, "invalid_scene", "/bark/exemplar"},
+        {R"({"bark": {"tile_size": 128}})", 422, "invalid_scene", "/bark/tile_size"},
+        {R"({"quality": {"tessellation": {"max_level": 16}}})", 422, "invalid_scene", "/quality/tessellation/max_level"},
+        {R"({"forest": {"species": [{"name": "baobab"}]}})", 422, "invalid_scene", "/forest/species/0/name"},
+    };
+    for (const auto& c : cases) {
+        render::ScenePlan p;
+        const auto refused = service->plan(scene::parse_scene(c.scene), p);
+        ASSERT_TRUE(refused) << c.scene;
+        EXPECT_EQ(refused->status, c.status) << c.scene;
+        EXPECT_EQ(refused->code, c.code) << c.scene;
+        EXPECT_EQ(refused->field, c.field) << c.scene;
+        EXPECT_NE(refused->message.find(c.field[1] == 'b' ? "loaded" : ""), std::string::npos) << refused->message;
+    }
+    EXPECT_EQ(dev.renders_started, 0) << "a refused scene reached the renderer";
+    EXPECT_EQ(service->queue_depth(), 0u);
+}
+
+TEST_F(ServiceTest, RefusesOverBudgetBeforeTheQueue) {
+    auto o = options(dev);
+    o.deadline_s = 0.003;  // a microsecond-scale work budget: any real forest is over it
+    start(std::move(o));
+    render::ScenePlan p;
+    const auto refused = service->plan(small_scene(1280, 720), p);
+    ASSERT_TRUE(refused);
+    EXPECT_EQ(refused->status, 422);
+    EXPECT_EQ(refused->code, "over_budget");
+    EXPECT_FALSE(refused->field.empty());
+    EXPECT_EQ(dev.renders_started, 0);
+}
+
+TEST_F(ServiceTest, AFullQueueRefusesAtOnce) {
+    start(options(dev));
+    dev.hold = true;
+    auto running = service->submit(plan(small_scene()), later());
+    ASSERT_TRUE(running);
+    ASSERT_TRUE(dev.wait_started(1));
+    auto a = service->submit(plan(small_scene()), later());
+    auto b = service->submit(plan(small_scene()), later());
+    ASSERT_TRUE(a && b);
+    EXPECT_TRUE(service->full());
+    EXPECT_EQ(service->queue_depth(), 2u);
+    EXPECT_FALSE(service->submit(plan(small_scene()), later())) << "a third job queued behind a queue of 2";
+    dev.release();
+    EXPECT_FALSE(running->get().error);
+    EXPECT_FALSE(a->get().error);
+    EXPECT_FALSE(b->get().error);
+    EXPECT_EQ(dev.renders, 3);
+}
+
+TEST_F(ServiceTest, AJobPastItsDeadlineIsDroppedNotRendered) {
+    start(options(dev));
+    dev.hold = true;
+    auto running = service->submit(plan(small_scene()), later());
+    ASSERT_TRUE(dev.wait_started(1));
+    auto late = service->submit(plan(small_scene()), std::chrono::steady_clock::now() + 20ms);
+    ASSERT_TRUE(late);
+    std::this_thread::sleep_for(60ms);
+    dev.release();
+    const auto out = late->get();
+    ASSERT_TRUE(out.error);
+    EXPECT_EQ(out.error->status, 503);
+    EXPECT_EQ(out.error->code, "deadline_exceeded");
+    EXPECT_GE(out.queue_ms, 20.0);
+    EXPECT_FALSE(running->get().error);
+    EXPECT_EQ(dev.renders, 1) << "the late job was rendered";
+}
+
+TEST_F(ServiceTest, ADeviceLostIsAnsweredAndTheDeviceReCreated) {
+    start(options(dev));
+    const auto out = render(small_scene(), api::Fault::DeviceLost);
+    ASSERT_TRUE(out.error);
+    EXPECT_EQ(out.error->status, 503);
+    EXPECT_EQ(out.error->code, "device_lost");
+    EXPECT_NE(out.error->message.find("[injected fault]"), std::string::npos) << out.error->message;
+    EXPECT_NE(out.error->message.find("re-created"), std::string::npos) << out.error->message;
+    for (int i = 0; i < 500 && service->recoveries() == 0; ++i) std::this_thread::sleep_for(10ms);
+    EXPECT_EQ(service->recoveries(), 1u);
+    EXPECT_TRUE(service->ready());
+    EXPECT_EQ(dev.created, 2);
+    EXPECT_FALSE(render(small_scene()).error);
+}
+
+TEST_F(ServiceTest, MemoryFaultsHaveTheirOwnCodes) {
+    start(options(dev));
+    render(small_scene(64, 48));  // the targets of 64×48 exist now
+    auto out = render(small_scene(80, 48), api::Fault::DeviceMemory);
+    ASSERT_TRUE(out.error);
+    EXPECT_EQ(out.error->code, "device_out_of_memory");
+    for (int i = 0; i < 500 && !service->ready(); ++i) std::this_thread::sleep_for(10ms);
+    out = render(small_scene(), api::Fault::HostMemory);
+    ASSERT_TRUE(out.error);
+    EXPECT_EQ(out.error->code, "out_of_memory");
+}
+
+TEST_F(ServiceTest, AFaultTheJobNeverMeetsIsSaid) {
+    start(options(dev));
+    render(small_scene(64, 48));
+    const auto out = render(small_scene(64, 48), api::Fault::DeviceMemory);  // same size: nothing allocated
+    ASSERT_TRUE(out.error);
+    EXPECT_EQ(out.error->status, 500);
+    EXPECT_EQ(out.error->code, "fault_not_met");
+    EXPECT_TRUE(service->ready());
+    EXPECT_FALSE(render(small_scene(80, 60)).error) << "the unmet fault waited for the next job";
+}
+
+TEST_F(ServiceTest, FaultsAreIgnoredWithoutFaultInjection) {
+    auto o = options(dev);
+    o.fault_injection = false;
+    start(std::move(o));
+    EXPECT_FALSE(render(small_scene(), api::Fault::DeviceLost).error);
+}
+
+TEST_F(ServiceTest, AShaderLoadFaultFailsTheNextDeviceThenRecovers) {
+    start(options(dev));
+    const auto out = render(small_scene(), api::Fault::ShaderLoad);
+    ASSERT_TRUE(out.error);
+    EXPECT_EQ(out.error->code, "device_lost");
+    for (int i = 0; i < 500 && service->recoveries() == 0; ++i) std::this_thread::sleep_for(10ms);
+    EXPECT_EQ(service->recoveries(), 1u);
+    std::lock_guard<std::mutex> lock(dev.mutex);
+    ASSERT_EQ(dev.shader_fault_requests.size(), 3u) << "start, the failing re-creation, the working one";
+    EXPECT_FALSE(dev.shader_fault_requests[0]);
+    EXPECT_TRUE(dev.shader_fault_requests[1]);
+    EXPECT_FALSE(dev.shader_fault_requests[2]);
+}
+
+TEST_F(ServiceTest, AFailedStartIsNotReadyAndSaysWhy) {
+    dev.fail_creations = 1;
+    service = std::make_unique<api::RenderService>(test::default_elements(), test::default_species(), options(dev));
+    EXPECT_FALSE(service->wait_until_started(5s));
+    EXPECT_EQ(service->start_error(), "no fake device today");
+    render::ScenePlan p;
+    const auto refused = service->plan(small_scene(), p);
+    ASSERT_TRUE(refused);
+    EXPECT_EQ(refused->code, "not_ready");
+    EXPECT_FALSE(service->submit(std::move(p), later()));
+}
+
+TEST_F(ServiceTest, TasksRunOnTheWorkerWithTheRenderer) {
+    start(options(dev));
+    std::string seen;
+    auto f = service->submit_task([&](render::Renderer& r, const model::ElementSet&, const model::SpeciesLibrary&) { seen = r.caps().name; },
+                                  later());
+    ASSERT_TRUE(f);
+    EXPECT_FALSE(f->get().error);
+    EXPECT_EQ(seen, "fake device");
+    auto g = service->submit_task([](render::Renderer&, const model::ElementSet&, const model::SpeciesLibrary&) {
+        throw scene::SceneError("/counts", "too many");
+    }, later());
+    const auto out = g->get();
+    ASSERT_TRUE(out.error);
+    EXPECT_EQ(out.error->status, 422);
+    EXPECT_EQ(out.error->field, "/counts");
+}
+
+TEST_F(ServiceTest, DrainingRefusesNewJobsAndFinishesQueuedOnes) {
+    start(options(dev));
+    dev.hold = true;
+    auto running = service->submit(plan(small_scene()), later());
+    ASSERT_TRUE(dev.wait_started(1));
+    auto queued = service->submit(plan(small_scene()), later());
+    service->drain();
+    EXPECT_FALSE(service->ready());
+    EXPECT_FALSE(service->submit(plan(small_scene()), later()));
+    dev.release();
+    EXPECT_FALSE(running->get().error);
+    EXPECT_FALSE(queued->get().error);
+}
+
+}  // namespace
+}  // namespace sylva
