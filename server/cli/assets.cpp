@@ -1,3 +1,4 @@
+// Finding and loading the asset folder and the cache directory (see assets.h).
 #include "assets.h"
 
 #include <cstdlib>

@@ -1,3 +1,4 @@
+// `sylva bench`: the benchmark on this machine's device, its reports written out.
 #include "bench_command.h"
 
 #include <cstdio>

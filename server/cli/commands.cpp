@@ -1,3 +1,4 @@
+// Subcommands of `sylva` as plain functions (grow, export, species; see commands.h).
 #include "commands.h"
 
 #include <iomanip>

@@ -1,3 +1,4 @@
+// `sylva render`: a scene file to PNG, EXR, GIF or a numbered sequence.
 #include "render_command.h"
 
 #include <fstream>

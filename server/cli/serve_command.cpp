@@ -1,3 +1,5 @@
+// `sylva serve` and `sylva health`: the HTTP service on the Vulkan renderer factory, its
+// environment variables, signals and draining.
 #include "serve_command.h"
 
 #include <algorithm>
@@ -50,8 +52,10 @@ int cmd_serve(const Assets& assets, const http::ServerConfig& config) {
     http::HttpServer server(assets.elements, assets.species, assets.hash(), config,
                             render::vulkan_renderer_factory(assets.elements, assets.species, &assets.bark, &assets.foliage, cache_dir()));
     const int port = server.bind();
-    spdlog::info("sylva {} listening on http://{}:{}{}", SYLVA_VERSION, config.host, port,
-                 server.metrics_port() >= 0 ? " (metrics on port " + std::to_string(server.metrics_port()) + ")" : "");
+    spdlog::info("sylva {} listening on http://{}:{}{}; queue {}, request timeout {} s, benchmark cap {} s", SYLVA_VERSION,
+                 config.host, port,
+                 server.metrics_port() >= 0 ? " (metrics on port " + std::to_string(server.metrics_port()) + ")" : "", config.queue,
+                 config.request_timeout_s, config.bench_max_seconds);
     if (!server.service().wait_until_started(std::chrono::minutes(2))) {
         spdlog::error("render worker failed to start: {}", server.service().start_error());
         return 1;

@@ -1,3 +1,5 @@
+// The HTTP routes over cpp-httplib: render, benchmark, schema, OpenAPI, health, metrics,
+// the playground; each handler thin over sylva_api (see http_server.h).
 #include "http_server.h"
 
 #include <chrono>

@@ -101,6 +101,32 @@ TEST(HttpProcess, BadEnvironmentIsAClearError) {
     EXPECT_NE(log.find("SYLVA_QUEUE must be an integer in [1, 1024], got 'lots'"), std::string::npos) << log;
 }
 
+// A flag on the command line wins over its environment variable, for every flag that has
+// one (the service prints what it took; killed before its worker is up).
+TEST(HttpProcess, FlagsWinOverTheEnvironment) {
+    auto configured = [](const std::vector<std::string>& args) {
+        ::setenv("SYLVA_BENCH_MAX_SECONDS", "100", 1);
+        ::setenv("SYLVA_QUEUE", "30", 1);
+        ::setenv("SYLVA_REQUEST_TIMEOUT", "90", 1);
+        Child c = spawn(args);
+        ::unsetenv("SYLVA_BENCH_MAX_SECONDS");
+        ::unsetenv("SYLVA_QUEUE");
+        ::unsetenv("SYLVA_REQUEST_TIMEOUT");
+        std::string log;
+        const std::string line = wait_for(c.out, std::regex(R"((queue \d+, request timeout \d+ s, benchmark cap \d+ s))"), log);
+        ::kill(c.pid, SIGKILL);
+        int status = 0;
+        ::waitpid(c.pid, &status, 0);
+        ::close(c.out);
+        return line.empty() ? log : line;
+    };
+    EXPECT_EQ(configured({SYLVA_BINARY, "--assets", SYLVA_TEST_ASSETS, "serve", "--port", "0"}),
+              "queue 30, request timeout 90 s, benchmark cap 100 s");
+    EXPECT_EQ(configured({SYLVA_BINARY, "--assets", SYLVA_TEST_ASSETS, "serve", "--port", "0", "--bench-max-seconds", "7",
+                          "--queue", "3", "--request-timeout", "20"}),
+              "queue 3, request timeout 20 s, benchmark cap 7 s");
+}
+
 // Any replica answers any request byte for byte the same: two separate server processes,
 // each given the same requests in a different order (so what one request leaves behind —
 // caches, the impostor bake, targets of another size — would show), answer each with the

@@ -1,3 +1,5 @@
+// The benchmark run: variants (orbit, fixed camera, ablations), rows of tree counts, timed
+// frames with their phases, the SSIM check of level of detail (see benchmark.h).
 #include "sylva/bench/benchmark.h"
 
 #include <algorithm>

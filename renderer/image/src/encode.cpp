@@ -1,3 +1,5 @@
+// Frame encoders (PNG, EXR, GIF) through OpenImageIO in memory, and the bark and foliage
+// asset loaders (see encode.h).
 #include "sylva/image/encode.h"
 
 #include <algorithm>

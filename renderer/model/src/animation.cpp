@@ -1,3 +1,4 @@
+// The animation transforms A_j: rest-pose variety and wind per joint (see animation.h).
 #include "sylva/model/animation.h"
 
 #include <algorithm>

@@ -1,3 +1,5 @@
+// Loading and checking the element set: meshes, attachment faces, joints, coarse LOD (see
+// element_set.h).
 #include "sylva/model/element_set.h"
 
 

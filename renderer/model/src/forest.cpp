@@ -1,3 +1,5 @@
+// Planting: N non-overlapping trees in the area, each with its seed, species, yaw and scale
+// drawn from the scene seed (see forest.h).
 #include "sylva/model/forest.h"
 
 #include <cmath>

@@ -1,3 +1,5 @@
+// Per-frame posing of every element instance, the joint palette, leaf clouds, and LOD
+// culling into near / far / coarse ranges (see frame_instances.h).
 #include "sylva/model/frame_instances.h"
 
 #include <algorithm>

@@ -1,3 +1,5 @@
+// Geometry helpers: the canonical root face, k·60° rotations, similarity checks (see
+// geometry.h).
 #include "sylva/model/geometry.h"
 
 #include <cmath>

@@ -1,3 +1,5 @@
+// Growth: the rule set applied from the root element, building transforms B_k and the
+// topology transform T of each instance (see growth.h).
 #include "sylva/model/growth.h"
 
 #include <deque>

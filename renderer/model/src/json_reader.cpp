@@ -1,3 +1,4 @@
+// Strict reading of JSON asset files, errors naming the file and JSON path (see json_reader.h).
 #include "json_reader.h"
 
 #include <cmath>

@@ -1,3 +1,4 @@
+// The leaf cloud (method §6): its mesh from glTF and its texture (see leaf_cloud.h).
 #include "sylva/model/leaf_cloud.h"
 
 #include <algorithm>

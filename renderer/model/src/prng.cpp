@@ -1,3 +1,4 @@
+// PCG32 and seed derivation, the project's only randomness (see prng.h).
 #include "sylva/model/prng.h"
 
 namespace sylva::model {

@@ -1,3 +1,4 @@
+// Rule sets and species: loading, validation, choices by weight (see rule_set.h).
 #include "sylva/model/rule_set.h"
 
 #include <algorithm>

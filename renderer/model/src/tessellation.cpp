@@ -1,3 +1,5 @@
+// The tessellation level formula and Phong quads on the CPU, as the shaders use them (see
+// tessellation.h).
 #include "sylva/model/tessellation.h"
 
 #include <algorithm>

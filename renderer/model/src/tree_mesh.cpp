@@ -1,3 +1,4 @@
+// One grown tree as a single mesh (glTF export, statistics) (see tree_mesh.h).
 #include "sylva/model/tree_mesh.h"
 
 #include <memory>

@@ -1,3 +1,5 @@
+// From a SceneSpec to a planted, grown forest with rest poses, and the camera framing it
+// (see forest_builder.h).
 #include "sylva/scene/forest_builder.h"
 
 #include <cmath>

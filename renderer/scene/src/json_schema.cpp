@@ -1,3 +1,4 @@
+// The JSON Schema subset validator the scene schema is checked with (see json_schema.h).
 #include "sylva/scene/json_schema.h"
 
 #include <cmath>

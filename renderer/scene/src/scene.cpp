@@ -1,3 +1,4 @@
+// Parsing a scene: schema validation, defaults, the canonical form (see scene.h).
 #include "sylva/scene/scene.h"
 
 #include <cmath>

@@ -1,3 +1,4 @@
+// The scene reference (docs/scene.md) generated from the schema (see schema_docs.h).
 #include "sylva/scene/schema_docs.h"
 
 #include <sstream>

@@ -1,3 +1,4 @@
+// The bark library: every exemplar's Wang tiles per configuration (see bark_library.h).
 #include "sylva/texture/bark_library.h"
 
 #include <stdexcept>

@@ -1,3 +1,4 @@
+// Image quilting (Efros & Freeman 2001): minimum-error boundary cuts (see quilting.h).
 #include "sylva/texture/quilting.h"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// The on-disk cache of synthesized Wang tiles, bounded in bytes (see tile_cache.h).
 #include "sylva/texture/tile_cache.h"
 
 #include <algorithm>

@@ -1,3 +1,5 @@
+// Wang tiles (Cohen et al. 2003) made by quilting, and the tile choice per quad (see
+// wang_tiles.h).
 #include "sylva/texture/wang_tiles.h"
 
 #include <algorithm>

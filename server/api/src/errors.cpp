@@ -1,3 +1,4 @@
+// The JSON error body of every refusal (see errors.h).
 #include "sylva/api/errors.h"
 
 #include <nlohmann/json.hpp>

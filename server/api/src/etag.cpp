@@ -1,3 +1,4 @@
+// ETags of rendered responses and If-None-Match matching (see etag.h).
 #include "sylva/api/etag.h"
 
 #include <cstdio>

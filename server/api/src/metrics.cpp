@@ -1,3 +1,4 @@
+// Prometheus metrics of the service (see metrics.h).
 #include "sylva/api/metrics.h"
 
 #include <cstdio>

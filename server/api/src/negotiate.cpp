@@ -1,3 +1,4 @@
+// Content negotiation: the representation a request gets (see negotiate.h).
 #include "sylva/api/negotiate.h"
 
 #include <cstdlib>

@@ -1,3 +1,4 @@
+// The OpenAPI description, generated from the scene schema (see openapi.h).
 #include "sylva/api/openapi.h"
 
 #include <string>

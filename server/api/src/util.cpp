@@ -1,3 +1,4 @@
+// Small helpers of the service (see util.h).
 #include "sylva/api/util.h"
 
 #include <random>

@@ -1,4 +1,6 @@
 #pragma once
+// The model's errors: AssetError (a file, element or JSON path and the rule broken) and
+// ModelError (an impossible request).
 #include <stdexcept>
 #include <string>
 

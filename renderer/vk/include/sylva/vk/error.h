@@ -1,4 +1,5 @@
 #pragma once
+// VulkanError: a failed Vulkan call, its VkResult, and what Sylva was doing.
 #include <stdexcept>
 #include <string>
 

@@ -1,4 +1,5 @@
 #pragma once
+// Small helpers of the service: base64 and the like.
 #include <string>
 #include <string_view>
 
