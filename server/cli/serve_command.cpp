@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include <malloc.h>
+
 #include <httplib.h>
 #include "sylva/render/forest_renderer.h"
 #include <spdlog/spdlog.h>
@@ -49,6 +51,13 @@ void apply_environment(http::ServerConfig& c, const std::vector<std::string>& gi
 }
 
 int cmd_serve(const Assets& assets, const http::ServerConfig& config) {
+    // Requests are planned (forest grown, first frame posed) and encoded on the HTTP
+    // threads. glibc gives each thread its own malloc arena (up to 8 a core), and each
+    // arena keeps what its thread freed: with 20 threads that measured +80 MiB resident and
+    // a slow climb as connections land on threads not used before. Two arenas, shared,
+    // keep the service's memory flat (tools/load/load-test.sh's soak bounds its growth).
+    // MALLOC_ARENA_MAX in the environment, when set, is glibc's and wins.
+    if (!std::getenv("MALLOC_ARENA_MAX")) mallopt(M_ARENA_MAX, 2);
     http::HttpServer server(assets.elements, assets.species, assets.hash(), config,
                             render::vulkan_renderer_factory(assets.elements, assets.species, &assets.bark, &assets.foliage, cache_dir()));
     const int port = server.bind();

@@ -91,7 +91,7 @@ FrameParams frame_params(const DeviceProfile& device, const scene::SceneSpec& sp
 }
 
 ScenePlan plan_scene(const DeviceProfile& device, const model::ElementSet& elements, const model::SpeciesLibrary& species,
-                     const scene::SceneSpec& spec, BarkDiagnostic bark_diagnostic, const CostBudget* budget) {
+                     const scene::SceneSpec& spec, BarkDiagnostic bark_diagnostic, const CostBudget* budget, int pose_threads) {
     ScenePlan plan;
     plan.spec = spec;
     auto t0 = Clock::now();
@@ -108,7 +108,9 @@ ScenePlan plan_scene(const DeviceProfile& device, const model::ElementSet& eleme
     // The first frame: posed, the camera framing its forest (it stays put for the later
     // frames), culled, and its cost estimated before anything is drawn.
     t0 = Clock::now();
-    plan.first_frame.pose(elements, pose_input(forest, spec));
+    model::PoseInput input = pose_input(forest, spec);
+    input.threads = pose_threads;
+    plan.first_frame.pose(elements, input);
     plan.first_pose_ms = ms_since(t0);
     plan.params.camera = scene::resolve_camera(spec, plan.first_frame.bounds_min(), plan.first_frame.bounds_max());
     plan.first_frame.cull(elements, lod_view(plan.params));

@@ -87,7 +87,7 @@ void FrameInstances::pose(const ElementSet& elements, const PoseInput& in) {
 
     // Trees are independent: posed in parallel (OpenMP; its threads persist, so no
     // allocation after the first frame), each thread with its own scratch and bounds.
-    const int threads = trees.size() >= 16 ? std::max(1, omp_get_max_threads()) : 1;
+    const int threads = trees.size() < 16 ? 1 : in.threads > 0 ? in.threads : std::max(1, omp_get_max_threads());
     if (scratch_threads_.size() < std::size_t(threads)) scratch_threads_.resize(std::size_t(threads));
     for (auto& sc : scratch_threads_) {
         if (sc.frames.size() < largest) sc.frames.resize(largest);

@@ -78,8 +78,9 @@ std::optional<ApiError> RenderService::plan(const scene::SceneSpec& spec, render
     }
     if (!profile) return ApiError{503, "not_ready", "the render worker is not ready", ""};
     try {
+        // Posed on this thread alone: request threads already run side by side.
         out = render::plan_scene(*profile, elements_, species_, spec, render::BarkDiagnostic::None,
-                                 options_.admission ? &budget : nullptr);
+                                 options_.admission ? &budget : nullptr, 1);
     } catch (const render::OverBudget& e) {
         const auto& i = e.issues().front();
         return ApiError{422, "over_budget", i.message, i.field};

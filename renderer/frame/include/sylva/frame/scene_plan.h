@@ -68,9 +68,11 @@ inline FrameParams frame_params(const Renderer& renderer, const scene::SceneSpec
 
 // Throws scene::SceneError (unknown species, area too small, too many instances, bark or
 // tessellation the device does not have), OverBudget (the cost over `budget`, when given).
+// `pose_threads`: model::PoseInput::threads of the first frame's pose (1 on request
+// threads: they run side by side already, and a thread team each would oversubscribe).
 ScenePlan plan_scene(const DeviceProfile& device, const model::ElementSet& elements, const model::SpeciesLibrary& species,
                      const scene::SceneSpec& spec, BarkDiagnostic bark_diagnostic = BarkDiagnostic::None,
-                     const CostBudget* budget = nullptr);
+                     const CostBudget* budget = nullptr, int pose_threads = 0);
 
 // Draws a plan's frames. Throws what Renderer::render throws.
 SceneResult render_plan(Renderer& renderer, const model::ElementSet& elements, ScenePlan plan);

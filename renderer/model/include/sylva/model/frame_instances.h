@@ -76,6 +76,9 @@ struct PoseInput {
     std::span<const RestPose> rest;  // empty: no rest-pose variety
     Wind wind;
     float time = 0.0f;
+    // Threads posing the trees: 0, OpenMP's (the render worker); 1, the calling thread
+    // alone (the service's request threads, which are many already). Same result either way.
+    int threads = 0;
 };
 
 class FrameInstances {
