@@ -52,12 +52,16 @@ void apply_environment(http::ServerConfig& c, const std::vector<std::string>& gi
 
 int cmd_serve(const Assets& assets, const http::ServerConfig& config) {
     // Requests are planned (forest grown, first frame posed) and encoded on the HTTP
-    // threads. glibc gives each thread its own malloc arena (up to 8 a core), and each
-    // arena keeps what its thread freed: with 20 threads that measured +80 MiB resident and
-    // a slow climb as connections land on threads not used before. Two arenas, shared,
-    // keep the service's memory flat (tools/load/load-test.sh's soak bounds its growth).
-    // MALLOC_ARENA_MAX in the environment, when set, is glibc's and wins.
+    // threads, and their plans freed on the render worker. glibc gives each thread its own
+    // malloc arena (up to 8 a core) and, once a large block has been freed, serves later
+    // large blocks from the arenas, which keep them: with 20 threads that measured +80 MiB
+    // resident and a climb of 12 MiB in the soak as connections landed on threads not used
+    // before. Two shared arenas, and blocks of 256 KiB or more always mapped and unmapped
+    // (a forest's arrays; a few system calls a request), keep the service's memory flat
+    // (tools/load/load-test.sh's soak bounds its growth). MALLOC_ARENA_MAX /
+    // MALLOC_MMAP_THRESHOLD_ in the environment, when set, are glibc's and win.
     if (!std::getenv("MALLOC_ARENA_MAX")) mallopt(M_ARENA_MAX, 2);
+    if (!std::getenv("MALLOC_MMAP_THRESHOLD_")) mallopt(M_MMAP_THRESHOLD, 256 * 1024);
     http::HttpServer server(assets.elements, assets.species, assets.hash(), config,
                             render::vulkan_renderer_factory(assets.elements, assets.species, &assets.bark, &assets.foliage, cache_dir()));
     const int port = server.bind();
