@@ -261,7 +261,7 @@ void HttpServer::routes() {
             fault = *f;
         }
         // Everything that can refuse the scene is decided here, before it is queued.
-        render::ScenePlan plan;
+        api::PlannedScene plan;
         if (const auto refused = service_->plan(spec, plan)) {
             if (refused->status == 503) res.set_header("Retry-After", "1");
             send_error(res, *refused);

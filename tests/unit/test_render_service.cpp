@@ -137,8 +137,8 @@ struct ServiceTest : ::testing::Test {
         dev.release();
         service.reset();
     }
-    render::ScenePlan plan(const scene::SceneSpec& s) {
-        render::ScenePlan p;
+    api::PlannedScene plan(const scene::SceneSpec& s) {
+        api::PlannedScene p;
         const auto refused = service->plan(s, p);
         EXPECT_FALSE(refused) << (refused ? refused->message : "");
         return p;
@@ -179,7 +179,7 @@ TEST_F(ServiceTest, RefusesWhatCannotBeRenderedBeforeTheQueue) {
         {R"({"forest": {"species": [{"name": "baobab"}]}})", 422, "invalid_scene", "/forest/species/0/name"},
     };
     for (const auto& c : cases) {
-        render::ScenePlan p;
+        api::PlannedScene p;
         const auto refused = service->plan(scene::parse_scene(c.scene), p);
         ASSERT_TRUE(refused) << c.scene;
         EXPECT_EQ(refused->status, c.status) << c.scene;
@@ -195,7 +195,7 @@ TEST_F(ServiceTest, RefusesOverBudgetBeforeTheQueue) {
     auto o = options(dev);
     o.deadline_s = 0.003;  // a microsecond-scale work budget: any real forest is over it
     start(std::move(o));
-    render::ScenePlan p;
+    api::PlannedScene p;
     const auto refused = service->plan(small_scene(1280, 720), p);
     ASSERT_TRUE(refused);
     EXPECT_EQ(refused->status, 422);
@@ -305,7 +305,7 @@ TEST_F(ServiceTest, AFailedStartIsNotReadyAndSaysWhy) {
     service = std::make_unique<api::RenderService>(test::default_elements(), test::default_species(), options(dev));
     EXPECT_FALSE(service->wait_until_started(5s));
     EXPECT_EQ(service->start_error(), "no fake device today");
-    render::ScenePlan p;
+    api::PlannedScene p;
     const auto refused = service->plan(small_scene(), p);
     ASSERT_TRUE(refused);
     EXPECT_EQ(refused->code, "not_ready");
@@ -335,12 +335,20 @@ TEST_F(ServiceTest, DrainingRefusesNewJobsAndFinishesQueuedOnes) {
     auto running = service->submit(plan(small_scene()), later());
     ASSERT_TRUE(dev.wait_started(1));
     auto queued = service->submit(plan(small_scene()), later());
+    api::PlannedScene accepted = plan(small_scene());  // planned before the drain: still rendered
     service->drain();
     EXPECT_FALSE(service->ready());
-    EXPECT_FALSE(service->submit(plan(small_scene()), later()));
+    api::PlannedScene late;
+    const auto refused = service->plan(small_scene(), late);
+    ASSERT_TRUE(refused) << "planned after the drain began";
+    EXPECT_EQ(refused->code, "not_ready");
+    EXPECT_FALSE(service->submit(std::move(late), later()));
+    auto finishing = service->submit(std::move(accepted), later());
+    ASSERT_TRUE(finishing) << "a request accepted before the drain was refused";
     dev.release();
     EXPECT_FALSE(running->get().error);
     EXPECT_FALSE(queued->get().error);
+    EXPECT_FALSE(finishing->get().error);
 }
 
 }  // namespace

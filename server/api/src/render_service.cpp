@@ -68,7 +68,9 @@ std::string RenderService::start_error() const {
     return start_error_;
 }
 
-std::optional<ApiError> RenderService::plan(const scene::SceneSpec& spec, render::ScenePlan& out) const {
+std::optional<ApiError> RenderService::plan(const scene::SceneSpec& spec, PlannedScene& out) const {
+    out.before_drain = !draining_;
+    if (draining_) return ApiError{503, "not_ready", "the service is draining", ""};
     std::shared_ptr<const render::DeviceProfile> profile;
     render::CostBudget budget;
     {
@@ -79,7 +81,7 @@ std::optional<ApiError> RenderService::plan(const scene::SceneSpec& spec, render
     if (!profile) return ApiError{503, "not_ready", "the render worker is not ready", ""};
     try {
         // Posed on this thread alone: request threads already run side by side.
-        out = render::plan_scene(*profile, elements_, species_, spec, render::BarkDiagnostic::None,
+        out.plan = render::plan_scene(*profile, elements_, species_, spec, render::BarkDiagnostic::None,
                                  options_.admission ? &budget : nullptr, 1);
     } catch (const render::OverBudget& e) {
         const auto& i = e.issues().front();
@@ -93,9 +95,10 @@ std::optional<ApiError> RenderService::plan(const scene::SceneSpec& spec, render
     return std::nullopt;
 }
 
-std::optional<std::future<RenderOutcome>> RenderService::enqueue(Job job) {
+std::optional<std::future<RenderOutcome>> RenderService::enqueue(Job job, bool before_drain) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (!ready() || stop_ || queue_.size() >= options_.queue) return std::nullopt;
+    const bool open = started_ && !failed_ && !device_down_ && (!draining_ || before_drain);
+    if (!open || stop_ || queue_.size() >= options_.queue) return std::nullopt;
     job.queued = std::chrono::steady_clock::now();
     auto future = job.promise.get_future();
     queue_.push_back(std::move(job));
@@ -104,19 +107,19 @@ std::optional<std::future<RenderOutcome>> RenderService::enqueue(Job job) {
     return future;
 }
 
-std::optional<std::future<RenderOutcome>> RenderService::submit(render::ScenePlan plan, Deadline deadline, Fault fault) {
+std::optional<std::future<RenderOutcome>> RenderService::submit(PlannedScene plan, Deadline deadline, Fault fault) {
     Job job;
-    job.plan = std::move(plan);
+    job.plan = std::move(plan.plan);
     job.fault = options_.fault_injection ? fault : Fault::None;
     job.deadline = deadline;
-    return enqueue(std::move(job));
+    return enqueue(std::move(job), plan.before_drain);
 }
 
 std::optional<std::future<RenderOutcome>> RenderService::submit_task(Task task, Deadline deadline) {
     Job job;
     job.task = std::move(task);
     job.deadline = deadline;
-    return enqueue(std::move(job));
+    return enqueue(std::move(job), false);
 }
 
 bool RenderService::create_renderer(std::unique_ptr<render::Renderer>& renderer) {

@@ -45,6 +45,13 @@ struct RenderOutcome {
 using Fault = render::Fault;
 std::optional<Fault> parse_fault(const std::string& name);  // device_lost, device_memory, host_memory, shader_load
 
+// A scene planned by the service, and whether it was planned before the service began
+// draining: a request accepted then is still rendered (draining refuses only new ones).
+struct PlannedScene {
+    render::ScenePlan plan;
+    bool before_drain = false;
+};
+
 struct RenderServiceOptions {
     render::RendererFactory factory;  // required
     render::RendererOptions renderer; // device and validation the factory is asked for
@@ -82,10 +89,12 @@ public:
 
     // Plans `spec` on the calling thread against the device's profile: the error that
     // refuses it (422 invalid_scene or over_budget naming the field, 503 not_ready before
-    // the first device is up, 503 out_of_memory), else nullopt and `plan` is filled.
-    std::optional<ApiError> plan(const scene::SceneSpec& spec, render::ScenePlan& plan) const;
-    // nullopt when the queue is full (or the service drains or is not ready).
-    std::optional<std::future<RenderOutcome>> submit(render::ScenePlan plan, Deadline deadline, Fault fault = Fault::None);
+    // the first device is up or once draining, 503 out_of_memory), else nullopt and `plan`
+    // is filled.
+    std::optional<ApiError> plan(const scene::SceneSpec& spec, PlannedScene& plan) const;
+    // nullopt when the queue is full, the service is not ready, or it drains and the plan
+    // was made after draining began.
+    std::optional<std::future<RenderOutcome>> submit(PlannedScene plan, Deadline deadline, Fault fault = Fault::None);
     // Any other work on the device (the benchmark) as one job of the same queue: `task`
     // runs on the worker with the renderer and the assets; what it throws becomes the
     // outcome's error as for a render. The outcome's result stays empty.
@@ -108,7 +117,7 @@ private:
     };
     void run();
     bool create_renderer(std::unique_ptr<render::Renderer>& renderer);
-    std::optional<std::future<RenderOutcome>> enqueue(Job job);
+    std::optional<std::future<RenderOutcome>> enqueue(Job job, bool before_drain);
     RenderOutcome execute(render::Renderer& renderer, Job& job);
 
     const model::ElementSet& elements_;
