@@ -29,13 +29,6 @@ PipelineCache::PipelineCache(const Context& ctx, std::filesystem::path file) : c
     cache_ = {ctx.device(), cache, vkDestroyPipelineCache};
 }
 
-PipelineCache::~PipelineCache() {
-    try {
-        save();
-    } catch (...) {
-    }
-}
-
 std::size_t PipelineCache::save() const {
     if (file_.empty() || !cache_) return 0;
     std::size_t size = 0;

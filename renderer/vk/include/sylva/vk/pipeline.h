@@ -44,7 +44,6 @@ struct GraphicsPipelineDesc {
 class PipelineCache {
 public:
     PipelineCache(const Context& ctx, std::filesystem::path file);
-    ~PipelineCache();  // saves (errors ignored: a cache is an optimisation)
     PipelineCache(const PipelineCache&) = delete;
     PipelineCache& operator=(const PipelineCache&) = delete;
     VkPipelineCache get() const { return cache_.get(); }
