@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
     sylva::app::RenderOptions render;
     CLI::App* render_cmd = app.add_subcommand("render", "render a scene (JSON, schema/scene.schema.json) to PNG or EXR");
     render_cmd->add_option("scene", render.scene, "scene file, or - for standard input")->required();
-    render_cmd->add_option("-o,--output", render.output, "output file (.png or .exr)")->capture_default_str();
+    render_cmd->add_option("-o,--output", render.output, "output file (.png, .jpg, .webp, .exr or .gif)")->capture_default_str();
     render_cmd->add_option("--device", render.device, "Vulkan device: name substring or index (default $SYLVA_DEVICE, else a GPU, else lavapipe)");
     render_cmd->add_flag("--validation", render.validation, "enable Vulkan validation layers; any warning fails");
 

@@ -1,4 +1,4 @@
-// `sylva render`: a scene file to PNG, EXR, GIF or a numbered sequence.
+// `sylva render`: a scene file to PNG, JPEG, WebP, EXR, GIF or a numbered sequence.
 #include "render_command.h"
 
 #include <fstream>
@@ -60,12 +60,14 @@ int cmd_render(const Assets& assets, const RenderOptions& opt, std::ostream& out
     scene::SceneSpec spec = scene::parse_scene(read_all(opt.scene));
     const std::string name = opt.output.string();
     const std::string ext = opt.output.extension().string();
-    const scene::OutputFormat by_name = ext == ".exr"   ? scene::OutputFormat::Exr
-                                        : ext == ".png" ? scene::OutputFormat::Png
-                                        : ext == ".gif" ? scene::OutputFormat::Gif
-                                                        : scene::OutputFormat::Unset;
+    const scene::OutputFormat by_name = ext == ".exr"                      ? scene::OutputFormat::Exr
+                                        : ext == ".png"                    ? scene::OutputFormat::Png
+                                        : ext == ".jpg" || ext == ".jpeg"  ? scene::OutputFormat::Jpeg
+                                        : ext == ".webp"                   ? scene::OutputFormat::Webp
+                                        : ext == ".gif"                    ? scene::OutputFormat::Gif
+                                                                           : scene::OutputFormat::Unset;
     if (by_name == scene::OutputFormat::Unset)
-        throw std::invalid_argument("output file must end in .png, .exr or .gif, got '" + name + "'");
+        throw std::invalid_argument("output file must end in .png, .jpg, .jpeg, .webp, .exr or .gif, got '" + name + "'");
     if (spec.format != scene::OutputFormat::Unset && spec.format != by_name)
         throw std::invalid_argument("the scene's output.format does not match the output file '" + name + "'");
     if (by_name == scene::OutputFormat::Exr && spec.image.msaa != 1)
@@ -75,20 +77,26 @@ int cmd_render(const Assets& assets, const RenderOptions& opt, std::ostream& out
         throw std::invalid_argument("the scene has " + std::to_string(spec.frames) +
                                     " frames: write a .gif, or a sequence such as -o frame_%04d" + ext);
 
-    spec.need_aux = by_name == scene::OutputFormat::Exr;
+    spec.need_aux = spec.need_linear = by_name == scene::OutputFormat::Exr;
+    spec.need_colour8 = !spec.need_linear;
+    const image::Format format = by_name == scene::OutputFormat::Exr    ? image::Format::Exr
+                                 : by_name == scene::OutputFormat::Jpeg ? image::Format::Jpeg
+                                 : by_name == scene::OutputFormat::Webp ? image::Format::Webp
+                                 : by_name == scene::OutputFormat::Gif  ? image::Format::Gif
+                                                                        : image::Format::Png;
+    const image::EncodeOptions encode{spec.image.exposure, spec.quality, spec.exr_compression, spec.fps};
     auto ctx = vk::Context::create({opt.device, opt.validation});
     render::ForestRenderer renderer(*ctx, assets.elements, assets.species, &assets.bark, &assets.foliage,
                                     render::pipeline_cache_file(cache_dir(), ctx->info()));
     const render::SceneResult r = render::render_scene(renderer, assets.elements, assets.species, spec);
     std::size_t total = 0;
     if (by_name == scene::OutputFormat::Gif) {
-        const auto bytes = image::encode_gif(r.frames, spec.image.exposure, spec.fps);
+        const auto bytes = image::encode(format, r.frames, encode);
         write_file(opt.output, bytes);
         total = bytes.size();
     } else {
         for (std::size_t i = 0; i < r.frames.size(); ++i) {
-            const auto bytes = by_name == scene::OutputFormat::Exr ? image::encode_exr(r.frames[i])
-                                                                   : image::encode_png(r.frames[i], spec.image.exposure);
+            const auto bytes = image::encode(format, {r.frames[i]}, encode);
             write_file(sequence ? sequence_name(name, static_cast<unsigned>(i)) : name, bytes);
             total += bytes.size();
         }

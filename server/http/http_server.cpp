@@ -68,6 +68,19 @@ bool await_outcome(const api::RenderService& service, std::optional<std::future<
     return true;
 }
 
+// The encoder of a representation (JSON carries a PNG, or the GIF of an animation).
+image::Format image_format(api::Representation rep, bool animated) {
+    switch (rep) {
+        case api::Representation::Jpeg: return image::Format::Jpeg;
+        case api::Representation::Webp: return image::Format::Webp;
+        case api::Representation::Exr: return image::Format::Exr;
+        case api::Representation::Gif: return image::Format::Gif;
+        case api::Representation::Png:
+        case api::Representation::Json: break;
+    }
+    return animated ? image::Format::Gif : image::Format::Png;
+}
+
 double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
 
 std::string fmt_ms(double v) {
@@ -226,8 +239,8 @@ void HttpServer::routes() {
         }
         res.set_header("Vary", "Accept");
         const bool animated = spec.frames > 1;
-        if (animated && (spec.format == scene::OutputFormat::Png || spec.format == scene::OutputFormat::Exr)) {
-            send_error(res, {422, "invalid_scene", "an animation (output.frames > 1) is answered as gif (or JSON); png and exr "
+        if (animated && spec.format != scene::OutputFormat::Unset && spec.format != scene::OutputFormat::Gif) {
+            send_error(res, {422, "invalid_scene", "an animation (output.frames > 1) is answered as gif (or JSON); still-image "
                                                    "sequences are for the CLI", "/output/format"});
             return;
         }
@@ -235,7 +248,7 @@ void HttpServer::routes() {
         if (!rep) {
             send_error(res, {406, "not_acceptable",
                              std::string("Accept allows none of ") +
-                                 (animated ? "image/gif, application/json" : "image/png, image/x-exr, image/gif, application/json") +
+                                 (animated ? "image/gif, application/json" : "image/png, image/jpeg, image/webp, image/x-exr, image/gif, application/json") +
                                  ": '" + req.get_header_value("Accept") + "'", ""});
             return;
         }
@@ -250,7 +263,10 @@ void HttpServer::routes() {
             return;
         }
         const auto t_parsed = Clock::now();
-        spec.need_aux = *rep == api::Representation::Exr;
+        // Read back what the representation uses: the 8-bit frame the device tone-mapped, or
+        // (EXR) the linear colour with depth and tree id.
+        spec.need_aux = spec.need_linear = *rep == api::Representation::Exr;
+        spec.need_colour8 = !spec.need_linear;
         api::Fault fault = api::Fault::None;
         if (config_.fault_injection && req.has_header("X-Sylva-Fault")) {
             const auto f = api::parse_fault(req.get_header_value("X-Sylva-Fault"));
@@ -273,10 +289,9 @@ void HttpServer::routes() {
         const auto& r = out.result;
         const auto t_enc = Clock::now();
         std::vector<unsigned char> bytes;
+        const image::Format format = image_format(*rep, animated);
         try {
-            if (*rep == api::Representation::Exr) bytes = image::encode_exr(r.image());
-            else if (*rep == api::Representation::Gif || animated) bytes = image::encode_gif(r.frames, spec.image.exposure, spec.fps);
-            else bytes = image::encode_png(r.image(), spec.image.exposure);
+            bytes = image::encode(format, r.frames, {spec.image.exposure, spec.quality, spec.exr_compression, spec.fps});
         } catch (const std::exception& e) {
             send_error(res, {500, "encode_failed", e.what(), ""});
             return;
@@ -297,7 +312,7 @@ void HttpServer::routes() {
         res.set_header("X-Sylva-Patches", std::to_string(r.stats.patches));
         if (*rep == api::Representation::Json) {
             nlohmann::json j = {
-                {"image", {{"content_type", animated ? "image/gif" : "image/png"}, {"width", r.image().width},
+                {"image", {{"content_type", format == image::Format::Gif ? "image/gif" : "image/png"}, {"width", r.image().width},
                            {"height", r.image().height}, {"frames", r.frames.size()},
                            {"base64", api::base64_encode({reinterpret_cast<const char*>(bytes.data()), bytes.size()})}}},
                 {"metrics",

@@ -19,6 +19,9 @@
 #define SYLVA_SET_FOLIAGE 2
 #define SYLVA_BINDING_LEAF_TEXTURE 0
 #define SYLVA_BINDING_IMPOSTORS 1
+// The tone map pass's own layout: set 0 the linear colour it reads.
+#define SYLVA_SET_TONE 0
+#define SYLVA_BINDING_TONE_INPUT 0
 
 // Push constants (byte offsets): tessellation parameters (tessellation stages), the bark
 // draw (fragment: first quad, primitives a quad), the impostor layer being baked (vertex).
@@ -28,6 +31,9 @@
 #define SYLVA_PUSH_BARK_SIZE 8
 #define SYLVA_PUSH_BAKE_OFFSET 48
 #define SYLVA_PUSH_BAKE_SIZE 4
+// The tone map pass (fragment): exposure.
+#define SYLVA_PUSH_TONE_OFFSET 0
+#define SYLVA_PUSH_TONE_SIZE 4
 
 // Species the frame uniforms carry colours for: a renderer refuses a species library of
 // more (instances index these arrays by species).

@@ -27,3 +27,12 @@ add_test(NAME cli_renders_every_example_scene
   COMMAND ${CMAKE_COMMAND} -DSYLVA=$<TARGET_FILE:sylva> -DSCENES=${SYLVA_ASSETS_DIR}/scenes
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/examples -P ${CMAKE_CURRENT_SOURCE_DIR}/render_examples.cmake)
 set_tests_properties(cli_renders_every_example_scene PROPERTIES LABELS render)
+
+# Every output format decoded by independent readers (Pillow, OpenImageIO's Python module)
+# and compared with the 8-bit frame (tests/render/check_formats.py). Debian's python3: the
+# packages python3-pil and python3-openimageio are installed for it, not for another
+# python3 that may come first on PATH.
+find_program(SYLVA_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+add_test(NAME formats_decode_with_independent_readers
+  COMMAND ${SYLVA_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_formats.py $<TARGET_FILE:sylva> ${CMAKE_CURRENT_BINARY_DIR}/formats)
+set_tests_properties(formats_decode_with_independent_readers PROPERTIES LABELS render TIMEOUT 300)

@@ -50,9 +50,11 @@ TEST(Http, RenderAnswersAPngOfTheRequestedSizeShowingTrees) {
     const auto img = decode(res->body, "frame.png");
     ASSERT_EQ(img.width, 320);
     ASSERT_EQ(img.height, 200);
+    ASSERT_EQ(img.channels, 3) << "an opaque frame is written as RGB";
+    const std::size_t nc = std::size_t(img.channels);
     // Not a flat frame: many distinct colours.
     std::set<std::uint32_t> colours;
-    for (std::size_t i = 0; i < img.pixels.size(); i += 4)
+    for (std::size_t i = 0; i < img.pixels.size(); i += nc)
         colours.insert((std::uint32_t(img.pixels[i] * 255) << 16) | (std::uint32_t(img.pixels[i + 1] * 255) << 8) |
                        std::uint32_t(img.pixels[i + 2] * 255));
     EXPECT_GT(colours.size(), 500u);
@@ -74,7 +76,7 @@ TEST(Http, RenderAnswersAPngOfTheRequestedSizeShowingTrees) {
     double tree_light = 0.0, sky_light = 0.0;
     std::size_t tree_px = 0, sky_px = 0;
     for (std::size_t p = 0; p < std::size_t(img.width) * std::size_t(img.height); ++p) {
-        const float* px = &img.pixels[4 * p];
+        const float* px = &img.pixels[nc * p];
         const double light = (px[0] + px[1] + px[2]) / 3.0;
         if (ids.pixels[std::size_t(ids.channels) * p + std::size_t(id)] != 0.0f) {
             tree_light += light;

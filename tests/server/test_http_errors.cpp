@@ -87,7 +87,7 @@ TEST(HttpErrors, WrongContentTypeIs415) {
 
 TEST(HttpErrors, NothingAcceptableIs406) {
     auto c = test::shared_server().client();
-    expect_error(test::post_scene(c, "{}", {{"Accept", "image/webp"}}), 406, "not_acceptable");
+    expect_error(test::post_scene(c, "{}", {{"Accept", "image/tiff"}}), 406, "not_acceptable");
     expect_error(test::post_scene(c, "{}", {{"Accept", "image/png;q=0, */*;q=0"}}), 406, "not_acceptable");
 }
 

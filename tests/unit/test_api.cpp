@@ -28,10 +28,14 @@ TEST(Negotiate, AcceptChooses) {
     EXPECT_EQ(api::negotiate(OutputFormat::Unset, "IMAGE/*"), Representation::Png);
     EXPECT_EQ(api::negotiate(OutputFormat::Unset, "image/*;q=0.2, image/x-exr;q=0.9"), Representation::Exr);
     EXPECT_EQ(api::negotiate(OutputFormat::Unset, "text/html, */*;q=0.1"), Representation::Png);
+    EXPECT_EQ(api::negotiate(OutputFormat::Unset, "image/jpeg"), Representation::Jpeg);
+    EXPECT_EQ(api::negotiate(OutputFormat::Unset, "image/webp, image/jpeg;q=0.5"), Representation::Webp);
+    EXPECT_EQ(api::negotiate(OutputFormat::Jpeg, "image/png"), Representation::Jpeg);
+    EXPECT_EQ(api::negotiate(OutputFormat::Webp, ""), Representation::Webp);
 }
 
 TEST(Negotiate, NothingAcceptable) {
-    EXPECT_FALSE(api::negotiate(OutputFormat::Unset, "image/webp"));
+    EXPECT_FALSE(api::negotiate(OutputFormat::Unset, "image/tiff"));
     EXPECT_FALSE(api::negotiate(OutputFormat::Unset, "image/png", true)) << "an animation cannot be a PNG";
     EXPECT_EQ(api::negotiate(OutputFormat::Unset, "*/*", true), Representation::Gif);
     EXPECT_FALSE(api::negotiate(OutputFormat::Unset, "image/png;q=0"));

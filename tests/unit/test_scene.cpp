@@ -80,7 +80,10 @@ TEST(Scene, WrongTypesAndUnknownFields) {
 TEST(Scene, EnumsAndPatterns) {
     expect_refused(R"({"image": {"msaa": 2}})", "/image/msaa", "must be one of 1, 4, got 2");
     expect_refused(R"({"quality": {"batching": "fast"}})", "/quality/batching", "\"instanced\", \"per_element\"");
-    expect_refused(R"({"output": {"format": "jpeg"}})", "/output/format", "one of");
+    expect_refused(R"({"output": {"format": "tiff"}})", "/output/format", "one of");
+    expect_refused(R"({"output": {"quality": 0}})", "/output/quality", "");
+    expect_refused(R"({"output": {"quality": 101}})", "/output/quality", "");
+    expect_refused(R"({"output": {"exr_compression": "dwaa"}})", "/output/exr_compression", "one of");
     expect_refused(R"({"forest": {"species": [{"name": "../../etc/passwd"}]}})", "/forest/species/0/name", "must match");
     expect_refused(R"({"forest": {"species": []}})", "/forest/species", "1 to 16 items");
     expect_refused(R"({"forest": {"species": [{"weight": 1}]}})", "/forest/species/0/name", "is required");

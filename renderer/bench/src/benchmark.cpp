@@ -66,6 +66,7 @@ scene::SceneSpec row_scene(std::uint32_t trees, const Options& o, const Variant&
     s.batching = v.batching;
     s.foliage = v.foliage;
     s.need_aux = false;
+    s.need_linear = false;  // the 8-bit frame a PNG is made of, tone-mapped on the device
     return s;
 }
 
@@ -252,7 +253,8 @@ Report run(render::Renderer& renderer, const model::ElementSet& elements, const 
                 frame.pose(elements, input);
                 frame.cull(elements, render::lod_view(q));
                 const auto full = renderer.render(frame, q, stats);
-                row.ssim = ssim(image::to_srgb8(img, spec.image.exposure), image::to_srgb8(full, spec.image.exposure), img.width,
+                std::vector<std::uint8_t> sa, sb;
+                row.ssim = ssim(image::colour8(img, spec.image.exposure, sa), image::colour8(full, spec.image.exposure, sb), img.width,
                                 img.height);
             }
             rep.variants[vi].rows.push_back(row);

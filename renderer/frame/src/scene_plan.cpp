@@ -87,6 +87,9 @@ FrameParams frame_params(const DeviceProfile& device, const scene::SceneSpec& sp
     resolve_bark(device.bark, spec.bark, p);
     p.foliage = spec.foliage;
     p.aux = spec.need_aux;
+    p.linear = spec.need_linear || spec.need_aux;
+    p.colour8 = spec.need_colour8;
+    p.exposure = spec.image.exposure;
     return p;
 }
 

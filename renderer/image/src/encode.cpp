@@ -1,5 +1,5 @@
-// Frame encoders (PNG, EXR, GIF) through OpenImageIO in memory, and the bark and foliage
-// asset loaders (see encode.h).
+// The EXR and GIF encoders through OpenImageIO in memory, the host tone map, and the bark
+// and foliage asset loaders (see encode.h). PNG: png.cpp; JPEG and WebP: lossy.cpp.
 #include "sylva/image/encode.h"
 
 #include <algorithm>
@@ -56,22 +56,25 @@ std::vector<std::uint8_t> to_srgb8(const render::RenderedImage& img, float expos
     return out;
 }
 
-std::vector<unsigned char> encode_png(const render::RenderedImage& img, float exposure) {
-    const auto rgba = to_srgb8(img, exposure);
-    OIIO::ImageSpec spec(static_cast<int>(img.width), static_cast<int>(img.height), 4, OIIO::TypeDesc::UINT8);
-    spec.attribute("png:compressionLevel", 3);  // measured: level 6 took 273 ms at 1280×720, 3 takes 137 ms for 15 % more bytes
-    return write("frame.png", spec, rgba.data());
+const std::vector<std::uint8_t>& colour8(const render::RenderedImage& img, float exposure, std::vector<std::uint8_t>& scratch) {
+    const std::size_t px = std::size_t(img.width) * img.height;
+    if (img.rgba8.size() == px * 4) return img.rgba8;
+    if (img.rgba_half.size() != px * 4) throw std::invalid_argument("the frame has no colour read back");
+    scratch = to_srgb8(img, exposure);
+    return scratch;
 }
 
-std::vector<unsigned char> encode_exr(const render::RenderedImage& img) {
+std::vector<unsigned char> encode_exr(const render::RenderedImage& img, const std::string& compression) {
     if (!img.has_aux) throw std::invalid_argument("EXR output needs the depth and id channels (render with 1 sample)");
+    if (std::find(std::begin(kExrCompressions), std::end(kExrCompressions), compression) == std::end(kExrCompressions))
+        throw std::invalid_argument("unknown EXR compression '" + compression + "'");
     OIIO::ImageSpec spec(static_cast<int>(img.width), static_cast<int>(img.height), 6, OIIO::TypeDesc::HALF);
     spec.channelnames = {"R", "G", "B", "A", "Z", "id"};
     spec.channelformats = {OIIO::TypeDesc::HALF, OIIO::TypeDesc::HALF, OIIO::TypeDesc::HALF, OIIO::TypeDesc::HALF,
                            OIIO::TypeDesc::FLOAT, OIIO::TypeDesc::UINT32};
     spec.alpha_channel = 3;
     spec.z_channel = 4;
-    spec.attribute("compression", "zip");
+    spec.attribute("compression", compression);
     // OpenImageIO stamps EXRs with the current time (capDate) unless told a DateTime: an
     // empty one keeps the bytes a function of the frame alone (equal requests, equal bytes
     // and ETags, even across a second boundary).
@@ -107,12 +110,36 @@ std::vector<unsigned char> encode_gif(const std::vector<render::RenderedImage>& 
             throw std::invalid_argument("GIF frames must have the same size");
         if (i > 0 && !out->open("frames.gif", specs[i], OIIO::ImageOutput::AppendSubimage))
             throw std::runtime_error("cannot encode GIF frame: " + out->geterror());
-        const auto rgba = to_srgb8(frames[i], exposure);
+        std::vector<std::uint8_t> scratch;
+        const auto& rgba = colour8(frames[i], exposure, scratch);
         if (!out->write_image(OIIO::TypeDesc::UINT8, rgba.data()))
             throw std::runtime_error("cannot encode GIF frame: " + out->geterror());
     }
     if (!out->close()) throw std::runtime_error("cannot encode GIF: " + out->geterror());
     return bytes;
+}
+
+const char* format_name(Format f) {
+    switch (f) {
+        case Format::Png: return "png";
+        case Format::Jpeg: return "jpeg";
+        case Format::Webp: return "webp";
+        case Format::Exr: return "exr";
+        case Format::Gif: return "gif";
+    }
+    return "?";
+}
+
+std::vector<unsigned char> encode(Format format, const std::vector<render::RenderedImage>& frames, const EncodeOptions& o) {
+    if (frames.empty()) throw std::invalid_argument("no frame to encode");
+    switch (format) {
+        case Format::Png: return encode_png(frames.front(), o.exposure);
+        case Format::Jpeg: return encode_jpeg(frames.front(), o.exposure, o.quality);
+        case Format::Webp: return encode_webp(frames.front(), o.exposure, o.quality);
+        case Format::Exr: return encode_exr(frames.front(), o.exr_compression);
+        case Format::Gif: return encode_gif(frames, o.exposure, o.fps);
+    }
+    throw std::invalid_argument("unknown format");
 }
 
 texture::BarkLibrary load_bark_library(const std::filesystem::path& dir, const std::filesystem::path& cache_dir,

@@ -9,14 +9,15 @@ vk::RenderPassDesc ForestPass::attachments(gpu::Config c) {
     using vk::AttachmentRole;
     using vk::Use;
     vk::RenderPassDesc d;
-    const Use colour_use = c.resolves() ? Use::None : Use::TransferSrc;  // with MSAA the resolve target is read
+    // The colour result (with MSAA the resolve target) is sampled next, by the tone map pass.
+    const Use colour_use = c.resolves() ? Use::None : Use::Sampled;
     d.attachments.push_back({AttachmentRole::Colour, gpu::kColourFormat, c.samples, colour_use, colour_use});
     if (c.aux) {
         d.attachments.push_back({AttachmentRole::Colour, gpu::kDistanceFormat, c.samples, Use::TransferSrc, Use::TransferSrc});
         d.attachments.push_back({AttachmentRole::Colour, gpu::kIdFormat, c.samples, Use::TransferSrc, Use::TransferSrc});
     }
     d.attachments.push_back({AttachmentRole::Depth, gpu::kDepthFormat, c.samples, Use::None, Use::None});
-    if (c.resolves()) d.attachments.push_back({AttachmentRole::Resolve, gpu::kColourFormat, 1, Use::TransferSrc, Use::TransferSrc});
+    if (c.resolves()) d.attachments.push_back({AttachmentRole::Resolve, gpu::kColourFormat, 1, Use::Sampled, Use::Sampled});
     return d;
 }
 

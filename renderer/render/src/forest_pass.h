@@ -2,9 +2,10 @@
 // The forest pass: ground, branches (plain, coarse and tessellated level of detail;
 // instanced or one draw per element instance), leaves (the leaf-cloud mesh or one impostor
 // quad a cloud), then the sky where nothing else is. Writes the colour target (resolved
-// with MSAA), with the aux outputs the view distance and tree id, and depth; the readback
-// pass copies the results, so they are TransferSrc after the pass (and before it, by the
-// last frame's readback). Reads the impostor array the bake pass wrote.
+// with MSAA), with the aux outputs the view distance and tree id, and depth. The colour
+// result is Sampled after the pass (by the tone map pass; before it, by the last frame's);
+// the aux targets TransferSrc (the readback pass copies them). Reads the impostor array
+// the bake pass wrote.
 #include <cstdint>
 #include <vector>
 

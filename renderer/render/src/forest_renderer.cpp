@@ -1,5 +1,5 @@
 // ForestRenderer: builds the resources and pipelines, warms them, and runs a frame's passes
-// in order (impostor bake, forest, readback), gathering the frame's statistics. Vulkan
+// in order (impostor bake, forest, tone map, readback), gathering the frame's statistics. Vulkan
 // errors leave here as render::DeviceError.
 #include "sylva/render/forest_renderer.h"
 
@@ -22,6 +22,7 @@
 #include "readback_pass.h"
 #include "render_targets.h"
 #include "sylva/frame/frame_statistics.h"
+#include "tone_map_pass.h"
 #include "sylva/vk/query_pool.h"
 #include "sylva/vk/upload.h"
 
@@ -81,6 +82,7 @@ struct ForestRenderer::Impl {
     DeviceCaps caps;
     Layouts layouts;
     vk::SamplerCache samplers;
+    VkSampler tone_sampler;
     vk::RenderPassCache passes;
     vk::PipelineCache cache;
     ElementMeshes meshes;
@@ -102,13 +104,14 @@ struct ForestRenderer::Impl {
           caps(device_caps(c.info())),
           layouts(c),
           samplers(c),
+          tone_sampler(samplers.request({false, false, 0.0f}, "tone map input")),
           passes(c),
           cache(c, cache_file),
           meshes(c, elements),
           bark(c, samplers, layouts.bark.get(), lib, species),
           foliage(c, samplers, layouts.foliage.get(), f),
           frame(c, layouts.frame.get(), meshes.quads),
-          pipelines(c, &cache, passes, layouts.pipeline.get(), c.info().tessellation, !foliage.empty()),
+          pipelines(c, &cache, passes, layouts.pipeline.get(), layouts.tone_pipeline.get(), c.info().tessellation, !foliage.empty()),
           statistics(make_statistics(c)) {
         if (c.info().limits.timestampComputeAndGraphics) timestamps = vk::TimestampQueries(c, 3, "frame timestamps");
         startup.pipeline_cache_loaded = cache.loaded_bytes();
@@ -132,7 +135,9 @@ RenderedImage ForestRenderer::Impl::render(const model::FrameInstances& fi, cons
     check_frame_limits(fi, p, bark.configs());
     const gpu::Config config{p.msaa, p.aux && p.msaa == 1};
     const ForestPipelines& pipes = pipelines.forest(config);
-    ensure_targets(ctx, targets, p.width, p.height, config, pipes.pass);
+    ensure_targets(ctx, targets, p.width, p.height, config, pipes.pass, {pipelines.tone_pass(), layouts.tone.get(), tone_sampler});
+    const ReadbackSet readback{p.colour8, p.linear};
+    if (p.readback && p.linear) ensure_linear_readback(ctx, targets);
 
     auto t0 = Clock::now();
     const auto& clouds = fi.foliage();
@@ -201,10 +206,13 @@ RenderedImage ForestRenderer::Impl::render(const model::FrameInstances& fi, cons
         if (bake) ImpostorBakePass::record(cmd, pipelines.bake_pass(), foliage, bake_layers, pipelines.bake(), in.layout, sets, in.set_count);
         timestamps.write(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, 1);
         ForestPass::record(cmd, pipes, targets, meshes, foliage, in);
-        if (p.readback) ReadbackPass::record(cmd, targets);
+        draws = cmd.draw_calls();  // the forest's (and bake's) draws: the method's count
+        // Without a readback (a benchmark's steady state) the 8-bit frame is still made: it
+        // is part of what a frame costs.
+        if (!p.readback || p.colour8) ToneMapPass::record(cmd, pipelines.tone_pass(), pipelines.tone(), layouts.tone_pipeline.get(), targets, p.exposure);
+        if (p.readback) ReadbackPass::record(cmd, targets, readback);
         timestamps.write(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, 2);
         record_ms = ms_since(record_start);
-        draws = cmd.draw_calls();
     });
     stats.gpu_ms = ms_since(t0);
     stats.record_ms = record_ms;
@@ -232,7 +240,7 @@ RenderedImage ForestRenderer::Impl::render(const model::FrameInstances& fi, cons
 
     t0 = Clock::now();
     RenderedImage img;
-    if (p.readback) ReadbackPass::read(targets, img);
+    if (p.readback) ReadbackPass::read(targets, readback, img);
     stats.readback_ms = p.readback ? ms_since(t0) : 0.0;
     return img;
 }

@@ -19,6 +19,8 @@ inline constexpr VkFormat kColourFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 inline constexpr VkFormat kDistanceFormat = VK_FORMAT_R32_SFLOAT;
 inline constexpr VkFormat kIdFormat = VK_FORMAT_R32_UINT;
 inline constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
+// The tone map pass's target: 8-bit sRGB codes, stored as UNORM (the shader encodes).
+inline constexpr VkFormat kToneFormat = VK_FORMAT_R8G8B8A8_UNORM;
 // The impostor bake (method §6): directions × yaw variants layers of RGBA16F (lit colour,
 // alpha the depth offset along the direction in cloud radii; 4 where no leaf is).
 inline constexpr VkFormat kImpostorFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
@@ -81,6 +83,11 @@ struct BarkDrawConstants {
 };
 static_assert(sizeof(BarkDrawConstants) == SYLVA_PUSH_BARK_SIZE);
 static_assert(SYLVA_PUSH_BARK_OFFSET + SYLVA_PUSH_BARK_SIZE <= SYLVA_PUSH_BAKE_OFFSET);
+// The tone map pass (its own pipeline layout).
+struct ToneConstants {
+    float exposure;
+};
+static_assert(sizeof(ToneConstants) == SYLVA_PUSH_TONE_SIZE);
 
 // Two render-target configurations: one sample with the depth and id outputs (what EXR
 // needs), or 4× MSAA colour only (resolved); and one sample colour only.

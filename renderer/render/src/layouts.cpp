@@ -31,6 +31,11 @@ Layouts::Layouts(const vk::Context& ctx) {
          {VK_SHADER_STAGE_FRAGMENT_BIT, SYLVA_PUSH_BARK_OFFSET, SYLVA_PUSH_BARK_SIZE},
          {VK_SHADER_STAGE_VERTEX_BIT, SYLVA_PUSH_BAKE_OFFSET, SYLVA_PUSH_BAKE_SIZE}},
         "forest pipeline layout");
+    tone = vk::create_set_layout(
+        ctx, {{SYLVA_BINDING_TONE_INPUT, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT}}, "tone map: input");
+    static_assert(SYLVA_SET_TONE == 0, "the tone map pass binds one set");
+    tone_pipeline = vk::create_pipeline_layout(ctx, {tone.get()}, {{VK_SHADER_STAGE_FRAGMENT_BIT, SYLVA_PUSH_TONE_OFFSET, SYLVA_PUSH_TONE_SIZE}},
+                                               "tone map pipeline layout");
 }
 
 }  // namespace sylva::render

@@ -6,6 +6,7 @@
 #include "forest_pass.h"
 #include "impostor_bake_pass.h"
 #include "shaders.h"
+#include "tone_map_pass.h"
 
 namespace sylva::render {
 
@@ -33,8 +34,20 @@ void vertex_layout(vk::GraphicsPipelineDesc& d, Vertices kind) {
 }  // namespace
 
 Pipelines::Pipelines(const vk::Context& ctx, const vk::PipelineCache* cache, vk::RenderPassCache& passes, VkPipelineLayout layout,
-                     bool tessellation, bool foliage)
+                     VkPipelineLayout tone_layout, bool tessellation, bool foliage)
     : ctx_(ctx), cache_(cache), passes_(passes), layout_(layout), tessellation_(tessellation), foliage_(foliage) {
+    tone_pass_ = passes.request(ToneMapPass::attachments(), "tone map");
+    {
+        vk::GraphicsPipelineDesc d;
+        d.name = "tone map";
+        d.vertex = SYLVA_CODE(kToneVert);
+        d.fragment = SYLVA_CODE(kToneFrag);
+        d.layout = tone_layout;
+        d.pass = tone_pass_;
+        d.depth_write = false;
+        d.depth_test = false;
+        tone_ = vk::create_graphics_pipeline(ctx, cache, d);
+    }
     if (!foliage) return;
     bake_pass_ = passes.request(ImpostorBakePass::attachments(), "impostor bake");
     vk::GraphicsPipelineDesc d;

@@ -2,7 +2,8 @@
 // The renderer's graphics pipelines: per render-target configuration the forest pass's
 // render pass and its pipelines (sky, ground, branches plain and tessellated, leaves as
 // geometry and as impostors), made on first use of the configuration; and the impostor
-// bake pass with its pipeline. All through the persisted pipeline cache.
+// bake pass with its pipeline; the tone map pass with its pipeline. All through the
+// persisted pipeline cache.
 #include <map>
 
 #include "gpu_types.h"
@@ -21,10 +22,12 @@ public:
     // `tessellation`: make the tessellated branch pipelines; `foliage`: the leaf ones and
     // the bake. `cache` may be null.
     Pipelines(const vk::Context& ctx, const vk::PipelineCache* cache, vk::RenderPassCache& passes, VkPipelineLayout layout,
-              bool tessellation, bool foliage);
+              VkPipelineLayout tone_layout, bool tessellation, bool foliage);
     const ForestPipelines& forest(gpu::Config config);
     VkRenderPass bake_pass() const { return bake_pass_; }
     VkPipeline bake() const { return bake_.get(); }
+    VkRenderPass tone_pass() const { return tone_pass_; }
+    VkPipeline tone() const { return tone_.get(); }
 
 private:
     const vk::Context& ctx_;
@@ -35,6 +38,8 @@ private:
     std::map<gpu::Config, ForestPipelines> forest_;
     VkRenderPass bake_pass_ = VK_NULL_HANDLE;
     vk::Unique<VkPipeline> bake_;
+    VkRenderPass tone_pass_ = VK_NULL_HANDLE;
+    vk::Unique<VkPipeline> tone_;
 };
 
 }  // namespace sylva::render

@@ -5,19 +5,36 @@
 
 namespace sylva::render {
 
-void ReadbackPass::record(vk::CommandList& cmd, const RenderTargets& t) {
-    cmd.copy_image_to_buffer(t.colour_result(), t.colour_read.get(), t.width, t.height);
-    if (t.config.aux) {
-        cmd.copy_image_to_buffer(t.distance.get(), t.distance_read.get(), t.width, t.height);
-        cmd.copy_image_to_buffer(t.id.get(), t.id_read.get(), t.width, t.height);
+void ReadbackPass::record(vk::CommandList& cmd, const RenderTargets& t, ReadbackSet what) {
+    if (what.colour8) cmd.copy_image_to_buffer(t.tone.get(), t.tone_read.get(), t.width, t.height);
+    if (what.linear) {
+        // Written by the forest pass, sampled by the tone map pass (if it ran): to TransferSrc.
+        vk::ImageTransition to_copy;
+        to_copy.from = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+        to_copy.to = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+        to_copy.src_stage = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT;
+        to_copy.src_access = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
+        to_copy.dst_stage = VK_PIPELINE_STAGE_TRANSFER_BIT;
+        to_copy.dst_access = VK_ACCESS_TRANSFER_READ_BIT;
+        cmd.transition(t.colour_result(), {}, to_copy);
+        cmd.copy_image_to_buffer(t.colour_result(), t.colour_read.get(), t.width, t.height);
+        if (t.config.aux) {
+            cmd.copy_image_to_buffer(t.distance.get(), t.distance_read.get(), t.width, t.height);
+            cmd.copy_image_to_buffer(t.id.get(), t.id_read.get(), t.width, t.height);
+        }
     }
     cmd.transfer_to_host_barrier();
 }
 
-void ReadbackPass::read(const RenderTargets& t, RenderedImage& img) {
+void ReadbackPass::read(const RenderTargets& t, ReadbackSet what, RenderedImage& img) {
     img.width = t.width;
     img.height = t.height;
     const std::size_t px = std::size_t(t.width) * t.height;
+    if (what.colour8) {
+        img.rgba8.resize(px * 4);
+        std::memcpy(img.rgba8.data(), t.tone_read.mapped(), px * 4);
+    }
+    if (!what.linear) return;
     img.rgba_half.resize(px * 4);
     std::memcpy(img.rgba_half.data(), t.colour_read.mapped(), px * 8);
     img.has_aux = t.config.aux;

@@ -1,11 +1,14 @@
 #pragma once
-// The forest pass's render targets for one size and configuration — colour (multisampled
-// and resolved with 4× MSAA), view distance and tree id (with the aux outputs), depth — its
-// framebuffer, and the host-visible buffers the readback pass copies them into. Re-made
+// The render targets of one size and configuration: the forest pass's — colour
+// (multisampled and resolved with 4× MSAA), view distance and tree id (with the aux
+// outputs), depth — and framebuffer; the tone map pass's 8-bit target, framebuffer and the
+// descriptor set through which it reads the colour; and the host-visible buffers the
+// readback pass copies them into (host-cached where the device has such memory). Re-made
 // only when the size or configuration changes.
 #include <cstdint>
 
 #include "gpu_types.h"
+#include "sylva/vk/descriptors.h"
 #include "sylva/vk/resources.h"
 
 namespace sylva::render {
@@ -15,14 +18,29 @@ struct RenderTargets {
     gpu::Config config;
     vk::Image colour, distance, id, depth, resolve;
     vk::Unique<VkFramebuffer> framebuffer;
-    vk::Buffer colour_read, distance_read, id_read;
+    vk::Image tone;
+    vk::Unique<VkFramebuffer> tone_framebuffer;
+    vk::DescriptorPool tone_pool;
+    VkDescriptorSet tone_set = VK_NULL_HANDLE;
+    vk::Buffer colour_read, distance_read, id_read, tone_read;
     // The image the colour is read from: the resolve target with MSAA, else colour.
     VkImage colour_result() const { return config.resolves() ? resolve.get() : colour.get(); }
     bool matches(std::uint32_t w, std::uint32_t h, gpu::Config c) const { return framebuffer && width == w && height == h && config == c; }
 };
 
+// What the tone map pass needs to make its part of the targets.
+struct ToneTargetInputs {
+    VkRenderPass pass = VK_NULL_HANDLE;          // of ToneMapPass::attachments
+    VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;  // Layouts::tone
+    VkSampler sampler = VK_NULL_HANDLE;          // nearest (the shader fetches texels)
+};
+
 // Re-makes `t` for `w`×`h` and `c` unless it already matches; `pass` is the forest pass's
 // render pass of that configuration (attachment order: ForestPass::attachments).
-void ensure_targets(const vk::Context& ctx, RenderTargets& t, std::uint32_t w, std::uint32_t h, gpu::Config c, VkRenderPass pass);
+void ensure_targets(const vk::Context& ctx, RenderTargets& t, std::uint32_t w, std::uint32_t h, gpu::Config c, VkRenderPass pass,
+                    const ToneTargetInputs& tone);
+// The linear colour's readback buffer, made on the first frame that reads it back (EXR,
+// tests): 8 bytes a pixel that an 8-bit frame never needs.
+void ensure_linear_readback(const vk::Context& ctx, RenderTargets& t);
 
 }  // namespace sylva::render

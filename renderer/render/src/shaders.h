@@ -25,4 +25,6 @@ SYLVA_SHADER(kImpostorFrag)
 SYLVA_SHADER(kSkyVert)
 SYLVA_SHADER(kSkyFragAux)
 SYLVA_SHADER(kSkyFrag)
+SYLVA_SHADER(kToneVert)
+SYLVA_SHADER(kToneFrag)
 #undef SYLVA_SHADER

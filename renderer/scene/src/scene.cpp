@@ -144,8 +144,13 @@ SceneSpec parse_scene_json(const json& input) {
     s.image.exposure = im["exposure"].get<float>();
 
     const auto& o = j["output"];
-    if (o.contains("format"))
-        s.format = o["format"] == "exr" ? OutputFormat::Exr : o["format"] == "gif" ? OutputFormat::Gif : OutputFormat::Png;
+    if (o.contains("format")) {
+        const std::string fmt = o["format"];
+        s.format = fmt == "exr" ? OutputFormat::Exr : fmt == "gif" ? OutputFormat::Gif : fmt == "jpeg" ? OutputFormat::Jpeg
+                 : fmt == "webp" ? OutputFormat::Webp : OutputFormat::Png;
+    }
+    s.quality = o["quality"].get<int>();
+    s.exr_compression = o["exr_compression"].get<std::string>();
     s.frames = o["frames"].get<std::uint32_t>();
     s.fps = o["fps"].get<float>();
     if (std::uint64_t(s.frames) * s.image.width * s.image.height > kMaxAnimationPixels)

@@ -276,6 +276,12 @@ Context::~Context() {
     if (instance_) vkDestroyInstance(instance_, nullptr);
 }
 
+bool Context::has_memory_type(std::uint32_t type_bits, VkMemoryPropertyFlags props) const {
+    for (std::uint32_t i = 0; i < memory_.memoryTypeCount; ++i)
+        if ((type_bits & (1u << i)) && (memory_.memoryTypes[i].propertyFlags & props) == props) return true;
+    return false;
+}
+
 std::uint32_t Context::memory_type(std::uint32_t type_bits, VkMemoryPropertyFlags props) const {
     for (std::uint32_t i = 0; i < memory_.memoryTypeCount; ++i)
         if ((type_bits & (1u << i)) && (memory_.memoryTypes[i].propertyFlags & props) == props) return i;

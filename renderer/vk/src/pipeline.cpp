@@ -94,7 +94,7 @@ Unique<VkPipeline> create_graphics_pipeline(const Context& ctx, const PipelineCa
     VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
     ms.rasterizationSamples = static_cast<VkSampleCountFlagBits>(d.samples);
     VkPipelineDepthStencilStateCreateInfo ds{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
-    ds.depthTestEnable = VK_TRUE;
+    ds.depthTestEnable = d.depth_test ? VK_TRUE : VK_FALSE;
     ds.depthWriteEnable = d.depth_write;
     ds.depthCompareOp = d.depth_write ? VK_COMPARE_OP_LESS : VK_COMPARE_OP_LESS_OR_EQUAL;
     // Identical states (independentBlend is optional); single-channel targets ignore the

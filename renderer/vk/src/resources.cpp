@@ -17,8 +17,9 @@ VkDeviceMemory allocate(const Context& ctx, const VkMemoryRequirements& req, VkM
 }
 }  // namespace
 
-Buffer::Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, bool host_visible, const char* name)
+Buffer::Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, HostAccess access, const char* name)
     : device_(ctx.device()), size_(size) {
+    const bool host_visible = access != HostAccess::None;
     VkBufferCreateInfo bi{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
     bi.size = size;
     bi.usage = usage;
@@ -28,9 +29,10 @@ Buffer::Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, 
     try {
         VkMemoryRequirements req;
         vkGetBufferMemoryRequirements(device_, buffer_, &req);
-        const VkMemoryPropertyFlags props = host_visible
-                                                ? VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT
-                                                : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT;
+        VkMemoryPropertyFlags props = host_visible ? VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT
+                                                   : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT;
+        if (access == HostAccess::Readback && ctx.has_memory_type(req.memoryTypeBits, props | VK_MEMORY_PROPERTY_HOST_CACHED_BIT))
+            props |= VK_MEMORY_PROPERTY_HOST_CACHED_BIT;
         memory_ = allocate(ctx, req, props, "vkAllocateMemory (buffer)");
         check(vkBindBufferMemory(device_, buffer_, memory_, 0), "vkBindBufferMemory");
         if (host_visible) check(vkMapMemory(device_, memory_, 0, VK_WHOLE_SIZE, 0, &mapped_), "vkMapMemory");

@@ -10,6 +10,8 @@ namespace sylva::api {
 const char* content_type(Representation r) {
     switch (r) {
         case Representation::Png: return "image/png";
+        case Representation::Jpeg: return "image/jpeg";
+        case Representation::Webp: return "image/webp";
         case Representation::Exr: return "image/x-exr";
         case Representation::Gif: return "image/gif";
         case Representation::Json: return "application/json";
@@ -75,9 +77,12 @@ double quality(const std::vector<Range>& ranges, std::string_view type) {
 
 std::optional<Representation> negotiate(scene::OutputFormat explicit_format, std::string_view accept, bool animated) {
     if (explicit_format == scene::OutputFormat::Png) return Representation::Png;
+    if (explicit_format == scene::OutputFormat::Jpeg) return Representation::Jpeg;
+    if (explicit_format == scene::OutputFormat::Webp) return Representation::Webp;
     if (explicit_format == scene::OutputFormat::Exr) return Representation::Exr;
     if (explicit_format == scene::OutputFormat::Gif) return Representation::Gif;
-    const Representation still[] = {Representation::Png, Representation::Exr, Representation::Json, Representation::Gif};
+    const Representation still[] = {Representation::Png,  Representation::Jpeg, Representation::Webp,
+                                    Representation::Exr,  Representation::Json, Representation::Gif};
     const Representation moving[] = {Representation::Gif, Representation::Json};
     const std::span<const Representation> order = animated ? std::span<const Representation>(moving) : std::span<const Representation>(still);
     if (trim(accept).empty()) return order.front();

@@ -60,8 +60,14 @@ struct FrameParams {
     std::uint32_t impostor_directions = 9;
     std::uint32_t impostor_size = 128;
     // Copy the frame back into RenderedImage (off in a benchmark's steady-state loop: the
-    // image then stays on the device and render() returns an empty image).
+    // image then stays on the device and render() returns an empty image): the 8-bit
+    // colour the tone map pass made (`colour8`; PNG, JPEG, WebP, GIF), the linear half
+    // colour (`linear`; EXR, tests that measure radiance), or both.
     bool readback = true;
+    bool colour8 = true;
+    bool linear = true;
+    // Multiplies the linear colour before the tone curve (scene image.exposure).
+    float exposure = 1.0f;
     // The depth and tree-id outputs (EXR, tests; 1 sample only). Without them a frame
     // writes one colour target instead of three.
     bool aux = true;

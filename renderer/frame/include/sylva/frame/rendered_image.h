@@ -1,6 +1,7 @@
 #pragma once
-// What a frame gives back: the image (linear half-float RGBA, and with one sample the view
-// distance and tree id of every pixel) and the frame's statistics. No Vulkan: the encoders
+// What a frame gives back: the image (the 8-bit sRGB colour the device tone-mapped; the
+// linear half-float RGBA where asked for, and with one sample the view distance and tree
+// id of every pixel) and the frame's statistics. No Vulkan: the encoders
 // (sylva_image), the benchmark and the service use these without the device.
 #include <cstdint>
 #include <string>
@@ -11,6 +12,7 @@ namespace sylva::render {
 struct RenderedImage {
     std::uint32_t width = 0;
     std::uint32_t height = 0;
+    std::vector<std::uint8_t> rgba8;       // sRGB RGBA (alpha 255), tone-mapped on the device; row 0 at the top
     std::vector<std::uint16_t> rgba_half;  // linear RGBA, half floats, row 0 at the top
     bool has_aux = false;                  // depth and id (only with 1 sample)
     std::vector<float> depth;              // view distance, metres; +inf where nothing was hit

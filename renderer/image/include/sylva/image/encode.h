@@ -1,7 +1,9 @@
 #pragma once
-// Encoding frames in memory (PNG 8-bit sRGB, EXR half RGBA + Z + id, animated GIF) and
-// loading the image assets (bark exemplars into Wang-tile libraries, the foliage) with
-// OpenImageIO. No Vulkan: frames arrive as render::RenderedImage.
+// Encoding frames in memory — PNG (8-bit sRGB, libdeflate), JPEG (libjpeg-turbo), WebP
+// (libwebp), EXR (half RGBA + Z + id) and animated GIF (OpenImageIO) — and loading the
+// image assets (bark exemplars into Wang-tile libraries, the foliage) with OpenImageIO. No
+// Vulkan: frames arrive as render::RenderedImage. Every encoder is deterministic: the same
+// frame and options give the same bytes.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -11,14 +13,49 @@
 namespace sylva::image {
 
 // Linear half RGBA → 8-bit sRGB RGBA: exposure, filmic tone curve, sRGB; row 0 at the top.
+// The host's version of the device's tone map pass (shaders/tone.frag), for frames read
+// back linear only.
 std::vector<std::uint8_t> to_srgb8(const render::RenderedImage& img, float exposure);
 
-// PNG, 8-bit sRGB RGBA. Throws std::runtime_error with OpenImageIO's message.
+// The frame's 8-bit sRGB RGBA: the device-tone-mapped img.rgba8 when it was read back
+// (`exposure` was applied on the device), else to_srgb8 of the linear colour into `scratch`.
+const std::vector<std::uint8_t>& colour8(const render::RenderedImage& img, float exposure, std::vector<std::uint8_t>& scratch);
+
+// PNG of 8-bit sRGB: RGB when every alpha is 255 (a rendered frame's always is), else RGBA;
+// Sub filter, deflate level 1, an sRGB chunk. Throws std::invalid_argument for an empty frame.
+std::vector<unsigned char> encode_png_rgba8(const std::uint8_t* rgba, std::uint32_t width, std::uint32_t height);
 std::vector<unsigned char> encode_png(const render::RenderedImage& img, float exposure);
+
+// JPEG (baseline, 4:2:0 chroma below quality 95, 4:4:4 from it) and lossy WebP (method 2)
+// of the 8-bit frame; quality 1–100. Throws std::invalid_argument for a quality outside it,
+// std::runtime_error with the library's message.
+std::vector<unsigned char> encode_jpeg(const render::RenderedImage& img, float exposure, int quality);
+std::vector<unsigned char> encode_webp(const render::RenderedImage& img, float exposure, int quality);
+
+// Lossless EXR compressions (the channels come back bit for bit), by their OpenEXR names.
+inline constexpr const char* kExrCompressions[] = {"none", "rle", "zips", "zip", "piz"};
+// The default, chosen by measurement at 1280×720 (2 cores): rle 31–45 ms / 6.6 MB; zip
+// 126–260 ms / 5.2 MB; piz 75–240 ms / 5.6 MB; zips 159–190 ms / 5.5 MB; none 4 ms /
+// 14.8 MB. The view distance (float) dominates and compresses poorly whatever the method.
+inline constexpr const char* kDefaultExrCompression = "rle";
 
 // OpenEXR: R, G, B, A (half, linear), Z (float32, view distance in metres, +inf where
 // nothing was hit) and id (uint32: tree index + 1, 0 = no tree). Needs img.has_aux.
-std::vector<unsigned char> encode_exr(const render::RenderedImage& img);
+// `compression`: one of kExrCompressions (else std::invalid_argument).
+std::vector<unsigned char> encode_exr(const render::RenderedImage& img, const std::string& compression = kDefaultExrCompression);
+
+// Every format a frame is answered in, and what each encoder is told.
+enum class Format { Png, Jpeg, Webp, Exr, Gif };
+const char* format_name(Format f);  // "png", "jpeg", "webp", "exr", "gif"
+struct EncodeOptions {
+    float exposure = 1.0f;  // the host tone map's, for frames read back linear only
+    int quality = 90;       // jpeg, webp
+    std::string exr_compression = kDefaultExrCompression;
+    float fps = 12.0f;      // gif
+};
+// The still formats encode frames.front(); gif encodes them all. The service, the CLI and
+// the benchmark all encode through this.
+std::vector<unsigned char> encode(Format format, const std::vector<render::RenderedImage>& frames, const EncodeOptions& options);
 
 // Animated GIF, one subimage per frame, at `fps` (OpenImageIO's GIF writer quantises each
 // frame to 256 colours). All frames must have the same size.

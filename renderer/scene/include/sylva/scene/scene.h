@@ -18,7 +18,7 @@ inline constexpr std::size_t kMaxJsonDepth = 32;
 // An animation's frames × width × height: 120 frames of 1280×720.
 inline constexpr std::uint64_t kMaxAnimationPixels = 120ull * 1280ull * 720ull;
 
-enum class OutputFormat : std::uint8_t { Unset, Png, Exr, Gif };
+enum class OutputFormat : std::uint8_t { Unset, Png, Jpeg, Webp, Exr, Gif };
 enum class Batching : std::uint8_t { Instanced, PerElement };
 // How leaf clouds are drawn (method §6): depth impostors baked each view, the leaf-cloud mesh
 // itself at every anchor (the reference), flat billboards without depth, or not at all.
@@ -72,6 +72,8 @@ struct SceneSpec {
         float exposure = 1.0f;
     } image;
     OutputFormat format = OutputFormat::Unset;
+    int quality = 90;                        // jpeg, webp
+    std::string exr_compression = "rle";     // one of the schema's lossless names
     std::uint32_t frames = 1;
     float fps = 12.0f;
     Batching batching = Batching::Instanced;
@@ -98,6 +100,11 @@ struct SceneSpec {
     // Not a scene field: whether the caller needs the depth and tree-id outputs (EXR, tests);
     // PNG and GIF callers clear it, and their frames write one colour target, not three.
     bool need_aux = true;
+    // Not scene fields either: which colour the caller reads back — the 8-bit sRGB frame
+    // tone-mapped on the device (PNG, JPEG, WebP, GIF), the linear half colour (EXR; tests
+    // measuring radiance), or both (the default, for tools and tests).
+    bool need_colour8 = true;
+    bool need_linear = true;
 
     // The request in canonical form (defaults applied, keys sorted): equal scenes give
     // equal text. Used for caching and ETags.

@@ -34,6 +34,7 @@ struct GraphicsPipelineDesc {
     std::uint32_t samples = 1;
     // Depth test always; with writes LESS, without (a background drawn last) LESS_OR_EQUAL.
     bool depth_write = true;
+    bool depth_test = true;  // off: a pass without a depth attachment
     std::uint32_t colour_attachments = 1;  // colour writes of all four channels, no blending
     VkPipelineLayout layout = VK_NULL_HANDLE;
     VkRenderPass pass = VK_NULL_HANDLE;

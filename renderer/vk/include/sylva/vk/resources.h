@@ -46,12 +46,19 @@ private:
     Destroy destroy_ = nullptr;
 };
 
+// Where a buffer's memory lives: device-local; mapped and coherent (uploads: the host
+// writes, the device reads); or mapped, coherent and host-cached where the device offers
+// such a type (readback: the host reads what the device wrote).
+enum class HostAccess { None, Upload, Readback };
+
 class Buffer {
 public:
     Buffer() = default;
-    // host_visible: mapped, coherent memory (uploads, readback); else device-local.
+    // host_visible: mapped, coherent memory (uploads); else device-local.
     // `name` labels the buffer in validation messages.
-    Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, bool host_visible, const char* name = "buffer");
+    Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, bool host_visible, const char* name = "buffer")
+        : Buffer(ctx, size, usage, host_visible ? HostAccess::Upload : HostAccess::None, name) {}
+    Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, HostAccess access, const char* name = "buffer");
     ~Buffer();
     Buffer(Buffer&& o) noexcept { *this = std::move(o); }
     Buffer& operator=(Buffer&& o) noexcept;

@@ -1,7 +1,8 @@
 #pragma once
 // Which representation a render answers with: an explicit output.format wins; else the
-// Accept header chooses among image/png, image/x-exr and application/json (q-values,
-// wildcards), and image/gif; nothing acceptable → 406.
+// Accept header chooses among image/png, image/jpeg, image/webp, image/x-exr and
+// application/json (q-values, wildcards; PNG first when the client is indifferent), and
+// image/gif; nothing acceptable → 406.
 #include <optional>
 #include <string>
 #include <string_view>
@@ -10,7 +11,7 @@
 
 namespace sylva::api {
 
-enum class Representation { Png, Exr, Gif, Json };
+enum class Representation { Png, Jpeg, Webp, Exr, Gif, Json };
 
 const char* content_type(Representation r);
 

@@ -1,0 +1,27 @@
+// Recording of the tone map pass (see tone_map_pass.h).
+#include "tone_map_pass.h"
+
+#include "gpu_types.h"
+
+namespace sylva::render {
+
+vk::RenderPassDesc ToneMapPass::attachments() {
+    using vk::AttachmentRole;
+    using vk::Use;
+    return {{{AttachmentRole::Colour, gpu::kToneFormat, 1, Use::TransferSrc, Use::TransferSrc}}};
+}
+
+void ToneMapPass::record(vk::CommandList& cmd, VkRenderPass pass, VkPipeline pipeline, VkPipelineLayout layout, const RenderTargets& t,
+                         float exposure) {
+    VkClearValue clear{};
+    cmd.begin_render_pass(pass, t.tone_framebuffer.get(), t.width, t.height, &clear, 1);
+    cmd.bind_pipeline(pipeline);
+    const VkDescriptorSet set = t.tone_set;
+    cmd.bind_sets(layout, &set, 1);
+    const gpu::ToneConstants c{exposure};
+    cmd.push_constants(layout, VK_SHADER_STAGE_FRAGMENT_BIT, SYLVA_PUSH_TONE_OFFSET, sizeof c, &c);
+    cmd.draw(3, 1);
+    cmd.end_render_pass();
+}
+
+}  // namespace sylva::render
