@@ -1,8 +1,9 @@
-# sylva_bench: the benchmark (FPS against tree count, phases, ablations, SSIM) and its
-# reports (JSON, markdown, SVG). The CLI's `sylva bench` and POST /v1/benchmark call it.
+# sylva_bench: the benchmark (FPS against tree count, phases, ablations, SSIM), the still
+# benchmark (a request's cost end to end and by phase) and their reports (JSON, markdown, SVG). The CLI's `sylva bench` and POST /v1/benchmark call it.
 sylva_embed_text(request_schema_cpp kBenchmarkRequestSchemaText ${PROJECT_SOURCE_DIR}/schema/benchmark-request.schema.json)
 sylva_embed_text(report_schema_cpp kBenchmarkReportSchemaText ${PROJECT_SOURCE_DIR}/schema/benchmark.schema.json)
-add_library(sylva_bench STATIC src/benchmark.cpp src/report.cpp ${request_schema_cpp} ${report_schema_cpp})
+sylva_embed_text(still_schema_cpp kStillReportSchemaText ${PROJECT_SOURCE_DIR}/schema/still-benchmark.schema.json)
+add_library(sylva_bench STATIC src/benchmark.cpp src/report.cpp src/still.cpp ${request_schema_cpp} ${report_schema_cpp} ${still_schema_cpp})
 add_library(sylva::bench ALIAS sylva_bench)
 target_include_directories(sylva_bench PUBLIC include)
 target_link_libraries(sylva_bench PUBLIC sylva::frame sylva::model sylva::scene nlohmann_json::nlohmann_json PRIVATE sylva::image)

@@ -21,6 +21,13 @@ struct BenchCommandOptions {
     double time_budget_s = 600.0;
     std::string json, markdown, svg;  // output files ("" none, "-" standard output for json)
     std::string device;
+    // --still: the still benchmark (bench/still.h) instead, then a replica's throughput
+    // over HTTP for `throughput_trees` trees at each of `concurrency` for `throughput_s`.
+    bool still = false;
+    std::uint32_t repeats = 5;
+    std::uint32_t throughput_trees = 100;
+    std::vector<std::uint32_t> concurrency{1, 2, 4};
+    double throughput_s = 10.0;
 };
 
 int cmd_bench(const Assets& assets, const BenchCommandOptions& options, std::ostream& out);

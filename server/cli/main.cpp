@@ -80,6 +80,11 @@ int main(int argc, char** argv) {
     bench_cmd->add_option("--markdown", bench.markdown, "write the markdown table here");
     bench_cmd->add_option("--svg", bench.svg, "write the FPS plot here");
     bench_cmd->add_option("--device", bench.device, "Vulkan device: name substring or index");
+    bench_cmd->add_flag("--still", bench.still, "the still benchmark instead: a still request's cost end to end and by phase, then HTTP throughput");
+    bench_cmd->add_option("--repeats", bench.repeats, "--still: requests a measure (medians)")->capture_default_str()->check(CLI::Range(1, 20));
+    bench_cmd->add_option("--throughput-trees", bench.throughput_trees, "--still: trees of the HTTP throughput scene (0: skip)")->capture_default_str();
+    bench_cmd->add_option("--concurrency", bench.concurrency, "--still: concurrent HTTP clients, one measure each")->capture_default_str()->delimiter(',');
+    bench_cmd->add_option("--throughput-seconds", bench.throughput_s, "--still: seconds of each throughput measure")->capture_default_str();
 
     bool schema_markdown = false;
     CLI::App* schema_cmd = app.add_subcommand("schema", "print the scene schema (JSON Schema), or its reference as Markdown");

@@ -11,6 +11,7 @@
 
 #include "sylva/api/errors.h"
 #include "sylva/bench/benchmark.h"
+#include "sylva/bench/still.h"
 #include "sylva/api/etag.h"
 #include "sylva/api/negotiate.h"
 #include "sylva/api/openapi.h"
@@ -365,14 +366,30 @@ void HttpServer::routes() {
             send_error(res, {406, "not_acceptable", "Accept allows none of application/json, text/markdown, image/svg+xml: '" + accept + "'", ""});
             return;
         }
+        if (options.still && svg) {
+            send_error(res, {406, "not_acceptable", "the still benchmark answers application/json or text/markdown", ""});
+            return;
+        }
         auto report = std::make_shared<bench::Report>();
+        auto still = std::make_shared<bench::StillReport>();
         auto future = service_->submit_task(
-            [report, options](render::Renderer& renderer, const model::ElementSet& elements, const model::SpeciesLibrary& species) {
-                *report = bench::run(renderer, elements, species, options);
+            [report, still, options](render::Renderer& renderer, const model::ElementSet& elements, const model::SpeciesLibrary& species) {
+                if (options.still)
+                    *still = bench::run_still(renderer, elements, species, {options.counts, options.width, options.height, options.repeats,
+                                                                           options.time_budget_s});
+                else
+                    *report = bench::run(renderer, elements, species, options);
             },
             deadline);
         api::RenderOutcome out;
         if (!await_outcome(*service_, future, res, out)) return;
+        if (options.still) {
+            res.set_header("Server-Timing", "queue;dur=" + fmt_ms(out.queue_ms));
+            res.set_header("X-Sylva-Device", still->device);
+            if (markdown) res.set_content(bench::to_markdown(*still), "text/markdown; charset=utf-8");
+            else res.set_content(bench::to_json(*still).dump(2), "application/json");
+            return;
+        }
         res.set_header("Server-Timing", "queue;dur=" + fmt_ms(out.queue_ms) + ", bench;dur=" + fmt_ms(report->elapsed_s * 1000.0));
         res.set_header("X-Sylva-Device", report->device);
         if (markdown) res.set_content(bench::to_markdown(*report), "text/markdown; charset=utf-8");
@@ -396,7 +413,8 @@ void HttpServer::routes() {
     if (config_.metrics_port < 0) s.Get("/metrics", metrics_handler);
     s.Get("/openapi.json", [version](const Request&, Response& res) {
         static const std::string doc = api::openapi_document(scene::scene_schema(), version, nlohmann::json::parse(bench::request_schema_text()),
-                                                                      nlohmann::json::parse(bench::report_schema_text()))
+                                                                      nlohmann::json::parse(bench::report_schema_text()),
+                                                                      nlohmann::json::parse(bench::still_report_schema_text()))
                                                    .dump(1);
         res.set_content(doc, "application/json");
     });

@@ -12,6 +12,8 @@
 
 #include "server_support.h"
 #include "sylva/api/util.h"
+#include "sylva/bench/still.h"
+#include "sylva/scene/json_schema.h"
 
 using namespace sylva;
 
@@ -263,6 +265,37 @@ TEST(Http, BenchmarkRunsThroughTheQueueAndAnswersJsonMarkdownOrSvg) {
     ASSERT_TRUE(svg);
     EXPECT_EQ(svg->status, 200);
     EXPECT_EQ(svg->body.rfind("<svg", 0), 0u);
+}
+
+// POST /v1/benchmark with "still": true: the still benchmark, its report validating
+// against schema/still-benchmark.schema.json; SVG is the FPS plot's only.
+TEST(Http, StillBenchmarkAnswersTheCostOfAStillRequestByPhase) {
+    auto c = test::shared_server().client();
+    c.set_read_timeout(120, 0);
+    auto r = c.Post("/v1/benchmark", R"({"still": true, "counts": [1, 3], "repeats": 1, "width": 160, "height": 90})", "application/json");
+    ASSERT_TRUE(r);
+    ASSERT_EQ(r->status, 200) << r->body;
+    const auto j = nlohmann::json::parse(r->body);
+    const scene::JsonSchema schema(nlohmann::json::parse(bench::still_report_schema_text()));
+    for (const auto& i : schema.validate(j)) ADD_FAILURE() << i.field << ": " << i.message;
+    EXPECT_EQ(j["format"], "sylva-still-benchmark/1");
+    ASSERT_EQ(j["rows"].size(), 2u);
+    for (const auto& row : j["rows"]) {
+        ASSERT_TRUE(row["reached"].get<bool>());
+        EXPECT_GT(row["elements"].get<int>(), 0);
+        EXPECT_GT(row["draw_ms"].get<double>(), 0.0);
+        EXPECT_GT(row["end_to_end_ms"].get<double>(), row["draw_ms"].get<double>());
+        for (const char* f : {"png", "jpeg", "webp", "exr"}) EXPECT_GT(row["encode"][f]["bytes"].get<int>(), 0) << f;
+    }
+    EXPECT_TRUE(j["throughput"].empty()) << "the service does not measure its own throughput";
+    auto md = c.Post("/v1/benchmark", httplib::Headers{{"Accept", "text/markdown"}}, R"({"still": true, "counts": [1], "repeats": 1, "width": 64, "height": 48})",
+                     "application/json");
+    ASSERT_TRUE(md);
+    EXPECT_EQ(md->status, 200) << md->body;
+    EXPECT_NE(md->body.find("| trees | end to end |"), std::string::npos);
+    auto svg = c.Post("/v1/benchmark", httplib::Headers{{"Accept", "image/svg+xml"}}, R"({"still": true, "counts": [1]})", "application/json");
+    ASSERT_TRUE(svg);
+    EXPECT_EQ(svg->status, 406);
 }
 
 TEST(Http, BenchmarkRefusesWhatItCannotRun) {

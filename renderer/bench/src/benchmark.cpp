@@ -23,11 +23,7 @@ namespace sylva::bench {
 
 const char* revision();  // generated at build time (cmake/SylvaRevision.cmake)
 
-namespace {
-
-using Clock = std::chrono::steady_clock;
-double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
-
+// The host's CPU (its /proc/cpuinfo model name), for the reports.
 std::string cpu_model() {
     std::ifstream in("/proc/cpuinfo");
     std::string line;
@@ -38,6 +34,11 @@ std::string cpu_model() {
         }
     return "unknown";
 }
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
 
 double percentile(std::vector<double> v, double q) {
     if (v.empty()) return 0.0;

@@ -5,10 +5,12 @@
 #include <sstream>
 
 #include "sylva/bench/benchmark.h"
+#include "sylva/bench/still.h"
 #include "sylva/scene/json_schema.h"
 
 extern const unsigned char kBenchmarkRequestSchemaText[];
 extern const unsigned char kBenchmarkReportSchemaText[];
+extern const unsigned char kStillReportSchemaText[];
 
 namespace sylva::bench {
 
@@ -39,6 +41,7 @@ std::string fmt(const char* f, double v) {
 
 std::string_view request_schema_text() { return reinterpret_cast<const char*>(kBenchmarkRequestSchemaText); }
 std::string_view report_schema_text() { return reinterpret_cast<const char*>(kBenchmarkReportSchemaText); }
+std::string_view still_report_schema_text() { return reinterpret_cast<const char*>(kStillReportSchemaText); }
 
 nlohmann::json to_json(const Report& r) {
     using nlohmann::json;
@@ -215,6 +218,9 @@ Options parse_options(const nlohmann::json& body, double max_budget_s) {
     o.quality = j["quality"];
     (void)scene::parse_scene(nlohmann::json{{"quality", o.quality}}.dump());  // names the field of a bad quality
     o.time_budget_s = j["time_budget_s"].get<double>();
+    o.still = j["still"].get<bool>();
+    o.repeats = j["repeats"].get<std::uint32_t>();
+    if (o.still && !body.contains("counts")) o.counts = StillOptions{}.counts;
     if (o.time_budget_s > max_budget_s)
         throw scene::SceneError("/time_budget_s", "must be at most " + fmt("%.0f", max_budget_s) +
                                                       " s on this service (serve --bench-max-seconds), got " + fmt("%.0f", o.time_budget_s));

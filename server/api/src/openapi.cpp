@@ -46,7 +46,7 @@ json with_post_errors(const char* unprocessable) {
 }  // namespace
 
 json openapi_document(const scene::JsonSchema& scene_schema, std::string_view version, const json& benchmark_request,
-                      const json& benchmark_report) {
+                      const json& benchmark_report, const json& still_report) {
     json scene = scene_schema.raw();
     scene.erase("$schema");
     scene.erase("$id");
@@ -65,7 +65,7 @@ json openapi_document(const scene::JsonSchema& scene_schema, std::string_view ve
               {"security", json::array({json::object(), {{"bearer", json::array()}}})},
               {"parameters",
                json::array({{{"name", "Accept"}, {"in", "header"}, {"schema", {{"type", "string"}}},
-                             {"description", "image/png, image/x-exr, image/gif or application/json, when output.format is absent"}},
+                             {"description", "image/png, image/jpeg, image/webp, image/x-exr, image/gif or application/json, when output.format is absent"}},
                             {{"name", "If-None-Match"}, {"in", "header"}, {"schema", {{"type", "string"}}}},
                             {{"name", "X-Request-ID"}, {"in", "header"}, {"schema", {{"type", "string"}}}}})},
               {"requestBody",
@@ -77,6 +77,8 @@ json openapi_document(const scene::JsonSchema& scene_schema, std::string_view ve
                                   "X-Sylva-Frame-Ms and X-Sylva-FPS the frame time."},
                   {"content",
                    {{"image/png", {{"schema", {{"type", "string"}, {"contentMediaType", "image/png"}}}}},
+                    {"image/jpeg", {{"schema", {{"type", "string"}, {"contentMediaType", "image/jpeg"}}}}},
+                    {"image/webp", {{"schema", {{"type", "string"}, {"contentMediaType", "image/webp"}}}}},
                     {"image/x-exr", {{"schema", {{"type", "string"}, {"contentMediaType", "image/x-exr"}}}}},
                     {"image/gif", {{"schema", {{"type", "string"}, {"contentMediaType", "image/gif"}}}}},
                     {"application/json", {{"schema", {{"$ref", "#/components/schemas/RenderResult"}}}}}}}}},
@@ -131,11 +133,16 @@ json openapi_document(const scene::JsonSchema& scene_schema, std::string_view ve
         };
         doc["components"]["schemas"]["BenchmarkRequest"] = strip(benchmark_request);
         doc["components"]["schemas"]["BenchmarkReport"] = strip(benchmark_report);
+        if (!still_report.is_null()) doc["components"]["schemas"]["StillBenchmarkReport"] = strip(still_report);
+        json report_schema = {{"$ref", "#/components/schemas/BenchmarkReport"}};
+        if (!still_report.is_null())
+            report_schema = {{"oneOf", json::array({report_schema, {{"$ref", "#/components/schemas/StillBenchmarkReport"}}})}};
         doc["paths"]["/v1/benchmark"] = {
             {"post",
              {{"summary", "Measure FPS against tree count on this service's device (the paper's table)"},
               {"description", "One job in the render queue; its time budget is capped by serve --bench-max-seconds (default 60 s). "
-                              "Rows not started within the budget are reported as not reached."},
+                              "Rows not started within the budget are reported as not reached. With \"still\": true, the still "
+                              "benchmark instead: a still request's cost end to end and by phase (StillBenchmarkReport)."},
               {"operationId", "benchmark"},
               {"security", json::array({json::object(), {{"bearer", json::array()}}})},
               {"parameters", json::array({{{"name", "Accept"}, {"in", "header"}, {"schema", {{"type", "string"}}},
@@ -147,7 +154,7 @@ json openapi_document(const scene::JsonSchema& scene_schema, std::string_view ve
                {{"200",
                  {{"description", "The report"},
                   {"content",
-                   {{"application/json", {{"schema", {{"$ref", "#/components/schemas/BenchmarkReport"}}}}},
+                   {{"application/json", {{"schema", report_schema}}},
                     {"text/markdown", {{"schema", {{"type", "string"}}}}},
                     {"image/svg+xml", {{"schema", {{"type", "string"}}}}}}}}}}}}}};
         doc["paths"]["/v1/benchmark"]["post"]["responses"].update(

@@ -100,6 +100,7 @@
       setIf(scene.output, 'frames', num('frames'));
       setIf(scene.output, 'fps', num('fps'));
     }
+    if (format === 'jpeg' || format === 'webp') setIf(scene.output, 'quality', num('quality'));
     for (const k of Object.keys(scene)) {
       if (typeof scene[k] === 'object' && Object.keys(scene[k]).length === 0) delete scene[k];
     }
@@ -116,6 +117,8 @@
     for (const id of ['orbit-angle', 'orbit-height', 'orbit-distance']) $(id).disabled = !orbit;
     const gif = $('format').value === 'gif';
     for (const id of ['frames', 'fps']) $(id).disabled = !gif;
+    const lossy = $('format').value === 'jpeg' || $('format').value === 'webp';
+    $('quality').disabled = !lossy;
   }
 
   function writeRequest() {
@@ -147,7 +150,8 @@
     const parts = ['curl -s -X POST', "-H 'Content-Type: application/json'"];
     if (token()) parts.push('-H ' + shellQuote('Authorization: Bearer ' + token()));
     parts.push('-d ' + shellQuote(requestBody()));
-    parts.push(shellQuote(location.origin + '/v1/render'), '-o forest.' + (format === 'gif' ? 'gif' : 'png'));
+    const ext = { gif: 'gif', jpeg: 'jpg', webp: 'webp' }[format] ?? 'png';
+    parts.push(shellQuote(location.origin + '/v1/render'), '-o forest.' + ext);
     return parts.join(' ');
   }
 
@@ -193,7 +197,7 @@
     '/seed': 'seed', '/time': 'time', '/forest/trees': 'trees', '/forest/spacing': 'spacing',
     '/wind/strength': 'wind-strength', '/wind/gustiness': 'wind-gust', '/camera/fov_deg': 'fov',
     '/camera/position': 'orbit-height', '/image/width': 'width', '/image/height': 'height', '/image/msaa': 'msaa',
-    '/quality/tessellation/max_level': 'tess', '/quality/foliage': 'foliage', '/output/format': 'format',
+    '/quality/tessellation/max_level': 'tess', '/quality/foliage': 'foliage', '/output/format': 'format', '/output/quality': 'quality',
     '/output/frames': 'frames', '/output/fps': 'fps',
   };
 
@@ -322,7 +326,7 @@
         method: 'POST',
         headers: {
           'Content-Type': 'application/json',
-          Accept: format === 'gif' ? 'image/gif, application/json;q=0.1' : 'image/png, application/json;q=0.1',
+          Accept: ({ gif: 'image/gif', jpeg: 'image/jpeg', webp: 'image/webp' }[format] ?? 'image/png') + ', application/json;q=0.1',
           ...authHeaders(),
         },
         body,

@@ -62,6 +62,9 @@ struct Options {
     // (10 on CPU devices, 1000 on GPUs).
     std::uint32_t no_lod_max_trees = 0;
     double time_budget_s = 300.0;  // rows not started within it are reported as not reached
+    // The still benchmark (still.h) instead, `repeats` requests a measure.
+    bool still = false;
+    std::uint32_t repeats = 5;
 };
 
 struct Row {
