@@ -13,6 +13,7 @@
 #include <spdlog/spdlog.h>
 
 #include "http_server.h"
+#include "serve_command.h"
 #include "sylva/bench/benchmark.h"
 #include "sylva/bench/still.h"
 #include "sylva/render/forest_renderer.h"
@@ -34,6 +35,7 @@ std::vector<bench::Throughput> measure_throughput(const Assets& assets, const Be
     std::vector<bench::Throughput> out;
     if (c.throughput_trees == 0 || c.concurrency.empty()) return out;
     spdlog::set_level(spdlog::level::warn);  // no request log lines in the report's output
+    tune_malloc_for_service();
     http::ServerConfig config;
     config.port = 0;
     config.device = c.device;

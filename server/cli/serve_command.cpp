@@ -50,18 +50,26 @@ void apply_environment(http::ServerConfig& c, const std::vector<std::string>& gi
     if (const char* v = std::getenv("SYLVA_API_TOKEN"); v && *v) c.api_token = v;
 }
 
-int cmd_serve(const Assets& assets, const http::ServerConfig& config) {
+void tune_malloc_for_service() {
     // Requests are planned (forest grown, first frame posed) and encoded on the HTTP
     // threads, and their plans freed on the render worker. glibc gives each thread its own
-    // malloc arena (up to 8 a core) and, once a large block has been freed, serves later
-    // large blocks from the arenas, which keep them: with 20 threads that measured +80 MiB
-    // resident and a climb of 12 MiB in the soak as connections landed on threads not used
-    // before. Two shared arenas, and blocks of 256 KiB or more always mapped and unmapped
-    // (a forest's arrays; a few system calls a request), keep the service's memory flat
-    // (tools/load/load-test.sh's soak bounds its growth). MALLOC_ARENA_MAX /
-    // MALLOC_MMAP_THRESHOLD_ in the environment, when set, are glibc's and win.
+    // malloc arena (up to 8 a core): with 20 threads that measured +80 MiB resident and a
+    // climb of 12 MiB in the soak as connections landed on threads not used before. Two
+    // shared arenas keep the service's memory flat (tools/load/load-test.sh's soak bounds
+    // its growth). Blocks under 16 MiB — a 1280×720 frame's readback (3.7 MB), the PNG's
+    // filtered rows and output — come from the arenas and are reused request after request:
+    // with every block of 256 KiB or more mapped afresh instead, the page faults of a new
+    // mapping cost 11–46 ms of readback and doubled the PNG encode (1 and 100 trees,
+    // 1280×720, the machine busy); the soak measured −0.6 MiB growth with 16 MiB (564 MiB
+    // resident) against +1.8 / +3.7 MiB with 256 KiB (~520 MiB). Larger blocks (a 4096²
+    // frame) are still mapped and returned. MALLOC_ARENA_MAX / MALLOC_MMAP_THRESHOLD_ in
+    // the environment, when set, are glibc's and win.
     if (!std::getenv("MALLOC_ARENA_MAX")) mallopt(M_ARENA_MAX, 2);
-    if (!std::getenv("MALLOC_MMAP_THRESHOLD_")) mallopt(M_MMAP_THRESHOLD, 256 * 1024);
+    if (!std::getenv("MALLOC_MMAP_THRESHOLD_")) mallopt(M_MMAP_THRESHOLD, 16 * 1024 * 1024);
+}
+
+int cmd_serve(const Assets& assets, const http::ServerConfig& config) {
+    tune_malloc_for_service();
     http::HttpServer server(assets.elements, assets.species, assets.hash(), config,
                             render::vulkan_renderer_factory(assets.elements, assets.species, &assets.bark, &assets.foliage, cache_dir()));
     const int port = server.bind();

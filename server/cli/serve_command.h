@@ -13,6 +13,9 @@ namespace sylva::app {
 // for values that are not numbers in range.
 void apply_environment(http::ServerConfig& config, const std::vector<std::string>& flags_given);
 
+// The allocator settings the service runs with (two arenas, 16 MiB mmap threshold); `sylva
+// serve` and the still benchmark's HTTP replica call it before starting threads.
+void tune_malloc_for_service();
 // Serves until SIGTERM or SIGINT; then stops accepting, finishes in-flight renders and
 // returns 0.
 int cmd_serve(const Assets& assets, const http::ServerConfig& config);
