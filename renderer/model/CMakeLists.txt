@@ -9,6 +9,7 @@ add_library(sylva_model STATIC
   src/forest.cpp
   src/tree_mesh.cpp
   src/json_reader.cpp
+  src/json_text.cpp
   src/frame_instances.cpp
   src/animation.cpp
   src/tessellation.cpp
@@ -17,7 +18,7 @@ add_library(sylva_model STATIC
 add_library(sylva::model ALIAS sylva_model)
 target_include_directories(sylva_model PUBLIC include PRIVATE src)
 target_link_libraries(sylva_model
-  PUBLIC glm::glm
-  PRIVATE assimp::assimp nlohmann_json::nlohmann_json PkgConfig::XXHASH meshoptimizer::meshoptimizer OpenMP::OpenMP_CXX)
+  PUBLIC glm::glm nlohmann_json::nlohmann_json
+  PRIVATE assimp::assimp PkgConfig::XXHASH meshoptimizer::meshoptimizer OpenMP::OpenMP_CXX)
 target_compile_definitions(sylva_model PUBLIC GLM_FORCE_XYZW_ONLY GLM_ENABLE_EXPERIMENTAL)
 sylva_target_defaults(sylva_model MODEL)

@@ -328,9 +328,10 @@ void HttpServer::routes() {
         const auto deadline = t_start + std::chrono::seconds(config_.request_timeout_s);
         nlohmann::json body;
         try {
-            body = nlohmann::json::parse(req.body.empty() ? std::string("{}") : req.body);
-        } catch (const nlohmann::json::parse_error& e) {
-            send_error(res, {400, "malformed_json", std::string("the body is not JSON: ") + e.what(), ""});
+            body = scene::parse_json(req.body.empty() ? std::string_view("{}") : std::string_view(req.body));
+        } catch (const scene::SceneError& e) {
+            const auto& i = e.issues().front();
+            send_error(res, {400, "malformed_json", i.message, i.field});
             return;
         }
         bench::Options options;

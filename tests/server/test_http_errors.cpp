@@ -55,6 +55,12 @@ std::string raw_request(int port, const std::string& text, int timeout_ms = 5000
     return out;
 }
 
+std::string message_of(const httplib::Result& res) {
+    if (!res) return "";
+    const auto j = nlohmann::json::parse(res->body, nullptr, false);
+    return j.is_discarded() ? "" : j["error"]["message"].get<std::string>();
+}
+
 }  // namespace
 
 TEST(HttpErrors, MalformedJsonIs400) {
@@ -62,6 +68,56 @@ TEST(HttpErrors, MalformedJsonIs400) {
     expect_error(test::post_scene(c, R"({"forest": )"), 400, "malformed_json", "/");
     expect_error(test::post_scene(c, R"({"seed": NaN})"), 400, "malformed_json");
     expect_error(test::post_scene(c, std::string(100, '[') + std::string(100, ']')), 400, "malformed_json");
+}
+
+// A body that is not UTF-8, in a value or in a key, is malformed, on both POST routes,
+// and the message names the offset of the byte. (The JSON library's own message quoted the
+// byte, and serialising that message threw: 500 internal.)
+TEST(HttpErrors, BodiesThatAreNotUtf8Are400NamingTheByte) {
+    auto c = test::shared_server().client();
+    const std::string in_value = "{\"bark\": {\"exemplar\": \"furrowed\xff\"}}";
+    const std::string in_key = "{\"forest\": {\"tr\xe9" "es\": 3}}";  // Latin-1
+    for (const char* route : {"/v1/render", "/v1/benchmark"}) {
+        for (const auto& body : {in_value, in_key}) {
+            auto r = c.Post(route, body, "application/json");
+            expect_error(r, 400, "malformed_json", "/");
+            const std::string offset = "not UTF-8 at byte " + std::to_string(body.find_first_of("\xff\xe9"));
+            EXPECT_NE(message_of(r).find(offset), std::string::npos) << route << " → " << (r ? r->body : "");
+        }
+    }
+    EXPECT_EQ(test::post_scene(c, R"({"forest": {"trees": 1}, "image": {"width": 32, "height": 32}})")->status, 200);
+}
+
+// A key given twice is refused, not resolved silently (last wins), naming the key and its
+// JSON pointer, at the top and nested, on both POST routes.
+TEST(HttpErrors, DuplicateKeysAre400NamingKeyAndPointer) {
+    auto c = test::shared_server().client();
+    struct Case {
+        const char* route;
+        const char* body;
+        const char* field;
+    } cases[] = {
+        {"/v1/render", R"({"seed": 1, "seed": 2})", "/seed"},
+        {"/v1/render", R"({"forest": {"trees": 2, "spacing": 5, "trees": 200}})", "/forest/trees"},
+        {"/v1/benchmark", R"({"frames": 1, "frames": 2})", "/frames"},
+        {"/v1/benchmark", R"({"counts": [1], "quality": {"lod": {"cull_px": 1, "cull_px": 2}}})", "/quality/lod/cull_px"},
+    };
+    for (const auto& k : cases) {
+        auto r = c.Post(k.route, k.body, "application/json");
+        expect_error(r, 400, "malformed_json", k.field);
+        const std::string field = k.field, key = field.substr(field.rfind('/') + 1);
+        EXPECT_NE(message_of(r).find("duplicate key '" + key + "' at " + field), std::string::npos) << k.body << " → " << r->body;
+    }
+}
+
+// A value quoted in a 422 is cut between characters: 60 bytes of "€" are not cut inside one.
+TEST(HttpErrors, QuotedValuesStayUtf8) {
+    auto c = test::shared_server().client();
+    std::string euros;
+    for (int i = 0; i < 20; ++i) euros += "\xe2\x82\xac";
+    auto r = test::post_scene(c, R"({"output": {"format": ")" + euros + "\"}}");
+    expect_error(r, 422, "invalid_scene", "/output/format");
+    EXPECT_NE(message_of(r).find(euros.substr(0, 39) + "\xe2\x80\xa6"), std::string::npos) << r->body;
 }
 
 TEST(HttpErrors, InvalidScenesAre422NamingFieldAndRange) {

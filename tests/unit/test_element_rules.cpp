@@ -31,6 +31,15 @@ json read_json(const std::filesystem::path& p) {
 }
 void write_json(const std::filesystem::path& p, const json& j) { std::ofstream(p) << j.dump(1); }
 
+// Writes `member` ("\"key\": value,") as the first member of the JSON object in `file`, as
+// text: what a JSON library would not write.
+void prepend_member(const std::filesystem::path& file, const std::string& member) {
+    std::ifstream in(file);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    text.insert(text.find('{') + 1, member);
+    std::ofstream(file) << text;
+}
+
 // Returns the loader's error, or "" when the set loads.
 std::string load_error(const Breakage& b) {
     test::TempDir dir;
@@ -288,11 +297,14 @@ TEST(ElementRules, AddingAnElementIsAddingFiles) {
 // number beyond double in a sidecar escaped as nlohmann's out_of_range; it is an AssetError.
 TEST(ElementRules, NumberBeyondDoubleInASidecarIsAnAssetError) {
     Breakage b;
-    b.files = [](const std::filesystem::path& dir) {
-        std::ifstream in(dir / "I.element.json");
-        std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-        text.insert(text.find('{') + 1, "\"size\": 0.6e18579,");
-        std::ofstream(dir / "I.element.json") << text;
-    };
+    b.files = [](const std::filesystem::path& dir) { prepend_member(dir / "I.element.json", "\"size\": 0.6e18579,"); };
     expect_mentions(load_error(b), {"I.element.json", "invalid JSON"});
+}
+
+// Sidecars are read by the strict parser of request bodies: a key given twice is refused
+// (the JSON library would keep the last one silently).
+TEST(ElementRules, ADuplicateKeyInASidecarIsAnAssetError) {
+    Breakage b;
+    b.files = [](const std::filesystem::path& dir) { prepend_member(dir / "I.element.json", "\"description\": \"first\","); };
+    expect_mentions(load_error(b), {"I.element.json", "duplicate key 'description' at /description"});
 }

@@ -52,7 +52,30 @@ TEST(RuleSet, MalformedJson) {
         model::RuleSet::parse("{\"format\": ", "bad.json", test::default_elements());
         FAIL();
     } catch (const model::AssetError& e) {
-        EXPECT_NE(std::string(e.what()).find("bad.json: invalid JSON"), std::string::npos);
+        EXPECT_NE(std::string(e.what()).find("bad.json: malformed JSON at byte"), std::string::npos) << e.what();
+    }
+}
+
+// The species files are read by the same strict parser as request bodies: a key given
+// twice (the JSON library would keep the last) and text that is not UTF-8 are refused.
+TEST(RuleSet, ADuplicateKeyOrTextNotUtf8IsAnAssetError) {
+    const std::string text = minimal().dump();
+    const std::string twice = text.substr(0, text.size() - 1) + R"(, "limits": {"max_depth": 2, "max_elements": 100}})";
+    try {
+        model::RuleSet::parse(twice, "twice.json", test::default_elements());
+        FAIL() << "accepted";
+    } catch (const model::AssetError& e) {
+        EXPECT_NE(std::string(e.what()).find("twice.json: duplicate key 'limits' at /limits"), std::string::npos) << e.what();
+    }
+    std::string bad = text;
+    bad.insert(bad.find("\"t\"") + 2, "\xfe");
+    try {
+        model::RuleSet::parse(bad, "latin1.json", test::default_elements());
+        FAIL() << "accepted";
+    } catch (const model::AssetError& e) {
+        EXPECT_NE(std::string(e.what()).find("latin1.json: not UTF-8 at byte " + std::to_string(bad.find('\xfe')) + " (0xfe)"),
+                  std::string::npos)
+            << e.what();
     }
 }
 

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "sylva/model/json_text.h"
 #include "sylva/scene/forest_builder.h"
 #include "sylva/scene/scene.h"
 #include "test_support.h"
@@ -103,6 +104,88 @@ TEST(Scene, MalformedJson) {
     std::string deep(40, '[');
     deep += std::string(40, ']');
     expect_refused(R"({"x": )" + deep + "}", "/", "nesting deeper than 32");
+}
+
+// Text that is not UTF-8 is malformed, wherever the byte is: the message names its offset
+// (from 0) and is itself UTF-8. (The JSON library's own message quoted the byte, and
+// serialising that message threw: a 500 instead of a 400.)
+TEST(Scene, TextThatIsNotUtf8IsMalformedNamingTheByte) {
+    const std::string value = "{\"seed\": 1, \"bark\": {\"exemplar\": \"oak\xff\"}}";
+    expect_refused(value, "/", "not UTF-8 at byte 37 (0xff)");
+    const std::string key = "{\"se\xc3\x28" "d\": 1}";
+    expect_refused(key, "/", "not UTF-8 at byte 4 (0xc3)");
+    expect_refused("\xef\xbb", "/", "not UTF-8 at byte 0");                                 // a BOM cut short
+    expect_refused("{\"x\": \"\xc0\xaf\"}", "/", "not UTF-8 at byte 7 (0xc0)");           // overlong '/'
+    expect_refused("{\"x\": \"\xed\xa0\x80\"}", "/", "not UTF-8 at byte 7 (0xed)");       // a surrogate
+    expect_refused("{\"x\": \"\xf4\x90\x80\x80\"}", "/", "not UTF-8 at byte 7 (0xf4)");  // above U+10FFFF
+    expect_refused("{\"x\": 1}\x80", "/", "not UTF-8 at byte 8 (0x80)");                     // outside any string
+    for (const std::string& text : {value, key}) {
+        const auto issues = issues_of(text);
+        ASSERT_EQ(issues.size(), 1u);
+        EXPECT_EQ(model::find_invalid_utf8(issues[0].message), std::string_view::npos) << issues[0].message;
+    }
+    // UTF-8 itself is text like any other: an unknown field named in it is invalid, not malformed.
+    try {
+        parse_scene("{\"f\xc3\xb6rest\": {}}");
+        FAIL() << "accepted";
+    } catch (const scene::SceneError& e) {
+        EXPECT_FALSE(e.malformed()) << e.what();
+        EXPECT_EQ(e.issues().front().field, "/f\xc3\xb6rest");
+    }
+}
+
+// A key given twice is refused (the JSON library keeps the last one silently), naming the
+// key and its JSON pointer; the same key in two objects is fine.
+TEST(Scene, ADuplicateKeyIsMalformedNamingKeyAndPointer) {
+    expect_refused(R"({"seed": 1, "seed": 2})", "/seed", "duplicate key 'seed' at /seed");
+    expect_refused(R"({"forest": {"trees": 3, "spacing": 4, "trees": 300}})", "/forest/trees", "duplicate key 'trees' at /forest/trees");
+    expect_refused(R"({"forest": {"species": [{"name": "oak"}, {"name": "oak", "weight": 1, "name": "birch"}]}})",
+                   "/forest/species/1/name", "at /forest/species/1/name");
+    expect_refused(R"({"a/b~": 1, "a/b~": 2})", "/a~1b~0", "duplicate key 'a/b~' at /a~1b~0");
+    try {
+        parse_scene(R"({"seed": 1, "seed": 2})");
+        FAIL() << "accepted";
+    } catch (const scene::SceneError& e) {
+        EXPECT_TRUE(e.malformed());
+    }
+    EXPECT_TRUE(issues_of(R"({"forest": {"species": [{"name": "oak", "weight": 2}, {"name": "birch", "weight": 1}]}})").empty());
+    EXPECT_TRUE(issues_of(R"({"image": {"width": 64, "height": 64}, "forest": {"area": {"width": 200, "depth": 200}}})").empty());
+}
+
+// A value quoted in a message is cut between characters, never inside one.
+TEST(Scene, QuotedValuesAreCutBetweenCharacters) {
+    std::string euros;
+    for (int i = 0; i < 20; ++i) euros += "\xe2\x82\xac";  // 60 bytes of U+20AC
+    const auto issues = issues_of(R"({"output": {"format": ")" + euros + "\"}}");
+    ASSERT_EQ(issues.size(), 1u);
+    EXPECT_EQ(issues[0].field, "/output/format");
+    EXPECT_EQ(model::find_invalid_utf8(issues[0].message), std::string_view::npos) << issues[0].message;
+    EXPECT_NE(issues[0].message.find(euros.substr(0, 39) + "\xe2\x80\xa6\""), std::string::npos) << issues[0].message;
+}
+
+TEST(JsonText, PrintableQuotesUntrustedText) {
+    EXPECT_EQ(model::printable("image/png"), "image/png");
+    EXPECT_EQ(model::printable("caf\xc3\xa9"), "caf\xc3\xa9");
+    EXPECT_EQ(model::printable("a\xff" "b"), "a\\xffb");
+    EXPECT_EQ(model::printable("line\nnext\r"), "line\\x0anext\\x0d");
+    EXPECT_EQ(model::printable("back\\slash"), "back\\\\slash");
+    EXPECT_EQ(model::printable("\xc2\x9b" "2J"), "\\xc2\\x9b2J");  // a C1 control (CSI)
+    EXPECT_EQ(model::printable("abcdef", 4), "abcd\xe2\x80\xa6");
+    EXPECT_EQ(model::printable("ab\xe2\x82\xac", 4), "ab\xe2\x80\xa6");  // not half of the euro sign
+    EXPECT_EQ(model::find_invalid_utf8("plain \xe2\x82\xac \xf0\x9f\x8c\xb2"), std::string_view::npos);
+    EXPECT_EQ(model::find_invalid_utf8("ab\xe2\x82"), 2u);
+    EXPECT_EQ(model::pointer_token("a/b~c"), "a~1b~0c");
+}
+
+TEST(JsonText, NestingIsRefusedAtTheLimit) {
+    EXPECT_NO_THROW(model::parse_json_text("[[[1]]]", 3));
+    try {
+        model::parse_json_text(R"({"a": [[1]]})", 2);
+        FAIL() << "accepted";
+    } catch (const model::JsonTextError& e) {
+        EXPECT_EQ(std::string(e.what()), "JSON nesting deeper than 2 levels");
+        EXPECT_EQ(e.pointer(), "");
+    }
 }
 
 TEST(Scene, EveryFieldOfTheSchemaIsDocumented) {

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "sylva/model/error.h"
+#include "sylva/model/json_text.h"
 
 namespace sylva::model::detail {
 
@@ -29,13 +30,10 @@ std::string read_file(const std::filesystem::path& p) {
 
 nlohmann::json JsonField::parse(std::string_view text, std::string_view origin) {
     try {
-        return nlohmann::json::parse(text.begin(), text.end());
-    } catch (const nlohmann::json::parse_error& e) {
-        throw AssetError(std::string(origin) + ": invalid JSON at byte " +
-                         std::to_string(e.byte) + ": " + e.what());
-    } catch (const nlohmann::json::exception& e) {
-        // Valid syntax the parser cannot hold, e.g. a number beyond double (out_of_range.406).
-        throw AssetError(std::string(origin) + ": invalid JSON: " + e.what());
+        return parse_json_text(text);
+    } catch (const JsonTextError& e) {
+        // Not UTF-8, not JSON, a number beyond double, a key given twice.
+        throw AssetError(std::string(origin) + ": " + e.what());
     }
 }
 

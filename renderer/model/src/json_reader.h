@@ -22,7 +22,8 @@ public:
     JsonField(const nlohmann::json& value, std::string path, std::string_view origin)
         : value_(&value), path_(std::move(path)), origin_(origin) {}
 
-    // Parses text; a syntax error becomes an AssetError naming origin and byte offset.
+    // Parses text strictly (parse_json_text); what it refuses becomes an AssetError naming
+    // origin: the byte offset, or the JSON pointer of a key given twice.
     static nlohmann::json parse(std::string_view text, std::string_view origin);
 
     [[noreturn]] void fail(std::string_view what) const;

@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "sylva/model/json_text.h"
+
 namespace sylva::scene {
 
 using nlohmann::json;
@@ -22,11 +24,9 @@ std::string num(double v) {
 std::string describe(const json& v) {
     if (v.is_number_integer() || v.is_number_unsigned()) return v.dump();
     if (v.is_number_float()) return num(v.get<double>());
-    if (v.is_string()) {
-        std::string s = v.get<std::string>();
-        if (s.size() > 40) s = s.substr(0, 40) + "...";
-        return "\"" + s + "\"";
-    }
+    // At most 40 bytes of the string, cut between characters (half a UTF-8 sequence would
+    // make the message itself invalid UTF-8).
+    if (v.is_string()) return "\"" + model::printable(v.get_ref<const std::string&>(), 40) + "\"";
     return v.type_name();
 }
 
@@ -45,16 +45,6 @@ bool has_type(const json& v, const std::string& t) {
         }
     }
     return false;
-}
-
-std::string escape_pointer(const std::string& key) {
-    std::string out;
-    for (char c : key) {
-        if (c == '~') out += "~0";
-        else if (c == '/') out += "~1";
-        else out += c;
-    }
-    return out;
 }
 
 const char* const kKnownKeywords[] = {
@@ -167,7 +157,7 @@ void JsonSchema::check(const json& raw_node, const json& value, const std::strin
                 if (!value.contains(r.get<std::string>()))
                     out.push_back({path + "/" + r.get<std::string>(), "is required"});
         for (const auto& [k, v] : value.items()) {
-            const std::string child = path + "/" + escape_pointer(k);
+            const std::string child = path + "/" + model::pointer_token(k);
             if (props && props->contains(k)) {
                 check((*props)[k], v, child, out);
             } else if (get("additionalProperties")) {

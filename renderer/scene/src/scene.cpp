@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "sylva/model/json_text.h"
+
 extern const unsigned char kSceneSchemaText[];
 
 namespace sylva::scene {
@@ -40,36 +42,15 @@ const JsonSchema& scene_schema() {
     return schema;
 }
 
-SceneSpec parse_scene(std::string_view text) {
-    // The parser's own recursion is bounded by a callback that refuses deep nesting before
-    // it is built.
-    std::size_t depth = 0;
-    bool too_deep = false;
-    json doc;
+json parse_json(std::string_view text) {
     try {
-        doc = json::parse(
-            text.begin(), text.end(),
-            [&](int d, json::parse_event_t ev, json&) {
-                if (ev == json::parse_event_t::object_start || ev == json::parse_event_t::array_start) {
-                    depth = static_cast<std::size_t>(d) + 1;
-                    if (depth > kMaxJsonDepth) too_deep = true;
-                }
-                return !too_deep;
-            },
-            true, false);
-    } catch (const json::parse_error& e) {
-        if (too_deep)
-            throw SceneError("/", "JSON nesting deeper than " + std::to_string(kMaxJsonDepth) + " levels", true);
-        throw SceneError("/", "malformed JSON at byte " + std::to_string(e.byte) + ": " +
-                                  std::string(e.what()).substr(std::string(e.what()).find(':') + 2), true);
-    } catch (const json::exception& e) {
-        // out_of_range: a number beyond double (1e400) and the like.
-        const std::string what = e.what();
-        throw SceneError("/", "invalid JSON: " + what.substr(what.find(']') + 2), true);
+        return model::parse_json_text(text, kMaxJsonDepth);
+    } catch (const model::JsonTextError& e) {
+        throw SceneError(e.pointer().empty() ? "/" : e.pointer(), e.what(), true);
     }
-    if (too_deep) throw SceneError("/", "JSON nesting deeper than " + std::to_string(kMaxJsonDepth) + " levels", true);
-    return parse_scene_json(doc);
 }
+
+SceneSpec parse_scene(std::string_view text) { return parse_scene_json(parse_json(text)); }
 
 SceneSpec parse_scene_json(const json& input) {
     if (depth_of(input) > kMaxJsonDepth)
@@ -178,7 +159,11 @@ SceneSpec parse_scene_json(const json& input) {
     if (bk.contains("edge_colors")) s.bark.edge_colours = bk["edge_colors"].get<int>();
 
     if (!issues.empty()) throw SceneError(std::move(issues));
-    s.canonical = j.dump();
+    try {
+        s.canonical = j.dump();
+    } catch (const json::type_error& e) {  // 316: a string of a document not read by parse_json
+        throw SceneError("/", std::string("a string is not UTF-8: ") + e.what(), true);
+    }
     return s;
 }
 

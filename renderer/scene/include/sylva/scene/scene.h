@@ -123,8 +123,12 @@ private:
 const JsonSchema& scene_schema();
 std::string_view scene_schema_text();
 
-// Parses JSON text (refusing malformed JSON, depth over kMaxJsonDepth, NaN/Infinity) and
-// validates it. Throws SceneError.
+// JSON text as a request body is read (model::parse_json_text): UTF-8, JSON without
+// NaN/Infinity, nesting at most kMaxJsonDepth levels, no key twice in an object; not yet
+// validated. Otherwise SceneError, malformed, naming "/" (or the repeated key's pointer)
+// and the byte offset.
+nlohmann::json parse_json(std::string_view json_text);
+// parse_json, then parse_scene_json. Throws SceneError.
 SceneSpec parse_scene(std::string_view json_text);
 SceneSpec parse_scene_json(const nlohmann::json& doc);
 
