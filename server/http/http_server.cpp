@@ -16,6 +16,7 @@
 #include "sylva/api/openapi.h"
 #include "sylva/api/util.h"
 #include "sylva/image/encode.h"
+#include "sylva/model/json_text.h"
 #include "sylva/scene/scene.h"
 
 // The playground page (server/http/playground/), embedded at build time.
@@ -150,7 +151,7 @@ bool HttpServer::refuse_post(const Request& req, Response& res) const {
     if (!authorized(req, res)) return true;
     if (!json_content_type(req.get_header_value("Content-Type"))) {
         send_error(res, {415, "unsupported_media_type",
-                         "Content-Type must be application/json, got '" + req.get_header_value("Content-Type") + "'", ""});
+                         "Content-Type must be application/json, got '" + model::printable(req.get_header_value("Content-Type")) + "'", ""});
         return true;
     }
     if (!service_->ready()) {
@@ -205,7 +206,7 @@ void HttpServer::routes() {
             if (length > config_.max_body) {
                 res.set_header("Connection", "close");
                 send_error(res, {413, "payload_too_large",
-                                 "the body has " + cl + " bytes, more than the limit of " + std::to_string(config_.max_body), ""});
+                                 "the body has " + std::to_string(length) + " bytes, more than the limit of " + std::to_string(config_.max_body), ""});
                 return httplib::Server::HandlerResponse::Handled;
             }
         }
@@ -220,8 +221,7 @@ void HttpServer::routes() {
         try {
             spec = scene::parse_scene(req.body);
         } catch (const scene::SceneError& e) {
-            const auto& i = e.issues().front();
-            send_error(res, {e.malformed() ? 400 : 422, e.malformed() ? "malformed_json" : "invalid_scene", i.message, i.field});
+            send_error(res, api::request_error(e));
             return;
         }
         res.set_header("Vary", "Accept");
@@ -236,7 +236,7 @@ void HttpServer::routes() {
             send_error(res, {406, "not_acceptable",
                              std::string("Accept allows none of ") +
                                  (animated ? "image/gif, application/json" : "image/png, image/x-exr, image/gif, application/json") +
-                                 ": '" + req.get_header_value("Accept") + "'", ""});
+                                 ": '" + model::printable(req.get_header_value("Accept")) + "'", ""});
             return;
         }
         if (*rep == api::Representation::Exr && spec.image.msaa != 1) {
@@ -330,16 +330,14 @@ void HttpServer::routes() {
         try {
             body = scene::parse_json(req.body.empty() ? std::string_view("{}") : std::string_view(req.body));
         } catch (const scene::SceneError& e) {
-            const auto& i = e.issues().front();
-            send_error(res, {400, "malformed_json", i.message, i.field});
+            send_error(res, api::request_error(e));
             return;
         }
         bench::Options options;
         try {
             options = bench::parse_options(body, config_.bench_max_seconds);
         } catch (const scene::SceneError& e) {
-            const auto& i = e.issues().front();
-            send_error(res, {422, "invalid_benchmark", i.message, i.field});
+            send_error(res, api::request_error(e, "invalid_benchmark"));
             return;
         }
         res.set_header("Vary", "Accept");
@@ -348,7 +346,8 @@ void HttpServer::routes() {
         const bool any = accept.empty() || accepts("*/*") || accepts("application/json");
         const bool markdown = !any && accepts("text/markdown"), svg = !any && !markdown && accepts("image/svg+xml");
         if (!any && !markdown && !svg) {
-            send_error(res, {406, "not_acceptable", "Accept allows none of application/json, text/markdown, image/svg+xml: '" + accept + "'", ""});
+            send_error(res, {406, "not_acceptable",
+                             "Accept allows none of application/json, text/markdown, image/svg+xml: '" + model::printable(accept) + "'", ""});
             return;
         }
         auto report = std::make_shared<bench::Report>();
@@ -363,7 +362,7 @@ void HttpServer::routes() {
         res.set_header("X-Sylva-Device", report->device);
         if (markdown) res.set_content(bench::to_markdown(*report), "text/markdown; charset=utf-8");
         else if (svg) res.set_content(bench::to_svg(*report), "image/svg+xml");
-        else res.set_content(bench::to_json(*report).dump(2), "application/json");
+        else res.set_content(bench::to_json(*report).dump(2, ' ', false, nlohmann::json::error_handler_t::replace), "application/json");
     });
 
     s.Get("/healthz", [](const Request&, Response& res) { res.set_content("ok\n", "text/plain"); });
@@ -404,7 +403,7 @@ void HttpServer::routes() {
         if (!res.body.empty()) return;
         const int st = res.status;
         const std::string code = st == 404 ? "not_found" : st == 413 ? "payload_too_large" : st == 400 ? "bad_request" : "error";
-        const std::string msg = st == 404 ? "no route " + req.method + " " + req.path : "HTTP " + std::to_string(st);
+        const std::string msg = st == 404 ? "no route " + model::printable(req.method, 16) + " " + model::printable(req.path) : "HTTP " + std::to_string(st);
         send_error(res, {st, code, msg, ""});
     });
     s.set_exception_handler([](const Request&, Response& res, std::exception_ptr ep) {
@@ -421,8 +420,10 @@ void HttpServer::routes() {
         const double secs = std::chrono::duration<double>(Clock::now() - t_start).count();
         const std::string route = api::route_label(req.method, req.path);
         metrics_.request(route, res.status, secs);
+        // The path is decoded (%0A is a newline): quoted so that a request cannot write a
+        // line of its own.
         spdlog::info("request id={} method={} path={} route=\"{}\" status={} ms={:.2f}", res.get_header_value("X-Request-ID"),
-                     req.method, req.path, route, res.status, secs * 1000.0);
+                     model::printable(req.method, 16), model::printable(req.path, 256), route, res.status, secs * 1000.0);
     });
 
     if (config_.metrics_port >= 0) {

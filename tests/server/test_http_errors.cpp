@@ -61,6 +61,14 @@ std::string message_of(const httplib::Result& res) {
     return j.is_discarded() ? "" : j["error"]["message"].get<std::string>();
 }
 
+// A raw reply's status and its JSON body, which must parse: {status, body} or {0, null}.
+std::pair<int, nlohmann::json> status_and_json(const std::string& reply) {
+    const auto head = reply.find("\r\n\r\n");
+    if (reply.rfind("HTTP/1.1 ", 0) != 0 || head == std::string::npos) return {0, nullptr};
+    const auto j = nlohmann::json::parse(reply.substr(head + 4), nullptr, false);
+    return {std::atoi(reply.c_str() + 9), j.is_discarded() ? nlohmann::json(nullptr) : j};
+}
+
 }  // namespace
 
 TEST(HttpErrors, MalformedJsonIs400) {
@@ -108,6 +116,35 @@ TEST(HttpErrors, DuplicateKeysAre400NamingKeyAndPointer) {
         const std::string field = k.field, key = field.substr(field.rfind('/') + 1);
         EXPECT_NE(message_of(r).find("duplicate key '" + key + "' at " + field), std::string::npos) << k.body << " → " << r->body;
     }
+}
+
+// Header values and the path are the client's text too: quoted in a message (or a log
+// line) as printable text, they leave the answer valid JSON with its own status, not 500.
+TEST(HttpErrors, HeaderValuesAndPathsThatAreNotUtf8AreQuotedSafely) {
+    const int port = test::shared_server().port();
+    auto post = [&](const char* route, const std::string& headers) {
+        const std::string body = std::string(route) == "/v1/render" ? R"({"forest": {"trees": 1}, "image": {"width": 32, "height": 32}})" : "{}";
+        return status_and_json(raw_request(port, std::string("POST ") + route + " HTTP/1.1\r\nHost: x\r\n" + headers +
+                                                     "Content-Length: " + std::to_string(body.size()) + "\r\n\r\n" + body));
+    };
+    struct Case {
+        std::pair<int, nlohmann::json> reply;
+        int status;
+        const char* quoted;
+    } cases[] = {
+        {post("/v1/render", "Content-Type: text/\xff\xfeplain\r\n"), 415, "'text/\\xff\\xfeplain'"},
+        {post("/v1/render", "Content-Type: application/json\r\nAccept: image/\xff\r\n"), 406, "'image/\\xff'"},
+        {post("/v1/benchmark", "Content-Type: application/json\r\nAccept: text/\xc3\r\n"), 406, "'text/\\xc3'"},
+        {status_and_json(raw_request(port, "GET /v1/%ff%0a%1b[2J HTTP/1.1\r\nHost: x\r\n\r\n")), 404, "/v1/\\xff\\x0a\\x1b[2J"},
+    };
+    for (const auto& k : cases) {
+        EXPECT_EQ(k.reply.first, k.status) << k.quoted;
+        ASSERT_TRUE(k.reply.second.is_object()) << k.quoted << ": the body is not JSON";
+        const std::string message = k.reply.second["error"]["message"];
+        EXPECT_NE(message.find(k.quoted), std::string::npos) << message;
+    }
+    auto c = test::shared_server().client();
+    EXPECT_EQ(c.Get("/healthz")->status, 200);
 }
 
 // A value quoted in a 422 is cut between characters: 60 bytes of "€" are not cut inside one.
