@@ -43,24 +43,21 @@ std::string hex64(std::uint64_t v) {
 }
 
 // Waits for a job submitted to the render queue. False (and the error answered, 503s with
-// Retry-After) when the queue refused it or it failed.
-bool await_outcome(const api::RenderService& service, std::optional<std::future<api::RenderOutcome>>& future, Response& res,
-                   api::RenderOutcome& out);
+// Retry-After) when the queue refused it — the refusal the queue gave — or it failed.
+bool await_outcome(api::Submission& submitted, Response& res, api::RenderOutcome& out);
 
 void send_error(Response& res, const api::ApiError& e) {
     res.status = e.status;
     res.set_content(api::error_body(e), "application/json");
 }
 
-bool await_outcome(const api::RenderService& service, std::optional<std::future<api::RenderOutcome>>& future, Response& res,
-                   api::RenderOutcome& out) {
-    if (!future) {
+bool await_outcome(api::Submission& submitted, Response& res, api::RenderOutcome& out) {
+    if (submitted.refused) {
         res.set_header("Retry-After", "1");
-        send_error(res, {503, service.ready() ? "queue_full" : "not_ready",
-                         service.ready() ? "the render queue is full" : "the render worker is not ready", ""});
+        send_error(res, *submitted.refused);
         return false;
     }
-    out = future->get();
+    out = submitted.outcome.get();
     if (out.error) {
         if (out.error->status == 503) res.set_header("Retry-After", "1");
         send_error(res, *out.error);
@@ -267,9 +264,9 @@ void HttpServer::routes() {
             send_error(res, *refused);
             return;
         }
-        auto future = service_->submit(std::move(plan), deadline, fault);
+        auto submitted = service_->submit(std::move(plan), deadline, fault);
         api::RenderOutcome out;
-        if (!await_outcome(*service_, future, res, out)) return;
+        if (!await_outcome(submitted, res, out)) return;
         const auto& r = out.result;
         const auto t_enc = Clock::now();
         std::vector<unsigned char> bytes;
@@ -351,13 +348,13 @@ void HttpServer::routes() {
             return;
         }
         auto report = std::make_shared<bench::Report>();
-        auto future = service_->submit_task(
+        auto submitted = service_->submit_task(
             [report, options](render::Renderer& renderer, const model::ElementSet& elements, const model::SpeciesLibrary& species) {
                 *report = bench::run(renderer, elements, species, options);
             },
             deadline);
         api::RenderOutcome out;
-        if (!await_outcome(*service_, future, res, out)) return;
+        if (!await_outcome(submitted, res, out)) return;
         res.set_header("Server-Timing", "queue;dur=" + fmt_ms(out.queue_ms) + ", bench;dur=" + fmt_ms(report->elapsed_s * 1000.0));
         res.set_header("X-Sylva-Device", report->device);
         if (markdown) res.set_content(bench::to_markdown(*report), "text/markdown; charset=utf-8");

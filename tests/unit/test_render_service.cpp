@@ -145,8 +145,8 @@ struct ServiceTest : ::testing::Test {
     }
     api::RenderOutcome render(const scene::SceneSpec& s, api::Fault fault = api::Fault::None) {
         auto f = service->submit(plan(s), later(), fault);
-        EXPECT_TRUE(f.has_value());
-        return f ? f->get() : api::RenderOutcome{};
+        EXPECT_TRUE(f.accepted()) << f.refused->message;
+        return f.accepted() ? f.outcome.get() : api::RenderOutcome{};
     }
 };
 
@@ -208,18 +208,27 @@ TEST_F(ServiceTest, AFullQueueRefusesAtOnce) {
     start(options(dev));
     dev.hold = true;
     auto running = service->submit(plan(small_scene()), later());
-    ASSERT_TRUE(running);
+    ASSERT_TRUE(running.accepted());
     ASSERT_TRUE(dev.wait_started(1));
     auto a = service->submit(plan(small_scene()), later());
     auto b = service->submit(plan(small_scene()), later());
-    ASSERT_TRUE(a && b);
+    ASSERT_TRUE(a.accepted() && b.accepted());
     EXPECT_TRUE(service->full());
     EXPECT_EQ(service->queue_depth(), 2u);
-    EXPECT_FALSE(service->submit(plan(small_scene()), later())) << "a third job queued behind a queue of 2";
+    // The queue's own refusal reaches the caller, decided under its lock (not guessed from
+    // ready() afterwards, which may have changed since).
+    const auto third = service->submit(plan(small_scene()), later());
+    ASSERT_FALSE(third.accepted()) << "a third job queued behind a queue of 2";
+    EXPECT_EQ(third.refused->status, 503);
+    EXPECT_EQ(third.refused->code, "queue_full");
+    EXPECT_NE(third.refused->message.find("(2 jobs)"), std::string::npos) << third.refused->message;
+    const auto task = service->submit_task([](render::Renderer&, const model::ElementSet&, const model::SpeciesLibrary&) {}, later());
+    ASSERT_FALSE(task.accepted());
+    EXPECT_EQ(task.refused->code, "queue_full");
     dev.release();
-    EXPECT_FALSE(running->get().error);
-    EXPECT_FALSE(a->get().error);
-    EXPECT_FALSE(b->get().error);
+    EXPECT_FALSE(running.outcome.get().error);
+    EXPECT_FALSE(a.outcome.get().error);
+    EXPECT_FALSE(b.outcome.get().error);
     EXPECT_EQ(dev.renders, 3);
 }
 
@@ -229,15 +238,15 @@ TEST_F(ServiceTest, AJobPastItsDeadlineIsDroppedNotRendered) {
     auto running = service->submit(plan(small_scene()), later());
     ASSERT_TRUE(dev.wait_started(1));
     auto late = service->submit(plan(small_scene()), std::chrono::steady_clock::now() + 20ms);
-    ASSERT_TRUE(late);
+    ASSERT_TRUE(late.accepted());
     std::this_thread::sleep_for(60ms);
     dev.release();
-    const auto out = late->get();
+    const auto out = late.outcome.get();
     ASSERT_TRUE(out.error);
     EXPECT_EQ(out.error->status, 503);
     EXPECT_EQ(out.error->code, "deadline_exceeded");
     EXPECT_GE(out.queue_ms, 20.0);
-    EXPECT_FALSE(running->get().error);
+    EXPECT_FALSE(running.outcome.get().error);
     EXPECT_EQ(dev.renders, 1) << "the late job was rendered";
 }
 
@@ -309,7 +318,11 @@ TEST_F(ServiceTest, AFailedStartIsNotReadyAndSaysWhy) {
     const auto refused = service->plan(small_scene(), p);
     ASSERT_TRUE(refused);
     EXPECT_EQ(refused->code, "not_ready");
-    EXPECT_FALSE(service->submit(std::move(p), later()));
+    const auto submitted = service->submit(std::move(p), later());
+    ASSERT_FALSE(submitted.accepted());
+    EXPECT_EQ(submitted.refused->status, 503);
+    EXPECT_EQ(submitted.refused->code, "not_ready");
+    EXPECT_NE(submitted.refused->message.find("no fake device today"), std::string::npos) << submitted.refused->message;
 }
 
 TEST_F(ServiceTest, TasksRunOnTheWorkerWithTheRenderer) {
@@ -317,13 +330,14 @@ TEST_F(ServiceTest, TasksRunOnTheWorkerWithTheRenderer) {
     std::string seen;
     auto f = service->submit_task([&](render::Renderer& r, const model::ElementSet&, const model::SpeciesLibrary&) { seen = r.caps().name; },
                                   later());
-    ASSERT_TRUE(f);
-    EXPECT_FALSE(f->get().error);
+    ASSERT_TRUE(f.accepted());
+    EXPECT_FALSE(f.outcome.get().error);
     EXPECT_EQ(seen, "fake device");
     auto g = service->submit_task([](render::Renderer&, const model::ElementSet&, const model::SpeciesLibrary&) {
         throw scene::SceneError("/counts", "too many");
     }, later());
-    const auto out = g->get();
+    ASSERT_TRUE(g.accepted());
+    const auto out = g.outcome.get();
     ASSERT_TRUE(out.error);
     EXPECT_EQ(out.error->status, 422);
     EXPECT_EQ(out.error->field, "/counts");
@@ -335,6 +349,7 @@ TEST_F(ServiceTest, DrainingRefusesNewJobsAndFinishesQueuedOnes) {
     auto running = service->submit(plan(small_scene()), later());
     ASSERT_TRUE(dev.wait_started(1));
     auto queued = service->submit(plan(small_scene()), later());
+    ASSERT_TRUE(queued.accepted());
     api::PlannedScene accepted = plan(small_scene());  // planned before the drain: still rendered
     service->drain();
     EXPECT_FALSE(service->ready());
@@ -342,13 +357,32 @@ TEST_F(ServiceTest, DrainingRefusesNewJobsAndFinishesQueuedOnes) {
     const auto refused = service->plan(small_scene(), late);
     ASSERT_TRUE(refused) << "planned after the drain began";
     EXPECT_EQ(refused->code, "not_ready");
-    EXPECT_FALSE(service->submit(std::move(late), later()));
+    const auto after = service->submit(std::move(late), later());
+    ASSERT_FALSE(after.accepted());
+    EXPECT_EQ(after.refused->code, "not_ready");
+    EXPECT_NE(after.refused->message.find("draining"), std::string::npos) << after.refused->message;
     auto finishing = service->submit(std::move(accepted), later());
-    ASSERT_TRUE(finishing) << "a request accepted before the drain was refused";
+    ASSERT_TRUE(finishing.accepted()) << "a request accepted before the drain was refused";
     dev.release();
-    EXPECT_FALSE(running->get().error);
-    EXPECT_FALSE(queued->get().error);
-    EXPECT_FALSE(finishing->get().error);
+    EXPECT_FALSE(running.outcome.get().error);
+    EXPECT_FALSE(queued.outcome.get().error);
+    EXPECT_FALSE(finishing.outcome.get().error);
+}
+
+// A job planned before a device fault and submitted while the device is re-created is
+// refused saying so (the queue's reason, not a guess from ready()).
+TEST_F(ServiceTest, ARefusalWhileTheDeviceIsReCreatedSaysSo) {
+    auto o = options(dev);
+    o.recovery_delay_s = 30.0;
+    start(std::move(o));
+    api::PlannedScene planned = plan(small_scene());
+    const auto lost = render(small_scene(), api::Fault::DeviceLost);
+    ASSERT_TRUE(lost.error);
+    EXPECT_EQ(lost.error->code, "device_lost");
+    const auto down = service->submit(std::move(planned), later());
+    ASSERT_FALSE(down.accepted());
+    EXPECT_EQ(down.refused->code, "not_ready");
+    EXPECT_NE(down.refused->message.find("re-created"), std::string::npos) << down.refused->message;
 }
 
 }  // namespace

@@ -95,19 +95,30 @@ std::optional<ApiError> RenderService::plan(const scene::SceneSpec& spec, Planne
     return std::nullopt;
 }
 
-std::optional<std::future<RenderOutcome>> RenderService::enqueue(Job job, bool before_drain) {
+Submission RenderService::enqueue(Job job, bool before_drain) {
     std::lock_guard<std::mutex> lock(mutex_);
-    const bool open = started_ && !failed_ && !device_down_ && (!draining_ || before_drain);
-    if (!open || stop_ || queue_.size() >= options_.queue) return std::nullopt;
+    const auto refuse = [](const char* code, std::string message) {
+        Submission refused;
+        refused.refused = ApiError{503, code, std::move(message), ""};
+        return refused;
+    };
+    if (stop_) return refuse("not_ready", "the service is stopping");
+    if (failed_) return refuse("not_ready", "the render worker failed to start: " + start_error_);
+    if (!started_) return refuse("not_ready", "the render worker is not ready");
+    if (device_down_) return refuse("not_ready", "the render device is being re-created after a fault");
+    if (draining_ && !before_drain) return refuse("not_ready", "the service is draining");
+    if (queue_.size() >= options_.queue)
+        return refuse("queue_full", "the render queue is full (" + std::to_string(options_.queue) + " jobs)");
     job.queued = std::chrono::steady_clock::now();
-    auto future = job.promise.get_future();
+    Submission accepted;
+    accepted.outcome = job.promise.get_future();
     queue_.push_back(std::move(job));
     ++in_flight_;
     cv_.notify_one();
-    return future;
+    return accepted;
 }
 
-std::optional<std::future<RenderOutcome>> RenderService::submit(PlannedScene plan, Deadline deadline, Fault fault) {
+Submission RenderService::submit(PlannedScene plan, Deadline deadline, Fault fault) {
     Job job;
     job.plan = std::move(plan.plan);
     job.fault = options_.fault_injection ? fault : Fault::None;
@@ -115,7 +126,7 @@ std::optional<std::future<RenderOutcome>> RenderService::submit(PlannedScene pla
     return enqueue(std::move(job), plan.before_drain);
 }
 
-std::optional<std::future<RenderOutcome>> RenderService::submit_task(Task task, Deadline deadline) {
+Submission RenderService::submit_task(Task task, Deadline deadline) {
     Job job;
     job.task = std::move(task);
     job.deadline = deadline;

@@ -36,6 +36,16 @@ struct RenderOutcome {
     double queue_ms = 0.0;          // waited before the worker took it
 };
 
+// What submit() answers: the outcome to wait for, or why the queue refused the job, as
+// decided under the queue's lock: 503 queue_full naming the queue's size, or not_ready (the
+// worker not started or failed to start, the device being re-created after a fault, the
+// service draining or stopping).
+struct Submission {
+    std::future<RenderOutcome> outcome;  // valid when accepted
+    std::optional<ApiError> refused;
+    bool accepted() const { return !refused; }
+};
+
 // Faults a test can inject into one job (RenderServiceOptions::fault_injection), armed in
 // the renderer (render::Renderer::arm_fault) so the job meets them at the call itself: the
 // device lost at the frame's submit, device memory exhausted at the job's next allocation
@@ -92,14 +102,14 @@ public:
     // the first device is up or once draining, 503 out_of_memory), else nullopt and `plan`
     // is filled.
     std::optional<ApiError> plan(const scene::SceneSpec& spec, PlannedScene& plan) const;
-    // nullopt when the queue is full, the service is not ready, or it drains and the plan
-    // was made after draining began.
-    std::optional<std::future<RenderOutcome>> submit(PlannedScene plan, Deadline deadline, Fault fault = Fault::None);
+    // Refused (Submission::refused) when the queue is full, the service is not ready, or it
+    // drains and the plan was made after draining began.
+    Submission submit(PlannedScene plan, Deadline deadline, Fault fault = Fault::None);
     // Any other work on the device (the benchmark) as one job of the same queue: `task`
     // runs on the worker with the renderer and the assets; what it throws becomes the
     // outcome's error as for a render. The outcome's result stays empty.
     using Task = std::function<void(render::Renderer&, const model::ElementSet&, const model::SpeciesLibrary&)>;
-    std::optional<std::future<RenderOutcome>> submit_task(Task task, Deadline deadline);
+    Submission submit_task(Task task, Deadline deadline);
     bool full() const;
     std::size_t queue_depth() const;
     std::size_t in_flight() const { return in_flight_; }
@@ -117,7 +127,7 @@ private:
     };
     void run();
     bool create_renderer(std::unique_ptr<render::Renderer>& renderer);
-    std::optional<std::future<RenderOutcome>> enqueue(Job job, bool before_drain);
+    Submission enqueue(Job job, bool before_drain);
     RenderOutcome execute(render::Renderer& renderer, Job& job);
 
     const model::ElementSet& elements_;
