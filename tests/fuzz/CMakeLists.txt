@@ -1,7 +1,8 @@
-# libFuzzer targets (clang; the `fuzz` preset): the scene request parser and validator, and
-# Sylva's own species and element-metadata parsers. Each runs about a minute from its seed
-# corpus (corpus/<target>/) in the test suite, label "fuzz"; findings are written to
-# build/fuzz/tests/fuzz/findings/ and fail the test.
+# libFuzzer targets (clang; the `fuzz` preset): the scene request parser and validator with
+# the error body a refusal is answered with, and Sylva's own species and element-metadata
+# parsers. Each runs about a minute from its seed corpus (corpus/<target>/) in the test
+# suite, label "fuzz"; findings are written to build/fuzz/tests/fuzz/findings/ and fail the
+# test.
 foreach(target scene species element)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE sylva::scene sylva::model)
@@ -14,3 +15,4 @@ foreach(target scene species element)
       $<TARGET_FILE:fuzz_${target}>)
   set_tests_properties(fuzz_${target} PROPERTIES LABELS fuzz TIMEOUT 300)
 endforeach()
+target_link_libraries(fuzz_scene PRIVATE sylva::api)

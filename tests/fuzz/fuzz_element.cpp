@@ -1,7 +1,8 @@
 // libFuzzer target: Sylva's element metadata (the NAME.element.json sidecar) and its
 // validation. The input is the sidecar of an element folder that also holds the shipped I
 // mesh (I.gltf, I.bin), so inputs that name it reach the mesh and rule checks; Assimp's
-// own parsing is not the target. Every input either loads or throws AssetError.
+// own parsing is not the target. Every input either loads or throws AssetError, whose
+// message is UTF-8 (it quotes keys and values of the input).
 #include <unistd.h>
 
 #include <cstddef>
@@ -12,6 +13,7 @@
 
 #include "sylva/model/element_set.h"
 #include "sylva/model/error.h"
+#include "sylva/model/json_text.h"
 
 namespace fs = std::filesystem;
 
@@ -37,7 +39,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     try {
         (void)sylva::model::ElementSet::load(dir);
-    } catch (const sylva::model::AssetError&) {
+    } catch (const sylva::model::AssetError& e) {
+        if (sylva::model::find_invalid_utf8(e.what()) != std::string::npos) __builtin_trap();
     }
     return 0;
 }
