@@ -17,6 +17,7 @@
 #include "sylva/api/openapi.h"
 #include "sylva/api/util.h"
 #include "sylva/image/encode.h"
+#include "sylva/model/json_text.h"
 #include "sylva/scene/scene.h"
 
 // The playground page (server/http/playground/), embedded at build time.
@@ -43,24 +44,21 @@ std::string hex64(std::uint64_t v) {
 }
 
 // Waits for a job submitted to the render queue. False (and the error answered, 503s with
-// Retry-After) when the queue refused it or it failed.
-bool await_outcome(const api::RenderService& service, std::optional<std::future<api::RenderOutcome>>& future, Response& res,
-                   api::RenderOutcome& out);
+// Retry-After) when the queue refused it — the refusal the queue gave — or it failed.
+bool await_outcome(api::Submission& submitted, Response& res, api::RenderOutcome& out);
 
 void send_error(Response& res, const api::ApiError& e) {
     res.status = e.status;
     res.set_content(api::error_body(e), "application/json");
 }
 
-bool await_outcome(const api::RenderService& service, std::optional<std::future<api::RenderOutcome>>& future, Response& res,
-                   api::RenderOutcome& out) {
-    if (!future) {
+bool await_outcome(api::Submission& submitted, Response& res, api::RenderOutcome& out) {
+    if (submitted.refused) {
         res.set_header("Retry-After", "1");
-        send_error(res, {503, service.ready() ? "queue_full" : "not_ready",
-                         service.ready() ? "the render queue is full" : "the render worker is not ready", ""});
+        send_error(res, *submitted.refused);
         return false;
     }
-    out = future->get();
+    out = submitted.outcome.get();
     if (out.error) {
         if (out.error->status == 503) res.set_header("Retry-After", "1");
         send_error(res, *out.error);
@@ -164,7 +162,7 @@ bool HttpServer::refuse_post(const Request& req, Response& res) const {
     if (!authorized(req, res)) return true;
     if (!json_content_type(req.get_header_value("Content-Type"))) {
         send_error(res, {415, "unsupported_media_type",
-                         "Content-Type must be application/json, got '" + req.get_header_value("Content-Type") + "'", ""});
+                         "Content-Type must be application/json, got '" + model::printable(req.get_header_value("Content-Type")) + "'", ""});
         return true;
     }
     if (!service_->ready()) {
@@ -219,7 +217,7 @@ void HttpServer::routes() {
             if (length > config_.max_body) {
                 res.set_header("Connection", "close");
                 send_error(res, {413, "payload_too_large",
-                                 "the body has " + cl + " bytes, more than the limit of " + std::to_string(config_.max_body), ""});
+                                 "the body has " + std::to_string(length) + " bytes, more than the limit of " + std::to_string(config_.max_body), ""});
                 return httplib::Server::HandlerResponse::Handled;
             }
         }
@@ -234,8 +232,7 @@ void HttpServer::routes() {
         try {
             spec = scene::parse_scene(req.body);
         } catch (const scene::SceneError& e) {
-            const auto& i = e.issues().front();
-            send_error(res, {e.malformed() ? 400 : 422, e.malformed() ? "malformed_json" : "invalid_scene", i.message, i.field});
+            send_error(res, api::request_error(e));
             return;
         }
         res.set_header("Vary", "Accept");
@@ -250,7 +247,7 @@ void HttpServer::routes() {
             send_error(res, {406, "not_acceptable",
                              std::string("Accept allows none of ") +
                                  (animated ? "image/gif, application/json" : "image/png, image/jpeg, image/webp, image/x-exr, image/gif, application/json") +
-                                 ": '" + req.get_header_value("Accept") + "'", ""});
+                                 ": '" + model::printable(req.get_header_value("Accept")) + "'", ""});
             return;
         }
         if (*rep == api::Representation::Exr && spec.image.msaa != 1) {
@@ -284,9 +281,9 @@ void HttpServer::routes() {
             send_error(res, *refused);
             return;
         }
-        auto future = service_->submit(std::move(plan), deadline, fault);
+        auto submitted = service_->submit(std::move(plan), deadline, fault);
         api::RenderOutcome out;
-        if (!await_outcome(*service_, future, res, out)) return;
+        if (!await_outcome(submitted, res, out)) return;
         const auto& r = out.result;
         const auto t_enc = Clock::now();
         std::vector<unsigned char> bytes;
@@ -344,17 +341,16 @@ void HttpServer::routes() {
         const auto deadline = t_start + std::chrono::seconds(config_.request_timeout_s);
         nlohmann::json body;
         try {
-            body = nlohmann::json::parse(req.body.empty() ? std::string("{}") : req.body);
-        } catch (const nlohmann::json::parse_error& e) {
-            send_error(res, {400, "malformed_json", std::string("the body is not JSON: ") + e.what(), ""});
+            body = scene::parse_json(req.body.empty() ? std::string_view("{}") : std::string_view(req.body));
+        } catch (const scene::SceneError& e) {
+            send_error(res, api::request_error(e));
             return;
         }
         bench::Options options;
         try {
             options = bench::parse_options(body, config_.bench_max_seconds);
         } catch (const scene::SceneError& e) {
-            const auto& i = e.issues().front();
-            send_error(res, {422, "invalid_benchmark", i.message, i.field});
+            send_error(res, api::request_error(e, "invalid_benchmark"));
             return;
         }
         res.set_header("Vary", "Accept");
@@ -363,7 +359,8 @@ void HttpServer::routes() {
         const bool any = accept.empty() || accepts("*/*") || accepts("application/json");
         const bool markdown = !any && accepts("text/markdown"), svg = !any && !markdown && accepts("image/svg+xml");
         if (!any && !markdown && !svg) {
-            send_error(res, {406, "not_acceptable", "Accept allows none of application/json, text/markdown, image/svg+xml: '" + accept + "'", ""});
+            send_error(res, {406, "not_acceptable",
+                             "Accept allows none of application/json, text/markdown, image/svg+xml: '" + model::printable(accept) + "'", ""});
             return;
         }
         if (options.still && svg) {
@@ -372,7 +369,7 @@ void HttpServer::routes() {
         }
         auto report = std::make_shared<bench::Report>();
         auto still = std::make_shared<bench::StillReport>();
-        auto future = service_->submit_task(
+        auto submitted = service_->submit_task(
             [report, still, options](render::Renderer& renderer, const model::ElementSet& elements, const model::SpeciesLibrary& species) {
                 if (options.still)
                     *still = bench::run_still(renderer, elements, species, {options.counts, options.width, options.height, options.repeats,
@@ -382,19 +379,19 @@ void HttpServer::routes() {
             },
             deadline);
         api::RenderOutcome out;
-        if (!await_outcome(*service_, future, res, out)) return;
+        if (!await_outcome(submitted, res, out)) return;
         if (options.still) {
             res.set_header("Server-Timing", "queue;dur=" + fmt_ms(out.queue_ms));
             res.set_header("X-Sylva-Device", still->device);
             if (markdown) res.set_content(bench::to_markdown(*still), "text/markdown; charset=utf-8");
-            else res.set_content(bench::to_json(*still).dump(2), "application/json");
+            else res.set_content(bench::to_json(*still).dump(2, ' ', false, nlohmann::json::error_handler_t::replace), "application/json");
             return;
         }
         res.set_header("Server-Timing", "queue;dur=" + fmt_ms(out.queue_ms) + ", bench;dur=" + fmt_ms(report->elapsed_s * 1000.0));
         res.set_header("X-Sylva-Device", report->device);
         if (markdown) res.set_content(bench::to_markdown(*report), "text/markdown; charset=utf-8");
         else if (svg) res.set_content(bench::to_svg(*report), "image/svg+xml");
-        else res.set_content(bench::to_json(*report).dump(2), "application/json");
+        else res.set_content(bench::to_json(*report).dump(2, ' ', false, nlohmann::json::error_handler_t::replace), "application/json");
     });
 
     s.Get("/healthz", [](const Request&, Response& res) { res.set_content("ok\n", "text/plain"); });
@@ -436,7 +433,7 @@ void HttpServer::routes() {
         if (!res.body.empty()) return;
         const int st = res.status;
         const std::string code = st == 404 ? "not_found" : st == 413 ? "payload_too_large" : st == 400 ? "bad_request" : "error";
-        const std::string msg = st == 404 ? "no route " + req.method + " " + req.path : "HTTP " + std::to_string(st);
+        const std::string msg = st == 404 ? "no route " + model::printable(req.method, 16) + " " + model::printable(req.path) : "HTTP " + std::to_string(st);
         send_error(res, {st, code, msg, ""});
     });
     s.set_exception_handler([](const Request&, Response& res, std::exception_ptr ep) {
@@ -453,8 +450,10 @@ void HttpServer::routes() {
         const double secs = std::chrono::duration<double>(Clock::now() - t_start).count();
         const std::string route = api::route_label(req.method, req.path);
         metrics_.request(route, res.status, secs);
+        // The path is decoded (%0A is a newline): quoted so that a request cannot write a
+        // line of its own.
         spdlog::info("request id={} method={} path={} route=\"{}\" status={} ms={:.2f}", res.get_header_value("X-Request-ID"),
-                     req.method, req.path, route, res.status, secs * 1000.0);
+                     model::printable(req.method, 16), model::printable(req.path, 256), route, res.status, secs * 1000.0);
     });
 
     if (config_.metrics_port >= 0) {
