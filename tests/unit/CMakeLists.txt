@@ -16,6 +16,7 @@ add_executable(sylva_unit_tests
   test_texture.cpp
   test_frame.cpp
   test_render_service.cpp
+  test_forest_cache.cpp
 )
 target_link_libraries(sylva_unit_tests PRIVATE sylva::model sylva::scene sylva::frame sylva::api sylva::texture sylva_elementgen
   assimp::assimp nlohmann_json::nlohmann_json GTest::gtest_main)

@@ -91,13 +91,20 @@ FrameParams frame_params(const DeviceProfile& device, const scene::SceneSpec& sp
 }
 
 ScenePlan plan_scene(const DeviceProfile& device, const model::ElementSet& elements, const model::SpeciesLibrary& species,
-                     const scene::SceneSpec& spec, BarkDiagnostic bark_diagnostic, const CostBudget* budget, int pose_threads) {
+                     const scene::SceneSpec& spec, BarkDiagnostic bark_diagnostic, const CostBudget* budget, int pose_threads,
+                     scene::ForestCache* tree_cache) {
     ScenePlan plan;
     plan.spec = spec;
     auto t0 = Clock::now();
-    plan.forest = scene::build_forest(spec, elements, species);
+    if (tree_cache) {
+        auto found = tree_cache->get_or_build(spec, elements, species);
+        plan.forest = std::move(found.forest);
+        plan.tree_cache = found.outcome;
+    } else {
+        plan.forest = std::make_shared<const scene::Forest>(scene::build_forest(spec, elements, species));
+    }
     plan.grow_ms = ms_since(t0);
-    const scene::Forest& forest = plan.forest;
+    const scene::Forest& forest = *plan.forest;
     if (forest.elements > kMaxInstancesPerFrame || forest.joints > kMaxJointsPerFrame)
         throw scene::SceneError("/forest/trees", "the forest has " + std::to_string(forest.elements) + " elements and " +
                                                      std::to_string(forest.joints) + " joints, more than the " +
@@ -124,8 +131,9 @@ SceneResult render_plan(Renderer& renderer, const model::ElementSet& elements, S
     SceneResult out;
     const scene::SceneSpec& spec = plan.spec;
     out.timings.grow_ms = plan.grow_ms;
+    out.tree_cache = plan.tree_cache;
     out.cost = plan.cost;
-    model::PoseInput input = pose_input(plan.forest, spec);
+    model::PoseInput input = pose_input(*plan.forest, spec);
     model::FrameInstances& frame = plan.first_frame;
     out.frames.reserve(spec.frames);
     double frame_ms = 0.0;
@@ -144,7 +152,7 @@ SceneResult render_plan(Renderer& renderer, const model::ElementSet& elements, S
     }
     out.timings.frame_ms = frame_ms / spec.frames;
     out.trees = frame.trees();
-    out.elements = plan.forest.elements;
+    out.elements = plan.forest->elements;
     return out;
 }
 

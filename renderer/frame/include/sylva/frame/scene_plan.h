@@ -6,6 +6,7 @@
 // (nothing that can be refused waits in the queue). render_plan() draws the frames on a
 // Renderer. render_scene() is both, for the CLI and tests.
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "sylva/frame/cost.h"
@@ -13,6 +14,7 @@
 #include "sylva/model/element_set.h"
 #include "sylva/model/rule_set.h"
 #include "sylva/scene/forest_builder.h"
+#include "sylva/scene/forest_cache.h"
 #include "sylva/scene/scene.h"
 
 namespace sylva::render {
@@ -27,7 +29,7 @@ struct DeviceProfile {
 DeviceProfile profile_of(const Renderer& renderer);
 
 struct SceneTimings {
-    double grow_ms = 0.0;  // planting, growth and rest poses (once)
+    double grow_ms = 0.0;  // planting, growth and rest poses (once); a cache lookup on a hit
     double pose_ms = 0.0;  // FrameInstances::pose, summed over the frames
     double frame_ms = 0.0; // pose + upload + draw, mean over the frames
 };
@@ -40,13 +42,16 @@ struct SceneResult {
     std::uint32_t trees = 0;
     std::uint64_t elements = 0;
     CostEstimate cost;  // estimated after the first frame's pose and LOD, before drawing
+    scene::CacheOutcome tree_cache = scene::CacheOutcome::Off;  // how the forest was found
 };
 
-// A scene resolved, admitted and ready to draw: the forest, the frame parameters (camera
-// included), the first frame posed and culled, its cost.
+// A scene resolved, admitted and ready to draw: the forest (shared and immutable: it may be
+// the tree cache's entry), the frame parameters (camera included), the first frame posed
+// and culled, its cost.
 struct ScenePlan {
     scene::SceneSpec spec;
-    scene::Forest forest;
+    std::shared_ptr<const scene::Forest> forest;
+    scene::CacheOutcome tree_cache = scene::CacheOutcome::Off;
     FrameParams params;
     model::FrameInstances first_frame;
     CostEstimate cost;
@@ -70,9 +75,11 @@ inline FrameParams frame_params(const Renderer& renderer, const scene::SceneSpec
 // tessellation the device does not have), OverBudget (the cost over `budget`, when given).
 // `pose_threads`: model::PoseInput::threads of the first frame's pose (1 on request
 // threads: they run side by side already, and a thread team each would oversubscribe).
+// `tree_cache`, when given, supplies the grown forest (grown into it on a miss); the plan is
+// the same with or without it.
 ScenePlan plan_scene(const DeviceProfile& device, const model::ElementSet& elements, const model::SpeciesLibrary& species,
                      const scene::SceneSpec& spec, BarkDiagnostic bark_diagnostic = BarkDiagnostic::None,
-                     const CostBudget* budget = nullptr, int pose_threads = 0);
+                     const CostBudget* budget = nullptr, int pose_threads = 0, scene::ForestCache* tree_cache = nullptr);
 
 // Draws a plan's frames. Throws what Renderer::render throws.
 SceneResult render_plan(Renderer& renderer, const model::ElementSet& elements, ScenePlan plan);

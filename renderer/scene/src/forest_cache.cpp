@@ -1,0 +1,172 @@
+// The bounded cache of grown forests: its key, the byte estimate, LRU eviction and the
+// single growth of a key wanted by several callers at once (see forest_cache.h).
+#include "sylva/scene/forest_cache.h"
+
+#include <cstring>
+#include <new>
+#include <type_traits>
+#include <utility>
+
+#include <xxhash.h>
+
+namespace sylva::scene {
+
+namespace {
+
+// Tags the layout of the key bytes; change it with the fields.
+constexpr char kKeyVersion[] = "sylva.forest.v1";
+
+template <typename T>
+void put(std::string& out, T v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    char b[sizeof(T)];
+    std::memcpy(b, &v, sizeof(T));
+    out.append(b, sizeof(T));
+}
+void put_string(std::string& out, const std::string& s) {
+    put(out, static_cast<std::uint64_t>(s.size()));
+    out += s;
+}
+
+// The malloc chunk header glibc adds to every block.
+constexpr std::size_t kBlockHeader = 16;
+
+template <typename T>
+std::size_t vector_bytes(const std::vector<T>& v) {
+    return v.capacity() == 0 ? 0 : v.capacity() * sizeof(T) + kBlockHeader;
+}
+
+}  // namespace
+
+ForestKey forest_key(const SceneSpec& spec, const model::ElementSet& elements, const model::SpeciesLibrary& species) {
+    // Every input of build_forest, each with a fixed width (floats by their bits), strings
+    // length-prefixed: two different inputs cannot give the same bytes.
+    ForestKey k;
+    k.bytes.reserve(96);
+    k.bytes.append(kKeyVersion, sizeof kKeyVersion);
+    put(k.bytes, elements.content_hash());
+    put(k.bytes, species.content_hash());
+    put(k.bytes, spec.seed);
+    put(k.bytes, spec.forest.trees);
+    put(k.bytes, spec.forest.width_m);
+    put(k.bytes, spec.forest.depth_m);
+    put(k.bytes, spec.forest.spacing_m);
+    put(k.bytes, static_cast<std::uint64_t>(spec.forest.species.size()));
+    for (const auto& s : spec.forest.species) {
+        put_string(k.bytes, s.name);
+        put(k.bytes, s.weight);
+    }
+    k.hash = XXH3_64bits(k.bytes.data(), k.bytes.size());
+    return k;
+}
+
+std::size_t forest_bytes(const Forest& f) {
+    std::size_t n = sizeof(Forest) + vector_bytes(f.placements) + vector_bytes(f.trees) + vector_bytes(f.rest);
+    for (const auto& t : f.trees) n += vector_bytes(t.instances) + vector_bytes(t.foliage);
+    for (const auto& r : f.rest) n += vector_bytes(r.rotations) + vector_bytes(r.joint_base);
+    return n;
+}
+
+const char* to_string(CacheOutcome o) {
+    switch (o) {
+        case CacheOutcome::Off: return "off";
+        case CacheOutcome::Hit: return "hit";
+        case CacheOutcome::Miss: return "miss";
+        case CacheOutcome::Shared: return "shared";
+    }
+    return "off";
+}
+
+ForestCache::ForestCache(std::size_t capacity_bytes) : capacity_(capacity_bytes) {
+    stats_.capacity_bytes = capacity_bytes;
+}
+
+std::size_t ForestCache::entry_bytes(const ForestKey& key, const Forest& forest) {
+    // The forest shares its block with the shared_ptr's control block (make_shared); the
+    // key is held twice, in the LRU entry and in the index.
+    return forest_bytes(forest) + 2 * (sizeof(ForestKey) + key.bytes.size() + kBlockHeader) + kEntryOverheadBytes;
+}
+
+ForestCache::Result ForestCache::get_or_build(const SceneSpec& spec, const model::ElementSet& elements,
+                                              const model::SpeciesLibrary& species) {
+    auto build = [&] { return build_forest(spec, elements, species); };
+    // Sets made in memory have no content hash: nothing tells two of them apart.
+    if (capacity_ == 0 || elements.content_hash() == 0 || species.content_hash() == 0)
+        return {std::make_shared<const Forest>(build()), CacheOutcome::Off};
+    return get_or_build(forest_key(spec, elements, species), build);
+}
+
+ForestCache::Result ForestCache::get_or_build(const ForestKey& key, const std::function<Forest()>& build) {
+    if (capacity_ == 0) return {std::make_shared<const Forest>(build()), CacheOutcome::Off};
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (const auto it = index_.find(key); it != index_.end()) {
+        lru_.splice(lru_.begin(), lru_, it->second);
+        ++stats_.hits;
+        return {it->second->forest, CacheOutcome::Hit};
+    }
+    if (const auto it = growing_.find(key); it != growing_.end()) {
+        const auto pending = it->second;
+        ++stats_.shared;
+        lock.unlock();
+        return {pending.get(), CacheOutcome::Shared};  // rethrows the grower's exception
+    }
+    std::promise<std::shared_ptr<const Forest>> promise;
+    growing_.emplace(key, promise.get_future().share());
+    ++stats_.misses;
+    lock.unlock();
+
+    std::shared_ptr<const Forest> forest;
+    try {
+        forest = std::make_shared<const Forest>(build());
+    } catch (...) {
+        lock.lock();
+        growing_.erase(key);
+        lock.unlock();
+        promise.set_exception(std::current_exception());
+        throw;
+    }
+    lock.lock();
+    growing_.erase(key);
+    try {
+        insert_locked(key, forest);
+    } catch (const std::bad_alloc&) {
+        // No room for the bookkeeping: the forest is answered, not kept.
+    }
+    lock.unlock();
+    promise.set_value(forest);
+    return {std::move(forest), CacheOutcome::Miss};
+}
+
+void ForestCache::insert_locked(const ForestKey& key, std::shared_ptr<const Forest> forest) {
+    const std::size_t bytes = entry_bytes(key, *forest);
+    if (bytes > capacity_) {
+        ++stats_.too_large;
+        return;
+    }
+    while (stats_.bytes + bytes > capacity_ && !lru_.empty()) {
+        Entry& victim = lru_.back();
+        stats_.bytes -= victim.bytes;
+        index_.erase(victim.key);
+        lru_.pop_back();
+        ++stats_.evictions;
+    }
+    lru_.push_front({key, std::move(forest), bytes});
+    index_.emplace(key, lru_.begin());
+    stats_.bytes += bytes;
+}
+
+ForestCacheStats ForestCache::stats() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ForestCacheStats s = stats_;
+    s.entries = lru_.size();
+    return s;
+}
+
+void ForestCache::clear() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    index_.clear();
+    lru_.clear();
+    stats_.bytes = 0;
+}
+
+}  // namespace sylva::scene
