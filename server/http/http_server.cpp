@@ -375,7 +375,8 @@ void HttpServer::routes() {
         }
     });
     auto metrics_handler = [this](const Request&, Response& res) {
-        res.set_content(metrics_.prometheus({service_->queue_depth(), service_->in_flight(), service_->ready() && !draining_}),
+        res.set_content(metrics_.prometheus({service_->queue_depth(), service_->in_flight(), service_->ready() && !draining_,
+                                             service_->tree_cache_stats()}),
                         "text/plain; version=0.0.4");
     };
     if (config_.metrics_port < 0) s.Get("/metrics", metrics_handler);

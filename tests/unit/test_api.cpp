@@ -104,7 +104,7 @@ TEST(Metrics, PrometheusText) {
     m.request("POST /v1/render", 422, 0.001);
     m.frame(0.1);
     m.set_device("llvm\"pipe", "mesa", "cpu");
-    const std::string t = m.prometheus({2, 3, true});
+    const std::string t = m.prometheus({2, 3, true, {}});
     EXPECT_NE(t.find("sylva_http_requests_total{route=\"POST /v1/render\",status=\"200\"} 2\n"), std::string::npos);
     EXPECT_NE(t.find("sylva_http_request_duration_seconds_bucket{route=\"POST /v1/render\",le=\"0.25\"} 2\n"), std::string::npos);
     EXPECT_NE(t.find("sylva_http_request_duration_seconds_bucket{route=\"POST /v1/render\",le=\"+Inf\"} 3\n"), std::string::npos);
@@ -112,6 +112,21 @@ TEST(Metrics, PrometheusText) {
     EXPECT_NE(t.find("sylva_render_queue_depth 2\n"), std::string::npos);
     EXPECT_NE(t.find("sylva_renders_in_flight 3\n"), std::string::npos);
     EXPECT_NE(t.find("device=\"llvm\\\"pipe\""), std::string::npos) << "label values are escaped";
+    scene::ForestCacheStats tc;
+    tc.bytes = 1234;
+    tc.entries = 2;
+    tc.capacity_bytes = 268435456;
+    tc.hits = 7;
+    tc.misses = 3;
+    tc.shared = 1;
+    tc.evictions = 4;
+    tc.too_large = 5;
+    const std::string c = m.prometheus({0, 0, true, tc});
+    for (const char* line : {"sylva_tree_cache_bytes 1234\n", "sylva_tree_cache_entries 2\n", "sylva_tree_cache_capacity_bytes 268435456\n",
+                             "sylva_tree_cache_hits_total 7\n", "sylva_tree_cache_misses_total 3\n", "sylva_tree_cache_shared_total 1\n",
+                             "sylva_tree_cache_evictions_total 4\n", "sylva_tree_cache_too_large_total 5\n",
+                             "# TYPE sylva_tree_cache_hits_total counter\n", "# TYPE sylva_tree_cache_bytes gauge\n"})
+        EXPECT_NE(c.find(line), std::string::npos) << line;
     EXPECT_EQ(api::route_label("GET", "/x/../../etc"), "other");
     EXPECT_EQ(api::route_label("POST", "/v1/render"), "POST /v1/render");
 }

@@ -351,5 +351,67 @@ TEST_F(ServiceTest, DrainingRefusesNewJobsAndFinishesQueuedOnes) {
     EXPECT_FALSE(finishing->get().error);
 }
 
+// The service's tree cache: a forest planned again from another camera, time and size is
+// the cached one (same object, grow ~0), renders the same frames, and shows in the stats;
+// planning side by side on several threads shares it; 0 bytes turns it off.
+TEST_F(ServiceTest, PlansShareGrownForestsThroughTheTreeCache) {
+    start(options(dev));
+    const scene::SceneSpec first = small_scene();
+    scene::SceneSpec moved = small_scene(80, 60);
+    moved.camera.automatic = false;
+    moved.camera.position = glm::vec3(-20.0f, 6.0f, -20.0f);
+    moved.camera.target = glm::vec3(0.0f, 3.0f, 0.0f);
+    moved.time = 2.0f;
+    const api::PlannedScene a = plan(first);
+    const api::PlannedScene b = plan(moved);
+    EXPECT_EQ(a.plan.tree_cache, scene::CacheOutcome::Miss);
+    EXPECT_EQ(b.plan.tree_cache, scene::CacheOutcome::Hit);
+    EXPECT_EQ(a.plan.forest.get(), b.plan.forest.get());
+    auto st = service->tree_cache_stats();
+    EXPECT_EQ(st.misses, 1u);
+    EXPECT_EQ(st.hits, 1u);
+    EXPECT_EQ(st.entries, 1u);
+    EXPECT_GT(st.bytes, scene::forest_bytes(*a.plan.forest));
+    EXPECT_EQ(st.capacity_bytes, scene::ForestCache::kDefaultCapacityBytes);
+    const auto out = render(moved);
+    ASSERT_FALSE(out.error) << out.error->message;
+    EXPECT_EQ(out.result.tree_cache, scene::CacheOutcome::Hit);
+    EXPECT_EQ(out.result.trees, 2u);
+    EXPECT_EQ(out.result.image().width, 80u);
+
+    std::vector<std::thread> threads;
+    std::vector<api::PlannedScene> plans(6);
+    for (std::size_t i = 0; i < plans.size(); ++i)
+        threads.emplace_back([&, i] {
+            scene::SceneSpec s = small_scene();
+            s.seed = 40 + static_cast<std::uint32_t>(i % 2);
+            s.time = static_cast<float>(i);
+            service->plan(s, plans[i]);
+        });
+    for (auto& t : threads) t.join();
+    for (std::size_t i = 0; i < plans.size(); ++i) {
+        ASSERT_TRUE(plans[i].plan.forest) << i;
+        EXPECT_EQ(plans[i].plan.forest.get(), plans[i % 2].plan.forest.get()) << i;
+    }
+    st = service->tree_cache_stats();
+    EXPECT_EQ(st.misses, 3u) << "each new forest grown once";
+    EXPECT_EQ(st.hits + st.shared, 6u);
+}
+
+TEST_F(ServiceTest, ATreeCacheOfZeroBytesIsOff) {
+    auto o = options(dev);
+    o.tree_cache_bytes = 0;
+    start(std::move(o));
+    const api::PlannedScene a = plan(small_scene());
+    const api::PlannedScene b = plan(small_scene());
+    EXPECT_EQ(a.plan.tree_cache, scene::CacheOutcome::Off);
+    EXPECT_EQ(b.plan.tree_cache, scene::CacheOutcome::Off);
+    EXPECT_NE(a.plan.forest.get(), b.plan.forest.get());
+    const auto st = service->tree_cache_stats();
+    EXPECT_EQ(st.entries, 0u);
+    EXPECT_EQ(st.hits + st.misses, 0u);
+    EXPECT_EQ(st.capacity_bytes, 0u);
+}
+
 }  // namespace
 }  // namespace sylva

@@ -80,6 +80,19 @@ std::string Metrics::prometheus(const Gauges& g) const {
     o += "sylva_renders_in_flight " + std::to_string(g.in_flight) + "\n";
     o += "# HELP sylva_ready 1 when the render worker is up and the service is not draining.\n# TYPE sylva_ready gauge\n";
     o += std::string("sylva_ready ") + (g.ready ? "1" : "0") + "\n";
+    const auto& tc = g.tree_cache;
+    auto series = [&o](const char* name, const char* type, const char* help, std::uint64_t v) {
+        o += std::string("# HELP ") + name + " " + help + "\n# TYPE " + name + " " + type + "\n" + name + " " + std::to_string(v) + "\n";
+    };
+    series("sylva_tree_cache_bytes", "gauge", "Estimated bytes of the grown forests the tree cache holds.", tc.bytes);
+    series("sylva_tree_cache_entries", "gauge", "Grown forests the tree cache holds.", tc.entries);
+    series("sylva_tree_cache_capacity_bytes", "gauge", "Bound of the tree cache (0: off).", tc.capacity_bytes);
+    series("sylva_tree_cache_hits_total", "counter", "Renders whose forest was in the tree cache.", tc.hits);
+    series("sylva_tree_cache_misses_total", "counter", "Renders that grew their forest into the tree cache.", tc.misses);
+    series("sylva_tree_cache_shared_total", "counter", "Renders that waited for a concurrent render growing the same forest.", tc.shared);
+    series("sylva_tree_cache_evictions_total", "counter", "Forests evicted from the tree cache to make room (least recently used first).",
+           tc.evictions);
+    series("sylva_tree_cache_too_large_total", "counter", "Grown forests not kept: larger than the tree cache's bound.", tc.too_large);
     o += "# HELP sylva_device_info The Vulkan device renders run on.\n# TYPE sylva_device_info gauge\n";
     o += "sylva_device_info{device=\"" + escape_label(device_) + "\",driver=\"" + escape_label(driver_) + "\",type=\"" +
          escape_label(type_) + "\"} 1\n";

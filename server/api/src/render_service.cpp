@@ -15,7 +15,7 @@ std::optional<Fault> parse_fault(const std::string& name) {
 
 RenderService::RenderService(const model::ElementSet& elements, const model::SpeciesLibrary& species,
                              RenderServiceOptions options)
-    : elements_(elements), species_(species), options_(std::move(options)) {
+    : elements_(elements), species_(species), options_(std::move(options)), tree_cache_(options_.tree_cache_bytes) {
     if (!options_.factory) throw std::invalid_argument("RenderService needs a renderer factory");
     worker_ = std::thread([this] { run(); });
 }
@@ -80,9 +80,10 @@ std::optional<ApiError> RenderService::plan(const scene::SceneSpec& spec, Planne
     }
     if (!profile) return ApiError{503, "not_ready", "the render worker is not ready", ""};
     try {
-        // Posed on this thread alone: request threads already run side by side.
+        // Posed on this thread alone: request threads already run side by side. The forest
+        // comes from the tree cache when an earlier request grew it.
         out.plan = render::plan_scene(*profile, elements_, species_, spec, render::BarkDiagnostic::None,
-                                 options_.admission ? &budget : nullptr, 1);
+                                 options_.admission ? &budget : nullptr, 1, &tree_cache_);
     } catch (const render::OverBudget& e) {
         const auto& i = e.issues().front();
         return ApiError{422, "over_budget", i.message, i.field};

@@ -1,12 +1,14 @@
 #pragma once
 // Prometheus text-format metrics: requests by route and status, latency and frame-time
-// histograms, queue depth, in-flight renders, device info.
+// histograms, queue depth, in-flight renders, device info, the tree cache.
 #include <array>
 #include <cstdint>
 #include <map>
 #include <mutex>
 #include <string>
 #include <utility>
+
+#include "sylva/scene/forest_cache.h"
 
 namespace sylva::api {
 
@@ -26,6 +28,7 @@ struct Gauges {
     std::size_t queue_depth = 0;
     std::size_t in_flight = 0;
     bool ready = false;
+    scene::ForestCacheStats tree_cache;
 };
 
 class Metrics {

@@ -24,6 +24,7 @@
 #include "sylva/frame/scene_plan.h"
 #include "sylva/model/element_set.h"
 #include "sylva/model/rule_set.h"
+#include "sylva/scene/forest_cache.h"
 #include "sylva/scene/scene.h"
 
 namespace sylva::api {
@@ -64,6 +65,8 @@ struct RenderServiceOptions {
     // work budget is a third of this deadline.
     bool admission = true;
     double deadline_s = 60.0;
+    // Bound of the cache of grown forests that plan() shares across requests (0: off).
+    std::size_t tree_cache_bytes = scene::ForestCache::kDefaultCapacityBytes;
 };
 
 class RenderService {
@@ -103,6 +106,8 @@ public:
     bool full() const;
     std::size_t queue_depth() const;
     std::size_t in_flight() const { return in_flight_; }
+    // The cache of grown forests plan() looks forests up in.
+    scene::ForestCacheStats tree_cache_stats() const { return tree_cache_.stats(); }
     // Stop taking jobs; those queued still run.
     void drain() { draining_ = true; }
 
@@ -123,6 +128,7 @@ private:
     const model::ElementSet& elements_;
     const model::SpeciesLibrary& species_;
     RenderServiceOptions options_;
+    mutable scene::ForestCache tree_cache_;  // thread-safe; plan() fills it
     mutable std::mutex mutex_;
     std::condition_variable cv_;
     std::condition_variable started_cv_;
