@@ -55,6 +55,7 @@ int main(int argc, char** argv) {
     serve_cmd->add_option("--max-body", serve.max_body, "largest request body, bytes ($SYLVA_MAX_BODY)")->capture_default_str()->check(CLI::Range(256, 16 << 20));
     serve_cmd->add_option("--request-timeout", serve.request_timeout_s, "seconds a render may wait and run ($SYLVA_REQUEST_TIMEOUT)")->capture_default_str()->check(CLI::Range(1, 3600));
     serve_cmd->add_option("--bench-max-seconds", serve.bench_max_seconds, "cap of a POST /v1/benchmark's time budget, seconds ($SYLVA_BENCH_MAX_SECONDS)")->capture_default_str()->check(CLI::Range(1.0, 3600.0));
+    serve_cmd->add_option("--tree-cache-mb", serve.tree_cache_mb, "bound of the cache of grown forests, MiB, 0 for off ($SYLVA_TREE_CACHE_MB)")->capture_default_str()->check(CLI::Range(0, 1 << 20));
     serve_cmd->add_option("--device", serve.device, "Vulkan device: name substring or index ($SYLVA_DEVICE)");
     serve_cmd->add_flag("--fault-injection", serve.fault_injection, "tests only: honour X-Sylva-Fault request headers");
     CLI::App* health_cmd = app.add_subcommand("health", "probe a running service's /healthz (exit 0 when healthy)");

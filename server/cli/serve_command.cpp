@@ -47,6 +47,8 @@ void apply_environment(http::ServerConfig& c, const std::vector<std::string>& gi
     if (unset("--request-timeout")) c.request_timeout_s = static_cast<int>(env_number("SYLVA_REQUEST_TIMEOUT", 1, 3600, c.request_timeout_s));
     if (unset("--bench-max-seconds"))
         c.bench_max_seconds = double(env_number("SYLVA_BENCH_MAX_SECONDS", 1, 3600, static_cast<long>(c.bench_max_seconds)));
+    if (unset("--tree-cache-mb"))
+        c.tree_cache_mb = static_cast<std::size_t>(env_number("SYLVA_TREE_CACHE_MB", 0, 1 << 20, static_cast<long>(c.tree_cache_mb)));
     if (const char* v = std::getenv("SYLVA_API_TOKEN"); v && *v) c.api_token = v;
 }
 
@@ -65,10 +67,10 @@ int cmd_serve(const Assets& assets, const http::ServerConfig& config) {
     http::HttpServer server(assets.elements, assets.species, assets.hash(), config,
                             render::vulkan_renderer_factory(assets.elements, assets.species, &assets.bark, &assets.foliage, cache_dir()));
     const int port = server.bind();
-    spdlog::info("sylva {} listening on http://{}:{}{}; queue {}, request timeout {} s, benchmark cap {} s", SYLVA_VERSION,
-                 config.host, port,
+    spdlog::info("sylva {} listening on http://{}:{}{}; queue {}, request timeout {} s, benchmark cap {} s, tree cache {} MiB",
+                 SYLVA_VERSION, config.host, port,
                  server.metrics_port() >= 0 ? " (metrics on port " + std::to_string(server.metrics_port()) + ")" : "", config.queue,
-                 config.request_timeout_s, config.bench_max_seconds);
+                 config.request_timeout_s, config.bench_max_seconds, config.tree_cache_mb);
     if (!server.service().wait_until_started(std::chrono::minutes(2))) {
         spdlog::error("render worker failed to start: {}", server.service().start_error());
         return 1;

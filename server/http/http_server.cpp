@@ -16,6 +16,7 @@
 #include "sylva/api/openapi.h"
 #include "sylva/api/util.h"
 #include "sylva/image/encode.h"
+#include "sylva/scene/forest_cache.h"
 #include "sylva/scene/scene.h"
 
 // The playground page (server/http/playground/), embedded at build time.
@@ -76,6 +77,14 @@ std::string fmt_ms(double v) {
     return b;
 }
 
+// Server-Timing's description of the grow phase: how the tree cache found the forest.
+std::string grow_desc(scene::CacheOutcome o) {
+    if (o == scene::CacheOutcome::Hit) return ";desc=\"cache hit\"";
+    if (o == scene::CacheOutcome::Shared) return ";desc=\"cache shared\"";
+    if (o == scene::CacheOutcome::Miss) return ";desc=\"cache miss\"";
+    return "";
+}
+
 bool json_content_type(const std::string& ct) {
     const auto semi = ct.find(';');
     std::string base = ct.substr(0, semi);
@@ -129,6 +138,7 @@ HttpServer::HttpServer(const model::ElementSet& elements, const model::SpeciesLi
     so.fault_injection = config_.fault_injection;
     so.recovery_delay_s = config_.recovery_delay_s;
     so.deadline_s = config_.request_timeout_s;
+    so.tree_cache_bytes = config_.tree_cache_mb << 20;
     service_ = std::make_unique<api::RenderService>(elements_, species_, so);
     server_ = std::make_unique<httplib::Server>();
     routes();
@@ -285,7 +295,7 @@ void HttpServer::routes() {
         const double frame_ms = r.timings.frame_ms;
         metrics_.frame(r.stats.gpu_ms / 1000.0);
         const std::string timing = "parse;dur=" + fmt_ms(ms(t0, t_parsed)) + ", queue;dur=" + fmt_ms(out.queue_ms) +
-                                   ", grow;dur=" + fmt_ms(r.timings.grow_ms) + ", pose;dur=" + fmt_ms(r.timings.pose_ms) +
+                                   ", grow;dur=" + fmt_ms(r.timings.grow_ms) + grow_desc(r.tree_cache) + ", pose;dur=" + fmt_ms(r.timings.pose_ms) +
                                    ", upload;dur=" + fmt_ms(r.stats.upload_ms) + ", render;dur=" + fmt_ms(r.stats.gpu_ms) +
                                    ", readback;dur=" + fmt_ms(r.stats.readback_ms) + ", encode;dur=" + fmt_ms(encode_ms);
         res.set_header("Server-Timing", timing);
@@ -309,6 +319,7 @@ void HttpServer::routes() {
                   {"foliage_clouds", r.stats.foliage_clouds}, {"foliage_triangles", r.stats.foliage_triangles},
                   {"impostor_layers", r.stats.impostor_layers},
                   {"frame_ms", frame_ms}, {"fps", frame_ms > 0 ? 1000.0 / frame_ms : 0.0}, {"frames", r.frames.size()},
+                  {"tree_cache", scene::to_string(r.tree_cache)},
                   {"timings_ms", {{"parse", ms(t0, t_parsed)}, {"queue", out.queue_ms}, {"grow", r.timings.grow_ms},
                                   {"pose", r.timings.pose_ms}, {"upload", r.stats.upload_ms}, {"render", r.stats.gpu_ms},
                                   {"readback", r.stats.readback_ms}, {"encode", encode_ms}}}}},

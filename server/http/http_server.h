@@ -33,6 +33,7 @@ struct ServerConfig {
     int keep_alive_max = 100;
     int keep_alive_timeout_s = 5;
     double bench_max_seconds = 60; // cap of a POST /v1/benchmark's time budget
+    std::size_t tree_cache_mb = 256;  // bound of the cache of grown forests, MiB (0: off)
     std::string api_token;         // empty: /v1/* open
     std::string device;
     bool validation = false;

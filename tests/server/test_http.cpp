@@ -200,6 +200,69 @@ TEST(Http, MetricsParseAsPrometheusAndCountersMove) {
         EXPECT_NE(after.find(g), std::string::npos) << g;
 }
 
+// The tree cache across requests: the same forest from another camera is a hit (in the
+// JSON metrics, Server-Timing and /metrics), and the bytes of a request answered from the
+// cache are the bytes of the same request grown cold, and of a server without a cache.
+namespace {
+double sample_of(const std::string& text, const std::string& series) {
+    const auto p = text.find("\n" + series + " ");
+    return p == std::string::npos ? -1.0 : std::stod(text.substr(p + series.size() + 2));
+}
+
+const char* kCachedScene = R"({"seed": 91, "forest": {"trees": 8}, "image": {"width": 160, "height": 100}, "output": {"format": "png"}})";
+}  // namespace
+
+TEST(Http, TheSameForestFromAnotherCameraIsATreeCacheHit) {
+    auto c = test::shared_server().client();
+    const std::string before = c.Get("/metrics")->body;
+    auto cold = test::post_scene(c, kCachedScene);
+    ASSERT_TRUE(cold);
+    ASSERT_EQ(cold->status, 200) << cold->body;
+    EXPECT_NE(cold->get_header_value("Server-Timing").find("grow;dur="), std::string::npos);
+    EXPECT_NE(cold->get_header_value("Server-Timing").find("desc=\"cache miss\""), std::string::npos)
+        << cold->get_header_value("Server-Timing");
+    auto warm = test::post_scene(c, kCachedScene);
+    ASSERT_TRUE(warm);
+    ASSERT_EQ(warm->status, 200) << warm->body;
+    EXPECT_NE(warm->get_header_value("Server-Timing").find("desc=\"cache hit\""), std::string::npos)
+        << warm->get_header_value("Server-Timing");
+    EXPECT_EQ(warm->body, cold->body) << "a forest from the cache renders the bytes of one grown for the request";
+    auto moved = test::post_scene(
+        c, R"({"seed": 91, "forest": {"trees": 8}, "camera": {"position": [-25, 9, -25], "target": [0, 4, 0]}, "time": 1.5,
+              "image": {"width": 200, "height": 120}})",
+        {{"Accept", "application/json"}});
+    ASSERT_TRUE(moved);
+    ASSERT_EQ(moved->status, 200) << moved->body;
+    const auto j = nlohmann::json::parse(moved->body);
+    EXPECT_EQ(j["metrics"]["tree_cache"], "hit");
+    EXPECT_EQ(j["metrics"]["trees"], 8);
+    EXPECT_EQ(j["image"]["width"], 200);
+    auto other = test::post_scene(c, R"({"seed": 92, "forest": {"trees": 8}, "image": {"width": 200, "height": 120}})",
+                                  {{"Accept", "application/json"}});
+    ASSERT_EQ(other->status, 200) << other->body;
+    EXPECT_EQ(nlohmann::json::parse(other->body)["metrics"]["tree_cache"], "miss") << "another seed grows another forest";
+    const std::string after = c.Get("/metrics")->body;
+    EXPECT_GE(sample_of(after, "sylva_tree_cache_hits_total"), sample_of(before, "sylva_tree_cache_hits_total") + 2);
+    EXPECT_GE(sample_of(after, "sylva_tree_cache_misses_total"), sample_of(before, "sylva_tree_cache_misses_total") + 2);
+    EXPECT_GE(sample_of(after, "sylva_tree_cache_entries"), 2.0);
+    EXPECT_GT(sample_of(after, "sylva_tree_cache_bytes"), 0.0);
+    EXPECT_EQ(sample_of(after, "sylva_tree_cache_capacity_bytes"), 256.0 * 1024 * 1024);
+    EXPECT_GE(sample_of(after, "sylva_tree_cache_evictions_total"), 0.0);
+
+    http::ServerConfig off;
+    off.tree_cache_mb = 0;
+    test::TestServer uncached(off);
+    auto oc = uncached.client();
+    auto plain = test::post_scene(oc, kCachedScene);
+    ASSERT_TRUE(plain);
+    ASSERT_EQ(plain->status, 200) << plain->body;
+    EXPECT_EQ(plain->get_header_value("Server-Timing").find("desc="), std::string::npos) << "no cache, no description";
+    EXPECT_EQ(plain->body, warm->body) << "the bytes without a cache";
+    const std::string off_metrics = oc.Get("/metrics")->body;
+    EXPECT_EQ(sample_of(off_metrics, "sylva_tree_cache_capacity_bytes"), 0.0);
+    EXPECT_EQ(sample_of(off_metrics, "sylva_tree_cache_entries"), 0.0);
+}
+
 TEST(Http, RequestIdIsEchoedOrGenerated) {
     auto c = test::shared_server().client();
     auto mine = c.Get("/healthz", {{"X-Request-ID", "abc-123_x.y"}});

@@ -108,12 +108,15 @@ TEST(HttpProcess, FlagsWinOverTheEnvironment) {
         ::setenv("SYLVA_BENCH_MAX_SECONDS", "100", 1);
         ::setenv("SYLVA_QUEUE", "30", 1);
         ::setenv("SYLVA_REQUEST_TIMEOUT", "90", 1);
+        ::setenv("SYLVA_TREE_CACHE_MB", "64", 1);
         Child c = spawn(args);
         ::unsetenv("SYLVA_BENCH_MAX_SECONDS");
         ::unsetenv("SYLVA_QUEUE");
         ::unsetenv("SYLVA_REQUEST_TIMEOUT");
+        ::unsetenv("SYLVA_TREE_CACHE_MB");
         std::string log;
-        const std::string line = wait_for(c.out, std::regex(R"((queue \d+, request timeout \d+ s, benchmark cap \d+ s))"), log);
+        const std::string line =
+            wait_for(c.out, std::regex(R"((queue \d+, request timeout \d+ s, benchmark cap \d+ s, tree cache \d+ MiB))"), log);
         ::kill(c.pid, SIGKILL);
         int status = 0;
         ::waitpid(c.pid, &status, 0);
@@ -121,10 +124,10 @@ TEST(HttpProcess, FlagsWinOverTheEnvironment) {
         return line.empty() ? log : line;
     };
     EXPECT_EQ(configured({SYLVA_BINARY, "--assets", SYLVA_TEST_ASSETS, "serve", "--port", "0"}),
-              "queue 30, request timeout 90 s, benchmark cap 100 s");
+              "queue 30, request timeout 90 s, benchmark cap 100 s, tree cache 64 MiB");
     EXPECT_EQ(configured({SYLVA_BINARY, "--assets", SYLVA_TEST_ASSETS, "serve", "--port", "0", "--bench-max-seconds", "7",
-                          "--queue", "3", "--request-timeout", "20"}),
-              "queue 3, request timeout 20 s, benchmark cap 7 s");
+                          "--queue", "3", "--request-timeout", "20", "--tree-cache-mb", "0"}),
+              "queue 3, request timeout 20 s, benchmark cap 7 s, tree cache 0 MiB");
 }
 
 // Any replica answers any request byte for byte the same: two separate server processes,
