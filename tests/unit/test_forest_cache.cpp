@@ -201,6 +201,15 @@ TEST(ForestCache, BytesAreTheForestsVectorsAndTheEntrysBookkeeping) {
     const scene::Forest real = grow(parse(kBase));
     EXPECT_GE(scene::forest_bytes(real), real.elements * sizeof(model::ElementInstance) + real.joints * sizeof(glm::quat));
 
+    // What the cache keeps is shrunk to fit: growth reserves every tree for its species'
+    // element limit.
+    scene::ForestCache shrinking(64 << 20);
+    const auto kept = shrinking.get_or_build(parse(kBase), test::default_elements(), test::default_species());
+    EXPECT_LT(scene::forest_bytes(*kept.forest), scene::forest_bytes(real));
+    for (const auto& t : kept.forest->trees) EXPECT_EQ(t.instances.capacity(), t.instances.size());
+    EXPECT_TRUE(same_forest(*kept.forest, real));
+    EXPECT_EQ(shrinking.stats().bytes, scene::ForestCache::entry_bytes(key_of(parse(kBase)), *kept.forest));
+
     scene::ForestCache cache(64 << 20);
     const auto a = named("a"), b = named("bb");
     cache.get_or_build(a, [] { return synthetic(3, 10); });
@@ -359,7 +368,9 @@ TEST(ForestCache, ConcurrentGetOrBuildOfRealForestsIsSafeAndEqual) {
         specs.back().seed = seed;
         expected.push_back(grow(specs.back()));
     }
-    const std::size_t one = scene::ForestCache::entry_bytes(key_of(specs[0]), expected[0]);
+    scene::Forest kept = expected[0];
+    scene::shrink_to_fit(kept);  // as the cache keeps it
+    const std::size_t one = scene::ForestCache::entry_bytes(key_of(specs[0]), kept);
     scene::ForestCache cache(2 * one);
     std::atomic<int> wrong{0};
     std::vector<std::thread> threads;

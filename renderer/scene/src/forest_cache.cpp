@@ -67,6 +67,20 @@ std::size_t forest_bytes(const Forest& f) {
     return n;
 }
 
+void shrink_to_fit(Forest& f) {
+    f.placements.shrink_to_fit();
+    f.trees.shrink_to_fit();
+    f.rest.shrink_to_fit();
+    for (auto& t : f.trees) {
+        t.instances.shrink_to_fit();
+        t.foliage.shrink_to_fit();
+    }
+    for (auto& r : f.rest) {
+        r.rotations.shrink_to_fit();
+        r.joint_base.shrink_to_fit();
+    }
+}
+
 const char* to_string(CacheOutcome o) {
     switch (o) {
         case CacheOutcome::Off: return "off";
@@ -117,7 +131,9 @@ ForestCache::Result ForestCache::get_or_build(const ForestKey& key, const std::f
 
     std::shared_ptr<const Forest> forest;
     try {
-        forest = std::make_shared<const Forest>(build());
+        Forest grown = build();
+        shrink_to_fit(grown);
+        forest = std::make_shared<const Forest>(std::move(grown));
     } catch (...) {
         lock.lock();
         growing_.erase(key);

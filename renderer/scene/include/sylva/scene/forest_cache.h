@@ -9,7 +9,8 @@
 // XXH3 of the bytes only picks the bucket), so a hash collision never answers the wrong
 // forest. Camera, time, wind, light, image, quality and output are not part of it.
 //
-// Bound: the estimated bytes of the entries (forest_bytes plus the key and the bookkeeping);
+// Bound: the estimated bytes of the entries (forest_bytes of the forest shrunk to fit, plus
+// the key and the bookkeeping);
 // the least recently used entries are evicted to make room, and a forest larger than the
 // whole bound is not kept. Capacity 0 turns the cache off (every call grows).
 //
@@ -50,6 +51,12 @@ ForestKey forest_key(const SceneSpec& spec, const model::ElementSet& elements, c
 // Estimated heap bytes of a forest: the Forest itself, every vector's capacity times its
 // element size, and an allocator header for each heap block.
 std::size_t forest_bytes(const Forest& forest);
+
+// Releases every vector's spare capacity. grow_tree reserves a tree's instances for its
+// species' max_elements (3000-4000 slots, some 20 times what a tree of the shipped species
+// uses): the cache keeps forests shrunk, at a copy of their arrays (a few ms for 1000 trees)
+// on each miss.
+void shrink_to_fit(Forest& forest);
 
 // How a forest was found. Off: no cache (or an asset set without a content hash, which
 // cannot be keyed); Hit: it was cached; Miss: it was grown here; Shared: another caller was
