@@ -31,9 +31,23 @@ void put_string(std::string& out, const std::string& s) {
 // The malloc chunk header glibc adds to every block.
 constexpr std::size_t kBlockHeader = 16;
 
+// A vector's heap block: its capacity, or (shrunk) its size.
 template <typename T>
-std::size_t vector_bytes(const std::vector<T>& v) {
-    return v.capacity() == 0 ? 0 : v.capacity() * sizeof(T) + kBlockHeader;
+std::size_t vector_bytes(const std::vector<T>& v, bool shrunk) {
+    const std::size_t n = shrunk ? v.size() : v.capacity();
+    return n == 0 ? 0 : n * sizeof(T) + kBlockHeader;
+}
+
+std::size_t forest_bytes(const Forest& f, bool shrunk) {
+    std::size_t n = sizeof(Forest) + vector_bytes(f.placements, shrunk) + vector_bytes(f.trees, shrunk) + vector_bytes(f.rest, shrunk);
+    for (const auto& t : f.trees) n += vector_bytes(t.instances, shrunk) + vector_bytes(t.foliage, shrunk);
+    for (const auto& r : f.rest) n += vector_bytes(r.rotations, shrunk) + vector_bytes(r.joint_base, shrunk);
+    return n;
+}
+
+std::size_t key_bytes(const ForestKey& key) {
+    // Held twice, in the LRU entry and in the index.
+    return 2 * (sizeof(ForestKey) + key.bytes.size() + kBlockHeader) + ForestCache::kEntryOverheadBytes;
 }
 
 }  // namespace
@@ -60,12 +74,7 @@ ForestKey forest_key(const SceneSpec& spec, const model::ElementSet& elements, c
     return k;
 }
 
-std::size_t forest_bytes(const Forest& f) {
-    std::size_t n = sizeof(Forest) + vector_bytes(f.placements) + vector_bytes(f.trees) + vector_bytes(f.rest);
-    for (const auto& t : f.trees) n += vector_bytes(t.instances) + vector_bytes(t.foliage);
-    for (const auto& r : f.rest) n += vector_bytes(r.rotations) + vector_bytes(r.joint_base);
-    return n;
-}
+std::size_t forest_bytes(const Forest& f) { return forest_bytes(f, false); }
 
 void shrink_to_fit(Forest& f) {
     f.placements.shrink_to_fit();
@@ -96,9 +105,8 @@ ForestCache::ForestCache(std::size_t capacity_bytes) : capacity_(capacity_bytes)
 }
 
 std::size_t ForestCache::entry_bytes(const ForestKey& key, const Forest& forest) {
-    // The forest shares its block with the shared_ptr's control block (make_shared); the
-    // key is held twice, in the LRU entry and in the index.
-    return forest_bytes(forest) + 2 * (sizeof(ForestKey) + key.bytes.size() + kBlockHeader) + kEntryOverheadBytes;
+    // The forest shares its block with the shared_ptr's control block (make_shared).
+    return forest_bytes(forest) + key_bytes(key);
 }
 
 ForestCache::Result ForestCache::get_or_build(const SceneSpec& spec, const model::ElementSet& elements,
@@ -132,7 +140,8 @@ ForestCache::Result ForestCache::get_or_build(const ForestKey& key, const std::f
     std::shared_ptr<const Forest> forest;
     try {
         Forest grown = build();
-        shrink_to_fit(grown);
+        // Shrinking copies every array (fresh pages): only for a forest that will be kept.
+        if (forest_bytes(grown, true) + key_bytes(key) <= capacity_) shrink_to_fit(grown);
         forest = std::make_shared<const Forest>(std::move(grown));
     } catch (...) {
         lock.lock();

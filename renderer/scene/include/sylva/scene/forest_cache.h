@@ -54,8 +54,10 @@ std::size_t forest_bytes(const Forest& forest);
 
 // Releases every vector's spare capacity. grow_tree reserves a tree's instances for its
 // species' max_elements (3000-4000 slots, some 20 times what a tree of the shipped species
-// uses): the cache keeps forests shrunk, at a copy of their arrays (a few ms for 1000 trees)
-// on each miss.
+// uses): the cache keeps forests shrunk, at a copy of their arrays on each miss (25 MiB
+// for 1000 trees: 5-10 ms, but ~100 ms under `sylva serve`'s malloc settings, whose fixed
+// mmap and trim thresholds give the copy fresh pages), and only when the shrunk forest fits
+// the bound.
 void shrink_to_fit(Forest& forest);
 
 // How a forest was found. Off: no cache (or an asset set without a content hash, which
