@@ -49,7 +49,10 @@ start=$(date +%s)
 work=$(mktemp -d)
 log=$work/server.log
 port=$((20000 + RANDOM % 20000))
-"$sylva" serve --port "$port" --queue "$queue" --workers "$http_threads" --request-timeout 30 >"$log" 2>&1 &
+# Every seed is new, so the tree cache would only fill (to 256 MiB by default, which the
+# soak's RSS bound would take for a leak): 1 MiB fills during the warm-up and then evicts on
+# every request, so the soak also shows that eviction frees what it drops.
+"$sylva" serve --port "$port" --queue "$queue" --workers "$http_threads" --request-timeout 30 --tree-cache-mb 1 >"$log" 2>&1 &
 pid=$!
 trap 'kill $pid 2>/dev/null || true; wait $pid 2>/dev/null || true; rm -rf "$work"' EXIT
 for _ in $(seq 1 240); do

@@ -176,7 +176,12 @@ void ForestCache::insert_locked(const ForestKey& key, std::shared_ptr<const Fore
         ++stats_.evictions;
     }
     lru_.push_front({key, std::move(forest), bytes});
-    index_.emplace(key, lru_.begin());
+    try {
+        index_.emplace(key, lru_.begin());
+    } catch (...) {
+        lru_.pop_front();
+        throw;
+    }
     stats_.bytes += bytes;
 }
 
