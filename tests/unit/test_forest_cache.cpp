@@ -268,11 +268,12 @@ TEST(ForestCache, AForestOverTheBoundIsAnsweredButNotKept) {
     EXPECT_EQ(st.too_large, 1u);
     EXPECT_EQ(cache.get_or_build(big, [] { return synthetic(10, 100); }).outcome, scene::CacheOutcome::Miss);
     EXPECT_EQ(cache.get_or_build(small, [] { return synthetic(1, 10); }).outcome, scene::CacheOutcome::Hit);
-    // A real forest that will not be kept is answered as grown (not shrunk: that copy would
-    // be wasted).
+    // A real forest that will not be kept is answered as grown.
     const auto real = cache.get_or_build(parse(kBase), test::default_elements(), test::default_species());
     EXPECT_EQ(real.outcome, scene::CacheOutcome::Miss);
-    EXPECT_GT(real.forest->trees[0].instances.capacity(), real.forest->trees[0].instances.size());
+    ASSERT_FALSE(real.forest->trees.empty());
+    EXPECT_EQ(real.forest->trees[0].instances.capacity(), real.forest->trees[0].instances.size())
+        << "grow_tree returns every tree exactly as large as it grew";
     EXPECT_EQ(cache.stats().too_large, 3u);
 }
 

@@ -1,5 +1,5 @@
-// The EXR and GIF encoders through OpenImageIO in memory, the host tone map, and the bark
-// and foliage asset loaders (see encode.h). PNG: png.cpp; JPEG and WebP: lossy.cpp.
+// The GIF encoder through OpenImageIO in memory, the host tone map, and the bark and
+// foliage asset loaders (see encode.h). PNG: png.cpp; JPEG and WebP: lossy.cpp; EXR: exr.cpp.
 #include "sylva/image/encode.h"
 
 #include <algorithm>
@@ -24,18 +24,6 @@ namespace {
 float tone(float x) { return x * (2.51f * x + 0.03f) / (x * (2.43f * x + 0.59f) + 0.14f); }
 
 std::uint8_t srgb8(float linear) { return texture::linear_to_srgb8(tone(std::max(linear, 0.0f))); }
-
-std::vector<unsigned char> write(const char* name, const OIIO::ImageSpec& spec, const void* data) {
-    std::vector<unsigned char> bytes;
-    OIIO::Filesystem::IOVecOutput proxy(bytes);
-    auto out = OIIO::ImageOutput::create(name, &proxy);
-    if (!out) throw std::runtime_error(std::string("no OpenImageIO writer for ") + name + ": " + OIIO::geterror());
-    if (!out->open(name, spec)) throw std::runtime_error("cannot encode " + std::string(name) + ": " + out->geterror());
-    if (!out->write_image(OIIO::TypeDesc::UNKNOWN, data))
-        throw std::runtime_error("cannot encode " + std::string(name) + ": " + out->geterror());
-    if (!out->close()) throw std::runtime_error("cannot encode " + std::string(name) + ": " + out->geterror());
-    return bytes;
-}
 
 }  // namespace
 
@@ -62,33 +50,6 @@ const std::vector<std::uint8_t>& colour8(const render::RenderedImage& img, float
     if (img.rgba_half.size() != px * 4) throw std::invalid_argument("the frame has no colour read back");
     scratch = to_srgb8(img, exposure);
     return scratch;
-}
-
-std::vector<unsigned char> encode_exr(const render::RenderedImage& img, const std::string& compression) {
-    if (!img.has_aux) throw std::invalid_argument("EXR output needs the depth and id channels (render with 1 sample)");
-    if (std::find(std::begin(kExrCompressions), std::end(kExrCompressions), compression) == std::end(kExrCompressions))
-        throw std::invalid_argument("unknown EXR compression '" + compression + "'");
-    OIIO::ImageSpec spec(static_cast<int>(img.width), static_cast<int>(img.height), 6, OIIO::TypeDesc::HALF);
-    spec.channelnames = {"R", "G", "B", "A", "Z", "id"};
-    spec.channelformats = {OIIO::TypeDesc::HALF, OIIO::TypeDesc::HALF, OIIO::TypeDesc::HALF, OIIO::TypeDesc::HALF,
-                           OIIO::TypeDesc::FLOAT, OIIO::TypeDesc::UINT32};
-    spec.alpha_channel = 3;
-    spec.z_channel = 4;
-    spec.attribute("compression", compression);
-    // OpenImageIO stamps EXRs with the current time (capDate) unless told a DateTime: an
-    // empty one keeps the bytes a function of the frame alone (equal requests, equal bytes
-    // and ETags, even across a second boundary).
-    spec.attribute("DateTime", "");
-    // Native per-channel layout: 4 halves, one float, one uint32 per pixel.
-    const std::size_t px = std::size_t(img.width) * img.height;
-    std::vector<unsigned char> data(px * 16);
-    for (std::size_t i = 0; i < px; ++i) {
-        unsigned char* d = data.data() + 16 * i;
-        std::memcpy(d, &img.rgba_half[4 * i], 8);
-        std::memcpy(d + 8, &img.depth[i], 4);
-        std::memcpy(d + 12, &img.id[i], 4);
-    }
-    return write("frame.exr", spec, data.data());
 }
 
 std::vector<unsigned char> encode_gif(const std::vector<render::RenderedImage>& frames, float exposure, float fps) {

@@ -49,7 +49,6 @@ Tree grow_tree(const ElementSet& elements, const RuleSet& rules, int species, st
     tree.seed = seed;
     tree.species = species;
     tree.trunk_radius_m = rng.uniform(rules.trunk_radius_m.min, rules.trunk_radius_m.max);
-    tree.instances.reserve(static_cast<std::size_t>(rules.max_elements));
 
     auto place = [&](std::uint32_t element, std::int32_t parent, std::uint8_t face,
                      std::uint8_t k, std::uint16_t depth, std::uint16_t order, float stretch,
@@ -199,6 +198,11 @@ Tree grow_tree(const ElementSet& elements, const RuleSet& rules, int species, st
         }
     }
     tree.topology_hash = hash.digest();
+    // Exactly as large as it grew: a tree reserved for its species' max_elements held 10 to
+    // 30 times its data (a 1000-tree forest 318 MiB of capacity for 25 MiB), which every
+    // later pass over the forest walks through cold memory.
+    tree.instances.shrink_to_fit();
+    tree.foliage.shrink_to_fit();
     return tree;
 }
 

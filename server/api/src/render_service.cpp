@@ -79,11 +79,21 @@ std::optional<ApiError> RenderService::plan(const scene::SceneSpec& spec, Planne
         budget = budget_;
     }
     if (!profile) return ApiError{503, "not_ready", "the render worker is not ready", ""};
+    // The first frame is posed with every core when this request is the only work — no
+    // other request planning, nothing queued or rendering — and on this thread alone
+    // otherwise: request threads run side by side, and a thread team each would take the
+    // cores from the render worker (1000 trees: 121 ms posed on one thread, about half on two).
+    struct Planning {
+        std::atomic<int>& n;
+        int now;
+        explicit Planning(std::atomic<int>& c) : n(c), now(++c) {}
+        ~Planning() { --n; }
+    } planning(planning_);
+    const bool alone = planning.now == 1 && in_flight_ == 0;  // in flight: queued or rendering
     try {
-        // Posed on this thread alone: request threads already run side by side. The forest
-        // comes from the tree cache when an earlier request grew it.
+        // The forest comes from the tree cache when an earlier request grew it.
         out.plan = render::plan_scene(*profile, elements_, species_, spec, render::BarkDiagnostic::None,
-                                 options_.admission ? &budget : nullptr, 1, &tree_cache_);
+                                 options_.admission ? &budget : nullptr, alone ? 0 : 1, &tree_cache_);
     } catch (const render::OverBudget& e) {
         const auto& i = e.issues().front();
         return ApiError{422, "over_budget", i.message, i.field};

@@ -67,13 +67,13 @@ struct Throughput {
 struct StillReport {
     std::string device, driver, cpu, revision;
     std::uint32_t width = 0, height = 0, repeats = 0;
-    bool tree_cache = false;  // plan_ms measured with a warm tree cache
+    bool tree_cache = false;  // plan_ms measured with the tree cache warm
     std::vector<StillRow> rows;
     std::vector<Throughput> throughput;  // HTTP, filled by the CLI
 };
 
-// `plan` is how the caller plans (the service's way: with its tree cache, one pose thread);
-// the default plans without a cache.
+// `plan` is how the caller plans; the default plans as the service does a request that is
+// the only work (every core for the first pose), repeated forests from a tree cache.
 using Planner = std::function<render::ScenePlan(const render::DeviceProfile&, const scene::SceneSpec&, bool repeated)>;
 StillReport run_still(render::Renderer& renderer, const model::ElementSet& elements, const model::SpeciesLibrary& species,
                       const StillOptions& options, const Planner& plan = {});

@@ -34,9 +34,10 @@ std::vector<unsigned char> encode_webp(const render::RenderedImage& img, float e
 
 // Lossless EXR compressions (the channels come back bit for bit), by their OpenEXR names.
 inline constexpr const char* kExrCompressions[] = {"none", "rle", "zips", "zip", "piz"};
-// The default, chosen by measurement at 1280×720 (2 cores): rle 31–45 ms / 6.6 MB; zip
-// 126–260 ms / 5.2 MB; piz 75–240 ms / 5.6 MB; zips 159–190 ms / 5.5 MB; none 4 ms /
-// 14.8 MB. The view distance (float) dominates and compresses poorly whatever the method.
+// The default, chosen by measurement at 1280×720 (2 cores, OpenImageIO's writer, the
+// machine busy): rle 31–45 ms / 6.6 MB; zip 126–260 ms / 5.2 MB; piz 75–240 ms / 5.6 MB;
+// zips 159–190 ms / 5.5 MB; none 4 ms / 14.8 MB. The view distance (float) dominates and
+// compresses poorly whatever the method. Written with OpenEXR on both cores, rle takes 18 ms.
 inline constexpr const char* kDefaultExrCompression = "rle";
 
 // OpenEXR: R, G, B, A (half, linear), Z (float32, view distance in metres, +inf where

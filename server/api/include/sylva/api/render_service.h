@@ -150,6 +150,7 @@ private:
     render::CostBudget budget_;
     std::shared_ptr<const render::DeviceProfile> profile_;  // of the current renderer
     std::atomic<std::size_t> in_flight_{0};
+    mutable std::atomic<int> planning_{0};  // requests being planned now
     std::string start_error_;
     std::thread worker_;
 };
