@@ -17,6 +17,7 @@ import sys
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 MAIN = os.path.join(ROOT, "docs", "benchmark", "lavapipe.json")
 ABLATIONS = os.path.join(ROOT, "docs", "benchmark", "lavapipe-ablations.json")
+STILL = os.path.join(ROOT, "docs", "benchmark", "lavapipe-still.json")
 README = os.path.join(ROOT, "README.md")
 BEGIN = "<!-- benchmark numbers: made by tools/bench/publish.sh from docs/benchmark/*.json; do not edit -->"
 END = "<!-- end of benchmark numbers -->"
@@ -83,6 +84,28 @@ def section(main, abl):
     return "\n".join(out) + "\n"
 
 
+def still_section(st):
+    """The still benchmark's table (`sylva bench --still`), as bench::to_markdown writes it."""
+    out = ["", f"Still requests (`sylva bench --still`, {st['width']}×{st['height']}, median of {st['repeats']}, ms; the forest "
+           "repeated from the tree cache, **cold** grown again), by phase, and encode time (size) per format:", "",
+           "| trees | end to end | cold | grow | plan | pose | upload | draw | readback | readback EXR | new size (readback) | PNG | JPEG | WebP | EXR |",
+           "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for r in st["rows"]:
+        if not r["reached"]:
+            out.append(f"| {r['trees']} | not reached within the time budget |")
+            continue
+        enc = " | ".join(f"{f1(r['encode'][f]['ms'])} ({r['encode'][f]['bytes'] / 1000:.0f} KB)" for f in ("png", "jpeg", "webp", "exr"))
+        out.append(f"| {r['trees']} | {f1(r['end_to_end_ms'])} | {f1(r['end_to_end_cold_ms'])} | {f1(r['grow_ms'])} | {f1(r['plan_ms'])} | "
+                   f"{f1(r['pose_ms'])} | {f1(r['upload_ms'])} | {f1(r['draw_ms'])} | {f1(r['readback_ms'])} | {f1(r['readback_linear_ms'])} | "
+                   f"{f1(r['new_size_ms'])} ({f1(r['new_size_readback_ms'])}) | {enc} |")
+    if st["throughput"]:
+        out += ["", "One replica's throughput over HTTP (PNG, the forest cached):", "",
+                "| trees | concurrency | requests/s | p50 ms | p95 ms |", "|---:|---:|---:|---:|---:|"]
+        for t in st["throughput"]:
+            out.append(f"| {t['trees']} | {t['concurrency']} | {f1(t['requests_per_s'])} | {f1(t['p50_ms'])} | {f1(t['p95_ms'])} |")
+    return "\n".join(out) + "\n"
+
+
 def split_readme(text):
     a, b = text.find(BEGIN), text.find(END)
     if a < 0 or b < a:
@@ -96,22 +119,23 @@ def git(*args):
 
 def main():
     mode = sys.argv[1] if len(sys.argv) > 1 else "--check"
-    main_r, abl = load(MAIN), load(ABLATIONS)
+    main_r, abl, still = load(MAIN), load(ABLATIONS), load(STILL)
     with open(README, encoding="utf-8") as f:
         text = f.read()
     head, current, tail = split_readme(text)
-    wanted = section(main_r, abl)
+    wanted = section(main_r, abl) + still_section(still)
     if mode == "--write":
         with open(README, "w", encoding="utf-8") as f:
             f.write(head + wanted + tail)
         print("benchmark_docs: README.md's benchmark section rewritten")
         return 0
     failed = []
-    for path, r in ((MAIN, main_r), (ABLATIONS, abl)):
+    for path, r in ((MAIN, main_r), (ABLATIONS, abl), (STILL, still)):
         if r["revision"].endswith("-modified") or r["revision"] == "unknown":
             failed.append(f"{os.path.relpath(path, ROOT)} was measured at revision {r['revision']}, not a clean one")
-    if main_r["revision"] != abl["revision"]:
-        failed.append(f"the reports name different revisions ({main_r['revision']}, {abl['revision']}): one publish.sh run makes both")
+    if not (main_r["revision"] == abl["revision"] == still["revision"]):
+        failed.append(f"the reports name different revisions ({main_r['revision']}, {abl['revision']}, {still['revision']}): "
+                      "one publish.sh run makes them all")
     if current != wanted:
         failed.append("README.md's benchmark section is not what docs/benchmark/*.json give (tools/bench/benchmark_docs.py --write)")
     rev = main_r["revision"].removesuffix("-modified")

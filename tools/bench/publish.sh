@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Measures the benchmark numbers the README and docs/benchmark/ show, in one run at a clean
 # revision, and writes them: docs/benchmark/lavapipe.{json,md} (the paper's counts, orbit and
-# fixed camera), docs/benchmark/lavapipe-ablations.{json,md}, docs/images/benchmark-lavapipe.svg
+# fixed camera), docs/benchmark/lavapipe-ablations.{json,md}, docs/benchmark/lavapipe-still.{json,md}
+# (the still benchmark: a request's cost by phase, HTTP throughput), docs/images/benchmark-lavapipe.svg
 # and the README's benchmark section (tools/bench/benchmark_docs.py). Re-run it whenever the
 # code the numbers describe changes; the fast test `benchmark_docs_are_current` fails until
 # then. Commit what it writes.
@@ -21,6 +22,7 @@ sylva=build/release/server/sylva
   --json docs/benchmark/lavapipe.json --markdown docs/benchmark/lavapipe.md --svg docs/images/benchmark-lavapipe.svg
 "$sylva" bench --ablations --no-fixed-camera --counts 1,10,100 --frames 10 --time-budget 1800 \
   --json docs/benchmark/lavapipe-ablations.json --markdown docs/benchmark/lavapipe-ablations.md
+"$sylva" bench --still --json docs/benchmark/lavapipe-still.json --markdown docs/benchmark/lavapipe-still.md
 python3 tools/bench/benchmark_docs.py --write
 python3 tools/bench/benchmark_docs.py --check || true  # the reports name HEAD; committing them makes it current
 echo "publish: done at $(git rev-parse --short=12 HEAD); review and commit docs/ and README.md"
