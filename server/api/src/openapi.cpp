@@ -73,8 +73,8 @@ json openapi_document(const scene::JsonSchema& scene_schema, std::string_view ve
                 {"content", {{"application/json", {{"schema", {{"$ref", "#/components/schemas/Scene"}}}}}}}}},
               {"responses",
                {{"200",
-                 {{"description", "The frame. Server-Timing holds parse, grow, pose, render, readback, encode; "
-                                  "X-Sylva-Frame-Ms and X-Sylva-FPS the frame time."},
+                 {{"description", "The frame. Server-Timing holds parse, queue, grow (desc: tree cache hit, miss or shared), pose, upload, "
+                                  "render, readback, encode; X-Sylva-Frame-Ms and X-Sylva-FPS the frame time."},
                   {"content",
                    {{"image/png", {{"schema", {{"type", "string"}, {"contentMediaType", "image/png"}}}}},
                     {"image/jpeg", {{"schema", {{"type", "string"}, {"contentMediaType", "image/jpeg"}}}}},
