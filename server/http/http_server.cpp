@@ -142,6 +142,7 @@ HttpServer::HttpServer(const model::ElementSet& elements, const model::SpeciesLi
     // log, rather than by whichever of them logs first (ThreadSanitizer cannot see the
     // library's initialisation guard, only this thread's start of the others).
     spdlog::default_logger_raw();
+    image::init_encoders();  // the same for OpenEXR's thread pool
     api::RenderServiceOptions so;
     so.factory = std::move(factory);
     so.renderer.device = config_.device;

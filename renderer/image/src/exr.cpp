@@ -62,6 +62,8 @@ int exr_threads() {
 
 }  // namespace
 
+void init_encoders() { (void)exr_threads(); }
+
 std::vector<unsigned char> encode_exr(const render::RenderedImage& img, const std::string& compression) {
     if (!img.has_aux) throw std::invalid_argument("EXR output needs the depth and id channels (render with 1 sample)");
     const std::size_t px = std::size_t(img.width) * img.height;

@@ -45,6 +45,12 @@ inline constexpr const char* kDefaultExrCompression = "rle";
 // `compression`: one of kExrCompressions (else std::invalid_argument).
 std::vector<unsigned char> encode_exr(const render::RenderedImage& img, const std::string& compression = kDefaultExrCompression);
 
+// Sets up what the encoders share process-wide (OpenEXR's global thread pool, one thread a
+// core). Call it once on the thread that starts the others (the service's constructor):
+// made lazily by whichever encoding thread came first, the pool's creation is invisible to
+// the threads OpenImageIO reads EXRs on (ThreadSanitizer reports it). Later calls do nothing.
+void init_encoders();
+
 // Every format a frame is answered in, and what each encoder is told.
 enum class Format { Png, Jpeg, Webp, Exr, Gif };
 const char* format_name(Format f);  // "png", "jpeg", "webp", "exr", "gif"
