@@ -3,6 +3,7 @@
 // core. Measured at 1280×720 (2 cores): RLE 18 ms this way, 27 ms through OpenImageIO
 // (which interleaves the six channels first), 29 ms on one thread.
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <mutex>
 #include <stdexcept>
@@ -50,12 +51,15 @@ Imf::Compression compression_of(const std::string& name) {
     throw std::invalid_argument("unknown EXR compression '" + name + "'");
 }
 
+// One thread a core; SYLVA_EXR_THREADS=N sets it (0: OpenEXR compresses on the calling
+// thread and starts no pool, as the ThreadSanitizer presets run it).
 int exr_threads() {
     static std::once_flag once;
     static int threads = 1;
     std::call_once(once, [] {
         threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-        Imf::setGlobalThreadCount(threads);
+        if (const char* v = std::getenv("SYLVA_EXR_THREADS"); v && *v) threads = std::clamp(std::atoi(v), 0, 64);
+        if (threads > 0) Imf::setGlobalThreadCount(threads);
     });
     return threads;
 }
