@@ -28,7 +28,14 @@ void main() {
         float furrow = 0.72 + 0.28 * smoothstep(-0.4, 0.7, sin(v_uv.x * 12.566 + sin(v_uv.y * 2.7 + v_uv.x) * 1.3));
         albedo = base * tint * furrow;
     }
-    vec3 c = shade(albedo, n, 0.9);
+    float ao = 0.9;
+    if (occlusion_on() && v_meta.x > 0u) {
+        TreeData T = trees[v_meta.x - 1u];
+        ao *= crown_occlusion(v_world, T.crown, 0.45);
+        // Contact: the trunk darkens toward the ground it stands in (six radii up).
+        ao *= mix(0.4, 1.0, smoothstep(0.0, 6.0 * max(T.base.w, 0.01), v_world.y - T.base.y));
+    }
+    vec3 c = shade(albedo, n, ao, sun_visibility(v_world, n, 0.0));
     out_colour = vec4(apply_haze(c, v_world), 1.0);
     if (frame.bark_params.w == 2u) out_colour = vec4(quad_id_colour(v_meta.y), 1.0);
     if (frame.bark_params.w == 3u || frame.bark_params.w == 4u) out_colour = vec4(albedo, 1.0);

@@ -11,7 +11,7 @@ layout(location = 2) out vec2 c_uv;
 layout(location = 3) flat out uvec3 c_meta;
 
 void main() {
-    skin(c_world, c_normal, c_meta);
+    skin(uint(gl_InstanceIndex), c_world, c_normal, c_meta);
     c_normal = normalize(c_normal);
     c_uv = in_uv;
 }

@@ -4,6 +4,8 @@
 #include "include/frame.glsl"
 #include "include/lighting.glsl"
 
+layout(set = SYLVA_SET_FRAME, binding = SYLVA_BINDING_GROUND_AO) uniform sampler2D ground_occlusion;
+
 layout(location = 0) in vec3 v_world;
 
 layout(location = 0) out vec4 out_colour;
@@ -28,7 +30,12 @@ void main() {
     float n = 0.55 * value_noise(p * 0.35) + 0.3 * value_noise(p * 1.7) + 0.15 * value_noise(p * 7.0);
     vec3 soil = vec3(0.16, 0.12, 0.07);
     vec3 albedo = mix(frame.ground.rgb * 0.75, mix(frame.ground.rgb * 1.25, soil, 0.35), n);
-    vec3 c = shade(albedo, vec3(0.0, 1.0, 0.0), 1.0);
+    float ao = 1.0;
+    if (occlusion_on() && frame.ground_ao.z > 0.0) {
+        vec2 uv = (p - frame.ground_ao.xy) / frame.ground_ao.zw;
+        if (all(greaterThan(uv, vec2(0.0))) && all(lessThan(uv, vec2(1.0)))) ao = texture(ground_occlusion, uv).r;
+    }
+    vec3 c = shade(albedo, vec3(0.0, 1.0, 0.0), ao, sun_visibility(v_world, vec3(0.0, 1.0, 0.0), 0.0));
     out_colour = vec4(apply_haze(c, v_world), 1.0);
 #ifdef SYLVA_AUX
     out_depth = length(v_world - frame.camera_pos.xyz);

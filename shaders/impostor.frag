@@ -1,12 +1,18 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// The impostor texel: coverage (alpha test), lit colour × species leaf colour × tint, and
-// the stored depth offset moves the fragment off the billboard plane along the bake
-// direction, so clouds and branches hide each other as the geometry would. With flat
-// billboards (impostor_params.z) the plane's own depth is kept.
+// The impostor texel: coverage (alpha test), the baked leaf colour × species leaf colour ×
+// the cloud's tint and hue, lit as foliage (shade_foliage); the stored depth offset moves
+// the fragment off the billboard plane along the bake direction, so clouds and branches
+// hide each other as the geometry would. With flat billboards (impostor_params.z) the
+// plane's own depth is kept. SYLVA_SHADOW: the same along the sun into a shadow cascade —
+// coverage and baked depth only (pushed two texels away from the sun: a fragment-written
+// depth gets no rasterizer bias), for billboards too.
 #include "include/frame.glsl"
 #include "include/lighting.glsl"
 #include "include/foliage.glsl"
+#ifdef SYLVA_SHADOW
+#include "include/shadow_caster.glsl"
+#endif
 
 layout(set = SYLVA_SET_FOLIAGE, binding = SYLVA_BINDING_IMPOSTORS) uniform sampler2DArray impostors;
 
@@ -16,8 +22,11 @@ layout(location = 2) flat in uvec3 v_meta;
 layout(location = 3) flat in float v_tint;
 layout(location = 4) flat in uint v_layer;
 layout(location = 5) flat in vec4 v_dir;
+layout(location = 6) flat in vec3 v_centre;
 
+#ifndef SYLVA_SHADOW
 layout(location = 0) out vec4 out_colour;
+#endif
 #ifdef SYLVA_AUX
 layout(location = 1) out float out_depth;
 layout(location = 2) out uint out_id;
@@ -26,14 +35,23 @@ layout(location = 2) out uint out_id;
 void main() {
     vec4 t = texture(impostors, vec3(v_uv, float(v_layer)));
     if (t.a > 2.0) discard;  // no leaf there (cleared to 4)
+#ifdef SYLVA_SHADOW
+    vec3 world = v_world + v_dir.xyz * (t.a * v_dir.w + 2.0 * frame.shadow_cascade[shadow.cascade].x);
+    gl_FragDepth = (frame.shadow_vp[shadow.cascade] * vec4(world, 1.0)).z;
+#else
     vec3 world = v_world;
     if (frame.impostor_params.z == 0u) world += v_dir.xyz * (t.a * v_dir.w);
     vec4 clip = frame.view_proj * vec4(world, 1.0);
     gl_FragDepth = clip.z / clip.w;
-    vec3 c = t.rgb * frame.leaf[min(v_meta.z, 15u)].rgb * v_tint;
+    vec3 albedo = t.rgb * frame.leaf[min(v_meta.z, 15u)].rgb * v_tint * cloud_hue(v_meta.y);
+    vec3 view_dir = normalize(world - frame.camera_pos.xyz);
+    // The lookup rises a fifth of the cloud toward the sun: the view's surface of a cloud
+    // and the sun's are bakes of one mesh from two sides, not one surface.
+    vec3 c = shade_foliage(albedo, world, vec3(0.0), v_centre, v_meta.x, view_dir, 0.2 * v_dir.w);
     out_colour = vec4(apply_haze(c, world), 1.0);
 #ifdef SYLVA_AUX
     out_depth = length(world - frame.camera_pos.xyz);
     out_id = v_meta.x | 0x80000000u;
+#endif
 #endif
 }

@@ -3,10 +3,15 @@
 // 2.5D impostors (method §6): one camera-facing quad per leaf cloud, all in one draw (6
 // vertices an instance). Each cloud takes the bake direction nearest to the direction from
 // the eye to it (beyond the method: a wide view sees clouds from different directions), and
-// its quad lies across that direction.
+// its quad lies across that direction. SYLVA_SHADOW: the clouds of a cascade's caster list,
+// each a quad across the sun's direction with the layers baked along it, into the
+// cascade's clip space.
 #include "include/frame.glsl"
 #include "include/lighting.glsl"
 #include "include/foliage.glsl"
+#ifdef SYLVA_SHADOW
+#include "include/shadow_caster.glsl"
+#endif
 
 layout(location = 0) out vec3 v_world;       // on the billboard plane
 layout(location = 1) out vec2 v_uv;
@@ -14,8 +19,14 @@ layout(location = 2) flat out uvec3 v_meta;  // tree, seed, species
 layout(location = 3) flat out float v_tint;
 layout(location = 4) flat out uint v_layer;
 layout(location = 5) flat out vec4 v_dir;    // xyz bake direction, w metres per offset unit
+layout(location = 6) flat out vec3 v_centre; // the cloud's centre
 
 void main() {
+#ifdef SYLVA_SHADOW
+    Cloud c = clouds[casters[gl_InstanceIndex]];
+    vec3 d = -frame.sun_dir.xyz;
+    uint layer_base = frame.impostor_params.w;
+#else
     Cloud c = clouds[gl_InstanceIndex];
     vec3 to_cloud = normalize(c.centre_radius.xyz - frame.camera_pos.xyz);
     uint best = 0u;
@@ -25,6 +36,8 @@ void main() {
         if (k > best_dot) { best_dot = k; best = i; }
     }
     vec3 d = frame.impostor_dirs[best].xyz;
+    uint layer_base = best * frame.impostor_params.y;
+#endif
     vec3 right, up;
     impostor_basis(d, right, up);
     const vec2 corners[6] = vec2[](vec2(-1, -1), vec2(1, -1), vec2(1, 1), vec2(-1, -1), vec2(1, 1), vec2(-1, 1));
@@ -35,7 +48,12 @@ void main() {
     v_uv.y = 1.0 - v_uv.y;  // texture row 0 is the top (bake y up → framebuffer row 0)
     v_meta = uvec3(c.meta.x & 0xffffffu, c.meta.y, c.meta.x >> 24);
     v_tint = uintBitsToFloat(c.meta.w);
-    v_layer = best * frame.impostor_params.y + c.meta.z;
+    v_layer = layer_base + c.meta.z;
     v_dir = vec4(d, half_size);
+    v_centre = c.centre_radius.xyz;
+#ifdef SYLVA_SHADOW
+    gl_Position = frame.shadow_vp[shadow.cascade] * vec4(v_world, 1.0);
+#else
     gl_Position = frame.view_proj * vec4(v_world, 1.0);
+#endif
 }

@@ -1,8 +1,10 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Alpha-tested leaves, lit two-sided. SYLVA_BAKE: the impostor texel — lit colour of the
-// neutral leaf (the billboard multiplies in the species' leaf colour and the cloud's tint)
-// and, in alpha, the depth offset along the bake direction. SYLVA_AUX: depth and id.
+// Alpha-tested leaves. SYLVA_BAKE: the impostor texel — the leaf's unlit colour with its
+// own variety (the billboard multiplies in the species' leaf colour and the cloud's tint
+// and hue, and lights it as a volume) and, in alpha, the depth offset along the bake
+// direction. SYLVA_SHADOW: coverage only (a shadow caster). Otherwise lit as foliage;
+// SYLVA_AUX adds depth and id.
 #include "include/frame.glsl"
 #include "include/lighting.glsl"
 #include "include/foliage.glsl"
@@ -16,8 +18,11 @@ layout(location = 3) flat in uvec3 v_meta;
 layout(location = 4) flat in float v_tint;
 layout(location = 5) in float v_offset;
 layout(location = 6) flat in vec3 v_dir;
+layout(location = 7) flat in vec3 v_centre;
 
+#ifndef SYLVA_SHADOW
 layout(location = 0) out vec4 out_colour;
+#endif
 #ifdef SYLVA_AUX
 layout(location = 1) out float out_depth;
 layout(location = 2) out uint out_id;
@@ -26,14 +31,17 @@ layout(location = 2) out uint out_id;
 void main() {
     vec4 t = texture(leaf_texture, v_uv);
     if (t.a < 0.5) discard;
-    vec3 n = normalize(v_normal);
 #ifdef SYLVA_BAKE
-    // The eye looks along the bake direction.
-    out_colour = vec4(shade_leaf(t.rgb * 2.0, n, v_dir), v_offset);
-#else
-    vec3 albedo = t.rgb * 2.0 * frame.leaf[min(v_meta.z, 15u)].rgb * v_tint;
+    // Leaves facing along the bake direction a little brighter than those seen edge-on.
+    float facing = 0.8 + 0.2 * abs(dot(normalize(v_normal), v_dir));
+    out_colour = vec4(t.rgb * 2.0 * leaf_variety(uint(gl_PrimitiveID)) * facing, v_offset);
+#elif !defined(SYLVA_SHADOW)
+    vec3 n = normalize(v_normal);
     vec3 view_dir = normalize(v_world - frame.camera_pos.xyz);
-    out_colour = vec4(apply_haze(shade_leaf(albedo, n, view_dir), v_world), 1.0);
+    if (dot(n, view_dir) > 0.0) n = -n;  // the side facing the eye
+    vec3 albedo = t.rgb * 2.0 * leaf_variety(uint(gl_PrimitiveID)) * frame.leaf[min(v_meta.z, 15u)].rgb * v_tint * cloud_hue(v_meta.y);
+    vec3 c = shade_foliage(albedo, v_world, n, v_centre, v_meta.x, view_dir, 0.0);
+    out_colour = vec4(apply_haze(c, v_world), 1.0);
 #ifdef SYLVA_AUX
     out_depth = length(v_world - frame.camera_pos.xyz);
     out_id = v_meta.x | 0x80000000u;

@@ -2,10 +2,14 @@
 #extension GL_GOOGLE_include_directive : require
 // The leaf-cloud mesh instanced at every foliage anchor (quality.foliage = geometry), and
 // the same mesh at the origin for the impostor bake (SYLVA_BAKE: orthographic, along one
-// bucket direction, turned by one yaw variant; push constant = layer).
+// bucket direction, turned by one yaw variant; push constant = layer). SYLVA_SHADOW: the
+// mesh at the clouds of a cascade's caster list, into the cascade's clip space.
 #include "include/frame.glsl"
 #include "include/lighting.glsl"
 #include "include/foliage.glsl"
+#ifdef SYLVA_SHADOW
+#include "include/shadow_caster.glsl"
+#endif
 
 layout(location = 0) in vec3 in_pos;
 layout(location = 1) in vec3 in_normal;
@@ -18,6 +22,7 @@ layout(location = 3) flat out uvec3 v_meta;  // tree, seed, species
 layout(location = 4) flat out float v_tint;
 layout(location = 5) out float v_offset;     // bake: depth along the bake direction, in cloud radii
 layout(location = 6) flat out vec3 v_dir;    // bake: the bake direction
+layout(location = 7) flat out vec3 v_centre; // the cloud's centre
 
 #ifdef SYLVA_BAKE
 layout(push_constant) uniform Bake { layout(offset = SYLVA_PUSH_BAKE_OFFSET) uint layer; } bake;
@@ -39,8 +44,13 @@ void main() {
     v_meta = uvec3(0u);
     v_tint = 1.0;
     v_dir = d;
+    v_centre = vec3(0.0);
+#else
+#ifdef SYLVA_SHADOW
+    Cloud c = clouds[casters[gl_InstanceIndex]];
 #else
     Cloud c = clouds[gl_InstanceIndex];
+#endif
     vec3 p = rotate_y(in_pos, float(c.meta.z) * kYawStep);
     v_world = c.centre_radius.xyz + p * c.centre_radius.w;
     v_normal = rotate_y(in_normal, float(c.meta.z) * kYawStep);
@@ -48,7 +58,12 @@ void main() {
     v_tint = uintBitsToFloat(c.meta.w);
     v_offset = 0.0;
     v_dir = vec3(0.0);
+    v_centre = c.centre_radius.xyz;
+#ifdef SYLVA_SHADOW
+    gl_Position = frame.shadow_vp[shadow.cascade] * vec4(v_world, 1.0);
+#else
     gl_Position = frame.view_proj * vec4(v_world, 1.0);
+#endif
 #endif
     v_uv = in_uv;
 }

@@ -1,12 +1,12 @@
 # sylva_render: the Vulkan renderer behind render::Renderer (sylva_frame). Resources
 # (element meshes, bark textures, foliage, per-frame buffers, render targets, layouts,
-# pipelines) and passes (impostor bake, forest, tone map, readback), one file each under src/;
+# pipelines) and passes (impostor bake, shadow, ground occlusion, forest, tone map, readback), one file each under src/;
 # ForestRenderer runs them. Shaders are compiled at build time and embedded; what they
 # share with the C++ is shaders/include/shared.h.
 find_package(Vulkan REQUIRED)
 add_library(sylva_render STATIC src/forest_renderer.cpp src/layouts.cpp src/element_meshes.cpp src/bark_textures.cpp
   src/foliage_resources.cpp src/frame_resources.cpp src/render_targets.cpp src/pipelines.cpp src/impostor_bake_pass.cpp
-  src/forest_pass.cpp src/tone_map_pass.cpp src/readback_pass.cpp)
+  src/forest_pass.cpp src/tone_map_pass.cpp src/readback_pass.cpp src/shadow_pass.cpp src/ground_occlusion_pass.cpp)
 add_library(sylva::render ALIAS sylva_render)
 target_include_directories(sylva_render PUBLIC include PRIVATE src ${PROJECT_SOURCE_DIR})
 target_link_libraries(sylva_render PUBLIC sylva::frame sylva::vk sylva::model sylva::scene sylva::texture)
@@ -33,3 +33,10 @@ sylva_add_shader(sylva_render kSkyFragAux sky.frag DEFINES SYLVA_AUX)
 sylva_add_shader(sylva_render kSkyFrag sky.frag)
 sylva_add_shader(sylva_render kToneVert tone.vert)
 sylva_add_shader(sylva_render kToneFrag tone.frag)
+sylva_add_shader(sylva_render kBranchShadowVert branch.vert DEFINES SYLVA_SHADOW)
+sylva_add_shader(sylva_render kLeavesShadowVert leaves.vert DEFINES SYLVA_SHADOW)
+sylva_add_shader(sylva_render kLeavesShadowFrag leaves.frag DEFINES SYLVA_SHADOW)
+sylva_add_shader(sylva_render kImpostorShadowVert impostor.vert DEFINES SYLVA_SHADOW)
+sylva_add_shader(sylva_render kImpostorShadowFrag impostor.frag DEFINES SYLVA_SHADOW)
+sylva_add_shader(sylva_render kGroundOcclusionVert ground_occlusion.vert)
+sylva_add_shader(sylva_render kGroundOcclusionFrag ground_occlusion.frag)

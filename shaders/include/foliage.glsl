@@ -21,9 +21,44 @@ vec3 rotate_y(vec3 v, float a) {
     return vec3(c * v.x + s * v.z, v.y, -s * v.x + c * v.z);
 }
 
-// Lit leaf colour: two-sided, with light through the leaf from behind.
-vec3 shade_leaf(vec3 albedo, vec3 n, vec3 view_dir) {
-    if (dot(n, view_dir) > 0.0) n = -n;  // the side facing the eye
-    float through = max(dot(-n, frame.sun_dir.xyz), 0.0) * 0.35;
-    return shade(albedo, n, 0.8) + albedo * frame.sun_colour.rgb * frame.sun_dir.w * through;
+// A leaf's own variety (brightness and a shift toward yellow), from its primitive: leaves
+// are quads, two triangles each.
+vec3 leaf_variety(uint primitive) {
+    uint h = hash_u32(primitive / 2u + 0x2545f491u);
+    float bright = 0.8 + 0.4 * float(h & 255u) / 255.0;
+    float yellow = float((h >> 8) & 255u) / 255.0;
+    return bright * mix(vec3(1.0), vec3(1.12, 1.05, 0.62), yellow * yellow * 0.5);
+}
+
+// A cloud's hue: some clouds lighter and yellower, some deeper green.
+vec3 cloud_hue(uint seed) {
+    float k = hash01(seed * 0x27d4eb2fu + 11u);
+    return mix(vec3(0.9, 1.0, 1.05), vec3(1.1, 1.06, 0.72), k);
+}
+
+// Lit foliage at `p` of tree `tree` (index + 1; 0: none): lit as a volume — the normal is
+// mostly the crown's (from its centre), partly the cloud's and the leaf's, with wrapped
+// diffuse; the sun through the shadow map; the sky occluded deep in the crown; and light
+// through the leaves where the eye looks toward the sun past them (strongest at the rim).
+// `view_dir` from the eye to p; `lift` metres toward the sun for the shadow lookup.
+vec3 shade_foliage(vec3 albedo, vec3 p, vec3 leaf_n, vec3 cloud_centre, uint tree, vec3 view_dir, float lift) {
+    vec3 n = normalize(p - cloud_centre + vec3(0.0, 1e-4, 0.0));
+    float ao = 0.85, rim = 1.0;
+    if (tree > 0u) {
+        TreeData T = trees[tree - 1u];
+        vec3 nc = p - T.crown.xyz;
+        float d = length(nc) / T.crown.w;
+        n = normalize(normalize(nc + vec3(0.0, 1e-4, 0.0)) * 0.6 + n * 0.3 + leaf_n * 0.1);
+        if (occlusion_on()) ao = crown_occlusion(p, T.crown, 0.28);
+        rim = smoothstep(0.35, 1.0, d);
+    }
+    vec3 L = frame.sun_dir.xyz;
+    float vis = sun_visibility(p, n, lift);
+    float wrap = max((dot(n, L) + 0.45) / 1.45, 0.0);
+    float h = n.y * 0.5 + 0.5;
+    vec3 ambient = mix(frame.ground.rgb * 0.6, frame.sky_colour.rgb, h) * frame.sky_colour.w;
+    float toward = max(dot(view_dir, L), 0.0);
+    float through = toward * toward * toward * toward * (0.25 + 0.75 * rim) * 0.9;
+    vec3 sun = frame.sun_colour.rgb * frame.sun_dir.w * vis;
+    return albedo * (sun * (wrap + through) + ambient * ao);
 }

@@ -12,7 +12,11 @@ layout(set = SYLVA_SET_FRAME, binding = SYLVA_BINDING_FRAME, std140) uniform Fra
     vec4 bark[SYLVA_MAX_SPECIES];        // per species: rgb bark tint, w first texture layer of its exemplar
     uvec4 bark_params;    // x edge colours, y variants, z 1 when bark tiles are loaded, w diagnostic (BarkDiagnostic)
     vec4 leaf[SYLVA_MAX_SPECIES];        // per species: rgb leaf colour (linear)
-    vec4 impostor_dirs[SYLVA_MAX_IMPOSTOR_DIRECTIONS];  // the bake directions (unit, world), one per impostor bucket
-    uvec4 impostor_params;  // x directions, y yaw variants, z 1 for flat billboards (no depth)
+    vec4 impostor_dirs[SYLVA_MAX_IMPOSTOR_DIRECTIONS + 1];  // the bake directions (unit, world), one per impostor bucket, then the sun's
+    uvec4 impostor_params;  // x directions, y yaw variants, z 1 for flat billboards (no depth), w first layer baked along the sun
     vec4 cloud;             // x the leaf cloud's radius (model units)
+    mat4 shadow_vp[SYLVA_MAX_SHADOW_CASCADES];  // world → cascade clip space
+    vec4 shadow_cascade[SYLVA_MAX_SHADOW_CASCADES];  // x metres a texel
+    vec4 shadow_params;     // x cascades (0: no shadows), y filter radius in texels, z 1 / resolution, w 1 with ambient occlusion
+    vec4 ground_ao;         // the ground occlusion map's rectangle: xy world x, z of its corner, zw size (0: none)
 } frame;

@@ -1,4 +1,13 @@
-// Daylight: a sun, a sky hemisphere, a ground bounce, and aerial perspective (haze).
+// Daylight: a sun with its shadow, a sky hemisphere occluded by the trees, a ground
+// bounce, and aerial perspective (haze).
+
+// Per tree (model::TreeData): the crown's sphere and the trunk base.
+struct TreeData {
+    vec4 crown;  // world centre, radius in metres
+    vec4 base;   // world trunk base, trunk radius in metres
+};
+layout(std430, set = SYLVA_SET_FRAME, binding = SYLVA_BINDING_TREES) readonly buffer Trees { TreeData trees[]; };
+layout(set = SYLVA_SET_FRAME, binding = SYLVA_BINDING_SHADOW_MAP) uniform sampler2DArrayShadow shadow_map;
 
 vec3 sky_radiance(vec3 dir) {
     float up = clamp(dir.y, 0.0, 1.0);
@@ -12,13 +21,50 @@ vec3 sky_radiance(vec3 dir) {
     return sky;
 }
 
-vec3 shade(vec3 albedo, vec3 n, float occlusion) {
+bool occlusion_on() { return frame.shadow_params.w != 0.0; }
+
+// How much of the sun reaches `world`: the first cascade that holds it (with room for the
+// filter), four bilinear depth comparisons on a rotated grid `softness` texels wide. The
+// lookup moves off the surface along `n` by a texel and a half of that cascade (less where
+// the surface faces the sun) and `lift` metres toward the sun: with the casters' slope
+// bias, no surface shadows itself (acne) and nothing lifts off its shadow.
+float sun_visibility(vec3 world, vec3 n, float lift) {
+    uint count = uint(frame.shadow_params.x);
+    if (count == 0u) return 1.0;
+    float ndl = dot(n, frame.sun_dir.xyz);
+    for (uint i = 0u; i < count; ++i) {
+        float texel = frame.shadow_cascade[i].x;
+        vec3 p = world + n * (texel * 1.5 * (1.0 - 0.5 * abs(ndl))) + frame.sun_dir.xyz * lift;
+        vec4 c = frame.shadow_vp[i] * vec4(p, 1.0);
+        vec2 uv = c.xy * 0.5 + 0.5;
+        float margin = (frame.shadow_params.y + 2.0) * frame.shadow_params.z;
+        if (any(lessThan(uv, vec2(margin))) || any(greaterThan(uv, vec2(1.0 - margin))) || c.z > 1.0) continue;
+        float r = frame.shadow_params.y * frame.shadow_params.z;
+        if (r <= 0.0) return texture(shadow_map, vec4(uv, float(i), c.z));
+        float s = texture(shadow_map, vec4(uv + vec2(-0.25, -0.75) * r, float(i), c.z));
+        s += texture(shadow_map, vec4(uv + vec2(0.75, -0.25) * r, float(i), c.z));
+        s += texture(shadow_map, vec4(uv + vec2(0.25, 0.75) * r, float(i), c.z));
+        s += texture(shadow_map, vec4(uv + vec2(-0.75, 0.25) * r, float(i), c.z));
+        return s * 0.25;
+    }
+    return 1.0;
+}
+
+// Sun (times its visibility) and hemisphere ambient (times the occlusion).
+vec3 shade(vec3 albedo, vec3 n, float occlusion, float visibility) {
     float ndl = max(dot(n, frame.sun_dir.xyz), 0.0);
-    vec3 direct = frame.sun_colour.rgb * frame.sun_dir.w * ndl;
+    vec3 direct = frame.sun_colour.rgb * frame.sun_dir.w * ndl * visibility;
     // Hemisphere ambient: sky from above, green ground bounce from below.
     float h = n.y * 0.5 + 0.5;
     vec3 ambient = mix(frame.ground.rgb * 0.6, frame.sky_colour.rgb, h) * frame.sky_colour.w;
     return albedo * (direct + ambient * occlusion);
+}
+
+// Occlusion of the sky inside a crown: 1 at its rim, `deepest` at its centre.
+float crown_occlusion(vec3 p, vec4 crown, float deepest) {
+    float d = length(p - crown.xyz) / crown.w;
+    float below = clamp((crown.y - p.y) / crown.w, 0.0, 1.0);  // the underside sees less sky
+    return mix(deepest, 1.0, smoothstep(0.15, 1.0, d)) * (1.0 - 0.25 * below);
 }
 
 vec3 apply_haze(vec3 c, vec3 world) {
@@ -26,7 +72,6 @@ vec3 apply_haze(vec3 c, vec3 world) {
     float f = 1.0 - exp(-frame.horizon_colour.w * d);
     return mix(c, frame.horizon_colour.rgb, f);
 }
-
 uint hash_u32(uint x) {
     x ^= x >> 16; x *= 0x7feb352du; x ^= x >> 15; x *= 0x846ca68bu; x ^= x >> 16;
     return x;

@@ -12,6 +12,10 @@
 #define SYLVA_BINDING_PALETTE 2    // model::JointPose[]
 #define SYLVA_BINDING_QUADS 4      // QuadData[] of every element mesh
 #define SYLVA_BINDING_CLOUDS 5     // model::FoliageData[]
+#define SYLVA_BINDING_SHADOW_MAP 6 // the shadow cascades (sampler2DArrayShadow)
+#define SYLVA_BINDING_CASTERS 7    // the shadow pass's caster indices (records, clouds)
+#define SYLVA_BINDING_TREES 8      // model::TreeData[]: crowns and trunk bases
+#define SYLVA_BINDING_GROUND_AO 9  // the ground occlusion map (sampler2D, top-down)
 // Set 1: the bark tile configuration the scene chose.
 #define SYLVA_SET_BARK 1
 #define SYLVA_BINDING_BARK_TILES 0
@@ -31,6 +35,9 @@
 #define SYLVA_PUSH_BARK_SIZE 8
 #define SYLVA_PUSH_BAKE_OFFSET 48
 #define SYLVA_PUSH_BAKE_SIZE 4
+// The shadow pass (vertex, fragment): the cascade being drawn.
+#define SYLVA_PUSH_SHADOW_OFFSET 52
+#define SYLVA_PUSH_SHADOW_SIZE 4
 // The tone map pass (fragment): exposure.
 #define SYLVA_PUSH_TONE_OFFSET 0
 #define SYLVA_PUSH_TONE_SIZE 4
@@ -40,5 +47,7 @@
 #define SYLVA_MAX_SPECIES 16
 // Impostor bake directions (1 or a 3×3 grid across the view).
 #define SYLVA_MAX_IMPOSTOR_DIRECTIONS 9
+// Shadow cascades (renderer/frame/include/sylva/frame/shadow.h, kMaxShadowCascades).
+#define SYLVA_MAX_SHADOW_CASCADES 4
 
 #endif

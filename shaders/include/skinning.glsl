@@ -6,8 +6,8 @@ layout(location = 2) in vec2 in_uv;
 layout(location = 3) in uvec4 in_joints;
 layout(location = 4) in vec4 in_weights;
 
-void skin(out vec3 world, out vec3 normal, out uvec3 meta) {
-    Instance I = inst[gl_InstanceIndex];
+void skin(uint index, out vec3 world, out vec3 normal, out uvec3 meta) {
+    Instance I = inst[index];
     float s = uintBitsToFloat(I.meta.w);
     vec3 p = vec3(in_pos.x, in_pos.y * s, in_pos.z);
     vec3 n = vec3(in_normal.x, in_normal.y / s, in_normal.z);

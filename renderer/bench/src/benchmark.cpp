@@ -66,6 +66,8 @@ scene::SceneSpec row_scene(std::uint32_t trees, const Options& o, const Variant&
     s.image.msaa = 1;
     s.batching = v.batching;
     s.foliage = v.foliage;
+    if (v.no_shadows) s.shadows.enabled = false;
+    if (v.no_ambient_occlusion) s.ambient_occlusion = false;
     s.need_aux = false;
     s.need_linear = false;  // the 8-bit frame a PNG is made of, tone-mapped on the device
     return s;
@@ -118,6 +120,14 @@ Report run(render::Renderer& renderer, const model::ElementSet& elements, const 
         v = def;
         v.name = "foliage_geometry";
         v.foliage = scene::FoliageMode::Geometry;
+        variants.push_back(v);
+        v = def;
+        v.name = "no_shadows";
+        v.no_shadows = true;
+        variants.push_back(v);
+        v = def;
+        v.name = "no_ambient_occlusion";
+        v.no_ambient_occlusion = true;
         variants.push_back(v);
     }
     const double budget_ms = o.time_budget_s * 1000.0;
@@ -174,7 +184,7 @@ Report run(render::Renderer& renderer, const model::ElementSet& elements, const 
             render::FrameStats stats;
             std::vector<double> frame_ms;
             frame_ms.reserve(o.frames);
-            double pose = 0, upload = 0, record = 0, wait = 0, device = 0, bake = 0;
+            double pose = 0, upload = 0, record = 0, wait = 0, device = 0, bake = 0, shadow = 0;
             std::uint32_t bakes = 0;
             bool have_device = true;
             const std::uint32_t warmup = 2;
@@ -200,6 +210,7 @@ Report run(render::Renderer& renderer, const model::ElementSet& elements, const 
                 if (stats.device_ms < 0) have_device = false;
                 device += stats.device_ms;
                 bake += stats.bake_device_ms;
+                shadow += stats.shadow_device_ms;
                 if (stats.impostor_layers > 0) ++bakes;
                 if (out_of_time()) break;  // keep what was measured, at least one frame
             }
@@ -229,6 +240,8 @@ Report run(render::Renderer& renderer, const model::ElementSet& elements, const 
             row.wait_ms = wait / n;
             row.device_ms = have_device ? device / n : -1.0;
             row.bake_device_ms = have_device ? bake / n : -1.0;
+            row.shadow_device_ms = have_device ? shadow / n : -1.0;
+            row.shadow_casters = stats.shadow_casters;
             // Readback and encode, once, apart from the loop; and the image-quality check
             // of the default against the no-LOD frame of the same forest at t = 0.
             input.time = 0.0f;

@@ -82,6 +82,8 @@ nlohmann::json to_json(const Report& r) {
                                 {"wait", round3(row.wait_ms)}};
                 jr["device_ms"] = round3(row.device_ms);
                 jr["bake_device_ms"] = round3(row.bake_device_ms);
+                jr["shadow_device_ms"] = round3(row.shadow_device_ms);
+                jr["shadow_casters"] = row.shadow_casters;
                 jr["impostor_bakes"] = row.impostor_bakes;
                 jr["readback_ms"] = round3(row.readback_ms);
                 jr["encode_ms"] = round3(row.encode_ms);
@@ -104,14 +106,14 @@ std::string to_markdown(const Report& r) {
       << "Default: the camera orbits the forest (" << fmt("%.1f", kOrbitDegreesPerFrame)
       << "° a frame, a new view every frame); this is the column beside the paper's.\n\n";
     o << "| trees | elements | draw calls | primitives | clouds | FPS | frame ms (mean / p50 / p95) | pose | upload | record | "
-         "wait | device ms | SSIM vs no-LOD | GTX 980 Ti | GTX 950M |\n";
-    o << "|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+         "wait | device ms | of it shadow | SSIM vs no-LOD | GTX 980 Ti | GTX 950M |\n";
+    o << "|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
     for (const auto& row : r.variants.front().rows) {
         std::string p1 = "", p2 = "";
         for (std::size_t i = 0; i < kPaperCounts.size(); ++i)
             if (kPaperCounts[i] == row.trees) p1 = fmt("%.0f", kPaperGtx980Ti[i]), p2 = fmt("%.0f", kPaperGtx950M[i]);
         if (!row.reached) {
-            o << "| " << row.trees << " | not reached within the time budget | | | | | | | | | | | | " << p1 << " | " << p2 << " |\n";
+            o << "| " << row.trees << " | not reached within the time budget | | | | | | | | | | | | | " << p1 << " | " << p2 << " |\n";
             continue;
         }
         o << "| " << row.trees << " | " << row.elements << " | " << row.draw_calls << " | " << row.primitives << " | " << row.clouds
@@ -119,6 +121,7 @@ std::string to_markdown(const Report& r) {
           << " / " << fmt("%.1f", row.frame_ms_p95) << " | " << fmt("%.1f", row.pose_ms) << " | " << fmt("%.2f", row.upload_ms)
           << " | " << fmt("%.2f", row.record_ms) << " | " << fmt("%.1f", row.wait_ms) << " | "
           << (row.device_ms < 0 ? std::string("–") : fmt("%.1f", row.device_ms)) << " | "
+          << (row.shadow_device_ms < 0 ? std::string("–") : fmt("%.1f", row.shadow_device_ms)) << " | "
           << (row.ssim < 0 ? std::string("–") : fmt("%.3f", row.ssim)) << " | " << p1 << " | " << p2 << " |\n";
     }
     if (r.variants.size() > 1) {

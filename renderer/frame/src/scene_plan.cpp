@@ -86,6 +86,17 @@ FrameParams frame_params(const DeviceProfile& device, const scene::SceneSpec& sp
     p.lod.frustum = spec.lod.frustum_cull;
     resolve_bark(device.bark, spec.bark, p);
     p.foliage = spec.foliage;
+    p.shadows = default_shadows(caps);
+    p.shadows.enabled = spec.shadows.enabled;
+    if (spec.shadows.cascades > 0) p.shadows.cascades = static_cast<std::uint32_t>(spec.shadows.cascades);
+    if (spec.shadows.resolution > 0) {
+        if (caps.max_image_side > 0 && std::uint32_t(spec.shadows.resolution) > caps.max_image_side)
+            throw scene::SceneError("/quality/shadows/resolution", "must be at most " + std::to_string(caps.max_image_side) + " on " +
+                                                                       caps.name + ", got " + std::to_string(spec.shadows.resolution));
+        p.shadows.resolution = static_cast<std::uint32_t>(spec.shadows.resolution);
+    }
+    if (spec.shadows.softness >= 0.0f) p.shadows.softness = spec.shadows.softness;
+    p.ambient_occlusion = spec.ambient_occlusion;
     p.aux = spec.need_aux;
     p.linear = spec.need_linear || spec.need_aux;
     p.colour8 = spec.need_colour8;

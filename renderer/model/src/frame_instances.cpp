@@ -83,6 +83,7 @@ void FrameInstances::pose(const ElementSet& elements, const PoseInput& in) {
     record_owner_.resize(total);
     palette_.resize(joints);
     foliage_.resize(clouds);
+    tree_data_.resize(trees.size());
     trees_ = static_cast<std::uint32_t>(trees.size());
 
     // Trees are independent: posed in parallel (OpenMP; its threads persist, so no
@@ -126,6 +127,7 @@ void FrameInstances::pose_tree(const ElementSet& elements, const PoseInput& in, 
     const float metres = in.placements[t].scale * tree.trunk_radius_m;
     const RestPose* rest = in.rest.empty() ? nullptr : &in.rest[t];
     std::vector<glm::mat4>& frames = scratch.frames;  // sized for the largest tree by pose()
+    glm::vec3 tree_lo(std::numeric_limits<float>::max()), tree_hi(std::numeric_limits<float>::lowest());
     for (std::size_t i = 0; i < tree.instances.size(); ++i) {
         const ElementInstance& inst = tree.instances[i];
         const Element& e = elements[inst.element];
@@ -195,10 +197,12 @@ void FrameInstances::pose_tree(const ElementSet& elements, const PoseInput& in, 
             const glm::vec3 p((c & 1) ? e.bounds_max.x : e.bounds_min.x, (c & 2) ? e.bounds_max.y : e.bounds_min.y,
                               (c & 4) ? e.bounds_max.z : e.bounds_min.z);
             const glm::vec3 wp = glm::vec3(ws * glm::vec4(p, 1.0f));
-            lo = glm::min(lo, wp);
-            hi = glm::max(hi, wp);
+            tree_lo = glm::min(tree_lo, wp);
+            tree_hi = glm::max(tree_hi, wp);
         }
     }
+    lo = glm::min(lo, tree_lo);
+    hi = glm::max(hi, tree_hi);
     // Leaf clouds at the anchors, posed with their element's joint.
     for (std::size_t c = 0; c < tree.foliage.size(); ++c) {
         const FoliageInstance& fi = tree.foliage[c];
@@ -223,6 +227,26 @@ void FrameInstances::pose_tree(const ElementSet& elements, const PoseInput& in, 
         lo = glm::min(lo, centre - glm::vec3(radius));
         hi = glm::max(hi, centre + glm::vec3(radius));
     }
+    // The crown: the clouds' mean and the sphere about it that holds them all; a tree
+    // without clouds, the upper two thirds of its element bounds.
+    TreeData& td = tree_data_[t];
+    const std::size_t first_cloud = cloud_base_[t];
+    if (next_cloud > first_cloud) {
+        glm::vec3 mean(0.0f);
+        for (std::size_t c = first_cloud; c < next_cloud; ++c) mean += glm::vec3(foliage_[c].centre_radius);
+        mean /= static_cast<float>(next_cloud - first_cloud);
+        float r = 0.0f;
+        for (std::size_t c = first_cloud; c < next_cloud; ++c)
+            r = std::max(r, glm::length(glm::vec3(foliage_[c].centre_radius) - mean) + foliage_[c].centre_radius.w);
+        td.crown = glm::vec4(mean, std::max(r, 1e-3f));
+    } else if (!tree.instances.empty()) {
+        const glm::vec3 a(tree_lo.x, tree_lo.y + (tree_hi.y - tree_lo.y) / 3.0f, tree_lo.z);
+        td.crown = glm::vec4(0.5f * (a + tree_hi), std::max(0.5f * glm::length(tree_hi - a), 1e-3f));
+    } else {
+        td.crown = glm::vec4(in.placements[t].position, 1e-3f);
+    }
+    const float ring = tree.instances.empty() ? 1.0f : elements[tree.instances[0].element].root_face.radius;
+    td.base = glm::vec4(in.placements[t].position, ring * metres);
 }
 
 void FrameInstances::cull(const ElementSet& elements, const LodView& view) {

@@ -16,11 +16,13 @@
 #include "forest_pass.h"
 #include "frame_resources.h"
 #include "gpu_types.h"
+#include "ground_occlusion_pass.h"
 #include "impostor_bake_pass.h"
 #include "layouts.h"
 #include "pipelines.h"
 #include "readback_pass.h"
 #include "render_targets.h"
+#include "shadow_pass.h"
 #include "sylva/frame/frame_statistics.h"
 #include "tone_map_pass.h"
 #include "sylva/vk/query_pool.h"
@@ -74,11 +76,24 @@ DeviceCaps device_caps(const vk::DeviceInfo& info) {
     c.anisotropy = info.anisotropy;
     c.max_anisotropy = info.limits.maxSamplerAnisotropy;
     c.heap_bytes = info.heap_bytes;
+    c.max_image_side = info.limits.maxImageDimension2D;
     return c;
+}
+
+// Depth comparison with bilinear filtering (2×2 PCF in one lookup) where the device
+// filters the shadow format linearly, else nearest.
+vk::SamplerDesc shadow_sampler_desc(const vk::Context& ctx) {
+    VkFormatProperties fp{};
+    vkGetPhysicalDeviceFormatProperties(ctx.physical(), gpu::kShadowFormat, &fp);
+    const bool linear = (fp.optimalTilingFeatures & VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT) != 0;
+    vk::SamplerDesc d{linear, false, 0.0f};
+    d.compare = true;
+    return d;
 }
 
 struct ForestRenderer::Impl {
     vk::Context& ctx;
+    const model::ElementSet& element_set;
     DeviceCaps caps;
     Layouts layouts;
     vk::SamplerCache samplers;
@@ -97,10 +112,16 @@ struct ForestRenderer::Impl {
     BakeKey last_bake{};
     bool bake_valid = false;
     StartupStats startup;
+    VkSampler shadow_sampler = VK_NULL_HANDLE, ground_sampler = VK_NULL_HANDLE;
+    ShadowMap shadow_map;
+    GroundOcclusionMap ground_ao;
+    ShadowCascades cascades;
+    ShadowCasters casters;
 
     Impl(vk::Context& c, const model::ElementSet& elements, const model::SpeciesLibrary& species, const texture::BarkLibrary* lib,
          const model::Foliage* f, const std::filesystem::path& cache_file)
         : ctx(c),
+          element_set(elements),
           caps(device_caps(c.info())),
           layouts(c),
           samplers(c),
@@ -113,7 +134,12 @@ struct ForestRenderer::Impl {
           frame(c, layouts.frame.get(), meshes.quads),
           pipelines(c, &cache, passes, layouts.pipeline.get(), layouts.tone_pipeline.get(), c.info().tessellation, !foliage.empty()),
           statistics(make_statistics(c)) {
-        if (c.info().limits.timestampComputeAndGraphics) timestamps = vk::TimestampQueries(c, 3, "frame timestamps");
+        if (c.info().limits.timestampComputeAndGraphics) timestamps = vk::TimestampQueries(c, 4, "frame timestamps");
+        shadow_sampler = samplers.request(shadow_sampler_desc(c), "shadow sampler");
+        ground_sampler = samplers.request({true, false, 0.0f}, "ground occlusion sampler");
+        shadow_map.ensure(c, 1, 1, pipelines.shadow_pass());
+        ground_ao.create(c, pipelines.ground_occlusion_pass());
+        frame.bind_maps(shadow_map.image.view(), shadow_sampler, ground_ao.image.view(), ground_sampler);
         startup.pipeline_cache_loaded = cache.loaded_bytes();
         if (species.species().size() > gpu::kMaxSpecies)
             throw std::invalid_argument("the renderer draws at most " + std::to_string(gpu::kMaxSpecies) + " species; the library has " +
@@ -124,7 +150,8 @@ struct ForestRenderer::Impl {
         }
         uniforms.species_exemplar = &bark.species_exemplar();
         uniforms.cloud_radius = foliage.cloud_radius;
-        if (!foliage.empty()) foliage.ensure_impostors(128, gpu::kMaxImpostorDirections * model::kFoliageYawVariants, pipelines.bake_pass());
+        if (!foliage.empty())
+            foliage.ensure_impostors(128, (gpu::kMaxImpostorDirections + 1) * model::kFoliageYawVariants, pipelines.bake_pass());
     }
 
     RenderedImage render(const model::FrameInstances& frame_in, const FrameParams& p, FrameStats& stats);
@@ -141,21 +168,43 @@ RenderedImage ForestRenderer::Impl::render(const model::FrameInstances& fi, cons
 
     auto t0 = Clock::now();
     const auto& clouds = fi.foliage();
-    frame.ensure(fi.instances().size(), fi.palette().size(), clouds.size());
     const bool leaves = !clouds.empty() && !foliage.empty() && p.foliage != scene::FoliageMode::None;
-    frame.upload(fi, leaves);
     const bool impostors = leaves && p.foliage != scene::FoliageMode::Geometry;
-    const std::uint32_t bake_layers = (p.impostor_directions == 1 ? 1u : gpu::kMaxImpostorDirections) * model::kFoliageYawVariants;
+    // Shadows: cascades fitted to the view of the forest (ground level included), casters
+    // chosen per cascade.
+    if (p.shadows.enabled && (p.shadows.cascades < 1 || p.shadows.cascades > kMaxShadowCascades ||
+                              p.shadows.resolution < kMinShadowResolution || p.shadows.resolution > kMaxShadowResolution ||
+                              !(p.shadows.softness >= 0.0f && p.shadows.softness <= kMaxShadowSoftness)))
+        throw std::invalid_argument("shadows: 1 to 4 cascades of 256 to 8192 texels, softness 0 to 8");
+    glm::vec3 lo = fi.bounds_min(), hi = fi.bounds_max();
+    lo.y = std::min(lo.y, 0.0f);
+    cascades = fit_shadow_cascades(p.camera, p.light.sun_direction, lo, hi, p.shadows);
+    if (fi.instances().empty() && clouds.empty()) cascades.count = 0;
+    if (cascades.count) {
+        if (shadow_map.ensure(ctx, p.shadows.resolution, p.shadows.cascades, pipelines.shadow_pass()))
+            frame.bind_maps(shadow_map.image.view(), shadow_sampler, ground_ao.image.view(), ground_sampler);
+        casters.build(element_set, fi, cascades, p.shadows, foliage.cloud_radius, leaves);
+    }
+    frame.ensure(fi.instances().size(), fi.palette().size(), clouds.size(), fi.tree_data().size(),
+                 cascades.count ? casters.indices().size() : 0);
+    frame.upload(fi, leaves, cascades.count ? &casters.indices() : nullptr);
+    // The view's layers, then (with shadows) four more along the sun for the shadow pass.
+    const std::uint32_t view_layers = (p.impostor_directions == 1 ? 1u : gpu::kMaxImpostorDirections) * model::kFoliageYawVariants;
+    const std::uint32_t bake_layers = view_layers + (cascades.count ? model::kFoliageYawVariants : 0u);
     if (impostors) {
         if (p.impostor_size < kMinImpostorSize || p.impostor_size > kMaxImpostorSize)
             throw std::invalid_argument("impostor size must be 16 to 1024 texels");
-        if (foliage.ensure_impostors(p.impostor_size, bake_layers, pipelines.bake_pass())) bake_valid = false;
+        if (foliage.ensure_impostors(p.impostor_size, view_layers + model::kFoliageYawVariants, pipelines.bake_pass())) bake_valid = false;
     }
     const BarkTextures::Array& bark_array = bark.ensure(std::size_t(p.bark_config));
     uniforms.bark_params = bark_array.params;
     uniforms.bark_layers_per_set = bark_array.layers_per_set;
     uniforms.impostor_size = foliage.impostor_size;
-    uniforms.impostor_layers = foliage.impostor_layers;
+    uniforms.impostor_layers = bake_layers;  // the key: a frame that adds the sun's layers bakes again
+    uniforms.cascades = &cascades;
+    uniforms.sun_layer = view_layers;
+    const bool ground_occlusion = p.ambient_occlusion && !fi.tree_data().empty();
+    uniforms.ground_ao = ground_occlusion ? ground_occlusion_rect(fi) : glm::vec4(0.0f);
     const BakeKey key = frame.write_uniforms(p, uniforms);
     bool bake = false;
     if (impostors) {
@@ -181,6 +230,13 @@ RenderedImage ForestRenderer::Impl::render(const model::FrameInstances& fi, cons
     stats.patches = counts.patches;
     stats.coarse_instances = counts.coarse_instances;
     stats.culled_instances = fi.culled();
+    stats.shadow_cascades = cascades.count;
+    stats.shadow_casters = cascades.count ? casters.element_casters() : 0;
+    stats.shadow_cloud_casters = cascades.count ? casters.cloud_casters() : 0;
+    ShadowPassInputs shadow_in;
+    shadow_in.casters = &casters;
+    shadow_in.impostors = impostors;
+    shadow_in.leaves = leaves && !impostors;
 
     ForestPassInputs in;
     in.frame = &fi;
@@ -194,6 +250,9 @@ RenderedImage ForestRenderer::Impl::render(const model::FrameInstances& fi, cons
     in.sets = sets;
     in.set_count = foliage.set ? 3u : 2u;
     in.statistics = &statistics;
+    shadow_in.layout = in.layout;
+    shadow_in.sets = sets;
+    shadow_in.set_count = in.set_count;
 
     t0 = Clock::now();
     double record_ms = 0.0;
@@ -205,24 +264,31 @@ RenderedImage ForestRenderer::Impl::render(const model::FrameInstances& fi, cons
         timestamps.write(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, 0);
         if (bake) ImpostorBakePass::record(cmd, pipelines.bake_pass(), foliage, bake_layers, pipelines.bake(), in.layout, sets, in.set_count);
         timestamps.write(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, 1);
+        if (cascades.count)
+            ShadowPass::record(cmd, pipelines.shadow_pass(), pipelines.shadow(), shadow_map, meshes, foliage, shadow_in);
+        if (ground_occlusion)
+            GroundOcclusionPass::record(cmd, pipelines.ground_occlusion_pass(), pipelines.ground_occlusion(), ground_ao, in.layout, sets,
+                                        in.set_count, static_cast<std::uint32_t>(fi.tree_data().size()));
+        timestamps.write(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, 2);
         ForestPass::record(cmd, pipes, targets, meshes, foliage, in);
-        draws = cmd.draw_calls();  // the forest's (and bake's) draws: the method's count
+        draws = cmd.draw_calls();  // the bake's, shadow and ground occlusion passes' and forest's draws
         // Without a readback (a benchmark's steady state) the 8-bit frame is still made: it
         // is part of what a frame costs.
         if (!p.readback || p.colour8) ToneMapPass::record(cmd, pipelines.tone_pass(), pipelines.tone(), layouts.tone_pipeline.get(), targets, p.exposure);
         if (p.readback) ReadbackPass::record(cmd, targets, readback);
-        timestamps.write(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, 2);
+        timestamps.write(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, 3);
         record_ms = ms_since(record_start);
     });
     stats.gpu_ms = ms_since(t0);
     stats.record_ms = record_ms;
     stats.draw_calls = draws;
     stats.wait_ms = stats.gpu_ms - record_ms;
-    stats.device_ms = stats.bake_device_ms = -1.0;
+    stats.device_ms = stats.bake_device_ms = stats.shadow_device_ms = -1.0;
     double ms[vk::TimestampQueries::kMaxCount];
     if (timestamps.read(ms)) {
-        stats.device_ms = ms[2];
+        stats.device_ms = ms[3];
         stats.bake_device_ms = ms[1];
+        stats.shadow_device_ms = ms[2] - ms[1];
     }
     if (statistics) {
         std::uint64_t results[2] = {0, 0};

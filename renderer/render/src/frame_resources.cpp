@@ -6,14 +6,19 @@
 namespace sylva::render {
 
 FrameResources::FrameResources(const vk::Context& ctx, VkDescriptorSetLayout layout, const vk::Buffer& quads) : ctx_(ctx) {
-    pool_ = vk::DescriptorPool(ctx, 1, {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}, {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4}}, "frame set");
+    pool_ = vk::DescriptorPool(ctx, 1,
+                               {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
+                                {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 6},
+                                {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 2}},
+                               "frame set");
     set_ = pool_.allocate(layout, "set 0: frame");
     uniforms_ = vk::Buffer(ctx, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true, "frame uniforms");
-    ensure(1024, 4096, 256);
+    ensure(1024, 4096, 256, 16, 1024);
     vk::write_buffers(ctx, set_, {{SYLVA_BINDING_QUADS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, quads.get(), VK_WHOLE_SIZE}});
 }
 
-void FrameResources::ensure(std::size_t instance_count, std::size_t joint_count, std::size_t cloud_count) {
+void FrameResources::ensure(std::size_t instance_count, std::size_t joint_count, std::size_t cloud_count, std::size_t tree_count,
+                            std::size_t caster_count) {
     auto grow = [&](vk::Buffer& buf, std::size_t count, std::size_t stride, std::size_t cap_count, const char* name) {
         const VkDeviceSize need = std::max<std::size_t>(count, 1) * stride;
         if (buf.get() && buf.size() >= need) return false;
@@ -26,20 +31,31 @@ void FrameResources::ensure(std::size_t instance_count, std::size_t joint_count,
     const bool a = grow(instances_, instance_count, sizeof(model::InstanceData), kMaxInstancesPerFrame, "instances");
     const bool b = grow(palette_, joint_count, sizeof(model::JointPose), kMaxJointsPerFrame, "joint palette");
     const bool c = grow(clouds_, cloud_count, sizeof(model::FoliageData), kMaxCloudsPerFrame, "leaf clouds");
-    if (!a && !b && !c) return;
+    const bool d = grow(trees_, tree_count, sizeof(model::TreeData), kMaxCloudsPerFrame, "trees");
+    const bool s = grow(casters_, caster_count, sizeof(std::uint32_t), kMaxCastersPerFrame, "shadow casters");
+    if (!a && !b && !c && !d && !s) return;
     vk::write_buffers(ctx_, set_,
                       {{SYLVA_BINDING_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, uniforms_.get(), sizeof(gpu::FrameUniforms)},
                        {SYLVA_BINDING_INSTANCES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, instances_.get(), VK_WHOLE_SIZE},
                        {SYLVA_BINDING_PALETTE, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, palette_.get(), VK_WHOLE_SIZE},
-                       {SYLVA_BINDING_CLOUDS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, clouds_.get(), VK_WHOLE_SIZE}});
+                       {SYLVA_BINDING_CLOUDS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, clouds_.get(), VK_WHOLE_SIZE},
+                       {SYLVA_BINDING_TREES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, trees_.get(), VK_WHOLE_SIZE},
+                       {SYLVA_BINDING_CASTERS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, casters_.get(), VK_WHOLE_SIZE}});
 }
 
-void FrameResources::upload(const model::FrameInstances& frame, bool clouds) {
+void FrameResources::bind_maps(VkImageView shadow_map, VkSampler shadow_sampler, VkImageView ground_ao, VkSampler ground_sampler) {
+    vk::write_images(ctx_, set_, {{SYLVA_BINDING_SHADOW_MAP, shadow_sampler, shadow_map}, {SYLVA_BINDING_GROUND_AO, ground_sampler, ground_ao}});
+}
+
+void FrameResources::upload(const model::FrameInstances& frame, bool clouds, const std::vector<std::uint32_t>* casters) {
     const auto& inst = frame.instances();
     const auto& pal = frame.palette();
     if (!inst.empty()) std::memcpy(instances_.mapped(), inst.data(), inst.size() * sizeof(model::InstanceData));
     if (!pal.empty()) std::memcpy(palette_.mapped(), pal.data(), pal.size() * sizeof(model::JointPose));
     if (clouds) std::memcpy(clouds_.mapped(), frame.foliage().data(), frame.foliage().size() * sizeof(model::FoliageData));
+    const auto& trees = frame.tree_data();
+    if (!trees.empty()) std::memcpy(trees_.mapped(), trees.data(), trees.size() * sizeof(model::TreeData));
+    if (casters && !casters->empty()) std::memcpy(casters_.mapped(), casters->data(), casters->size() * sizeof(std::uint32_t));
 }
 
 BakeKey FrameResources::write_uniforms(const FrameParams& p, const UniformInputs& in) {
@@ -70,11 +86,21 @@ BakeKey FrameResources::write_uniforms(const FrameParams& p, const UniformInputs
         const glm::vec4 far_point = u.inv_view_proj * glm::vec4(ndc, 1.0f, 1.0f);
         u.impostor_dirs[i] = glm::vec4(glm::normalize(glm::vec3(far_point) / far_point.w - p.camera.position), 0.0f);
     }
-    u.impostor_params = glm::uvec4(dirs, model::kFoliageYawVariants, p.foliage == scene::FoliageMode::Billboard ? 1u : 0u, 0u);
+    // Then the sun's: the shadow pass's clouds are seen from the sun.
+    u.impostor_dirs[dirs] = glm::vec4(-glm::normalize(p.light.sun_direction), 0.0f);
+    u.impostor_params = glm::uvec4(dirs, model::kFoliageYawVariants, p.foliage == scene::FoliageMode::Billboard ? 1u : 0u, in.sun_layer);
     u.cloud = glm::vec4(in.cloud_radius, 0.0f, 0.0f, 0.0f);
+    const std::uint32_t cascades = in.cascades ? in.cascades->count : 0u;
+    for (std::uint32_t i = 0; i < cascades; ++i) {
+        u.shadow_vp[i] = in.cascades->cascade[i].view_proj;
+        u.shadow_cascade[i] = glm::vec4(in.cascades->cascade[i].texel_m, 0.0f, 0.0f, 0.0f);
+    }
+    u.shadow_params = glm::vec4(float(cascades), p.shadows.softness, 1.0f / float(std::max(p.shadows.resolution, 1u)),
+                                p.ambient_occlusion ? 1.0f : 0.0f);
+    u.ground_ao = p.ambient_occlusion ? in.ground_ao : glm::vec4(0.0f);
     BakeKey key;
     std::memset(&key, 0, sizeof key);
-    for (std::size_t i = 0; i < gpu::kMaxImpostorDirections; ++i) key.dirs[i] = u.impostor_dirs[i];
+    for (std::size_t i = 0; i <= gpu::kMaxImpostorDirections; ++i) key.dirs[i] = u.impostor_dirs[i];
     key.sun_dir = u.sun_dir;
     key.sun_colour = u.sun_colour;
     key.sky_colour = u.sky_colour;

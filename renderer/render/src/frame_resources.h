@@ -1,6 +1,6 @@
 #pragma once
 // Per-frame resources: the frame uniforms (FrameUniforms), the host-visible instance,
-// joint-palette and leaf-cloud buffers (grown by doubling, capped at one storage buffer's
+// joint-palette, leaf-cloud, tree and shadow-caster buffers (grown by doubling, capped at one storage buffer's
 // range; never shrunk, so a steady stream of frames allocates nothing), and set 0 that
 // binds them with the element quads. Also what the last impostor bake depended on.
 #include <array>
@@ -19,7 +19,7 @@ namespace sylva::render {
 // What a bake depends on (directions, light, layers): the bake is redone only when the
 // view direction or the light changes (method §6), not for every frame.
 struct BakeKey {
-    glm::vec4 dirs[gpu::kMaxImpostorDirections];
+    glm::vec4 dirs[gpu::kMaxImpostorDirections + 1];
     glm::vec4 sun_dir, sun_colour, sky_colour, ground;
     glm::uvec4 params;
     bool operator==(const BakeKey& o) const { return std::memcmp(this, &o, sizeof *this) == 0; }
@@ -33,14 +33,19 @@ struct UniformInputs {
     std::uint32_t bark_layers_per_set = 0;
     float cloud_radius = 1.0f;
     std::uint32_t impostor_size = 0, impostor_layers = 0;
+    const ShadowCascades* cascades = nullptr;  // this frame's (count 0: no shadows)
+    std::uint32_t sun_layer = 0;               // first impostor layer baked along the sun
+    glm::vec4 ground_ao{0.0f};                 // the ground occlusion map's rectangle (zw 0: none)
 };
 
 class FrameResources {
 public:
     FrameResources(const vk::Context& ctx, VkDescriptorSetLayout layout, const vk::Buffer& quads);
     // Grows the buffers for this many records and re-points set 0 when one was re-made.
-    void ensure(std::size_t instances, std::size_t joints, std::size_t clouds);
-    void upload(const model::FrameInstances& frame, bool clouds);
+    void ensure(std::size_t instances, std::size_t joints, std::size_t clouds, std::size_t trees, std::size_t casters);
+    void upload(const model::FrameInstances& frame, bool clouds, const std::vector<std::uint32_t>* casters);
+    // Points set 0 at the shadow map and the ground occlusion map (after either is re-made).
+    void bind_maps(VkImageView shadow_map, VkSampler shadow_sampler, VkImageView ground_ao, VkSampler ground_sampler);
     // Writes the frame uniforms; returns the bake key of this frame.
     BakeKey write_uniforms(const FrameParams& params, const UniformInputs& in);
     VkDescriptorSet set() const { return set_; }
@@ -49,7 +54,7 @@ private:
     const vk::Context& ctx_;
     vk::DescriptorPool pool_;
     VkDescriptorSet set_ = VK_NULL_HANDLE;
-    vk::Buffer uniforms_, instances_, palette_, clouds_;
+    vk::Buffer uniforms_, instances_, palette_, clouds_, trees_, casters_;
 };
 
 }  // namespace sylva::render

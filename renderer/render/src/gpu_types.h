@@ -12,6 +12,7 @@
 #include <vulkan/vulkan.h>
 
 #include "shaders/include/shared.h"
+#include "sylva/frame/shadow.h"
 
 namespace sylva::render::gpu {
 
@@ -26,6 +27,13 @@ inline constexpr VkFormat kToneFormat = VK_FORMAT_R8G8B8A8_UNORM;
 inline constexpr VkFormat kImpostorFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 inline constexpr std::uint32_t kMaxImpostorDirections = SYLVA_MAX_IMPOSTOR_DIRECTIONS;
 inline constexpr std::uint32_t kMaxSpecies = SYLVA_MAX_SPECIES;
+inline constexpr std::uint32_t kMaxShadowCascades = SYLVA_MAX_SHADOW_CASCADES;
+static_assert(kMaxShadowCascades == render::kMaxShadowCascades);
+// The shadow map: one D32 layer a cascade, sampled with depth comparison.
+inline constexpr VkFormat kShadowFormat = VK_FORMAT_D32_SFLOAT;
+// The ground occlusion map: a top-down R16F (sky visibility, 1 open ground).
+inline constexpr VkFormat kGroundOcclusionFormat = VK_FORMAT_R16_SFLOAT;
+inline constexpr std::uint32_t kGroundOcclusionSize = 1024;
 
 // std140 mirror of shaders/include/frame.glsl.
 struct FrameUniforms {
@@ -40,11 +48,16 @@ struct FrameUniforms {
     glm::vec4 bark[kMaxSpecies];  // rgb tint, w first texture layer of the species' exemplar
     glm::uvec4 bark_params;       // x edge colours, y variants, z enabled, w BarkDiagnostic
     glm::vec4 leaf[kMaxSpecies];  // per species: rgb leaf colour
-    glm::vec4 impostor_dirs[kMaxImpostorDirections];
-    glm::uvec4 impostor_params;  // x directions, y yaw variants, z flat billboards
+    glm::vec4 impostor_dirs[kMaxImpostorDirections + 1];  // then the sun's bake direction
+    glm::uvec4 impostor_params;  // x directions, y yaw variants, z flat billboards, w first sun layer
     glm::vec4 cloud;             // x leaf cloud radius
+    glm::mat4 shadow_vp[kMaxShadowCascades];
+    glm::vec4 shadow_cascade[kMaxShadowCascades];  // x metres a texel
+    glm::vec4 shadow_params;  // x cascades, y filter radius (texels), z 1 / resolution, w ambient occlusion
+    glm::vec4 ground_ao;      // ground occlusion map: xy corner (world x, z), zw size
 };
-static_assert(sizeof(FrameUniforms) == 2 * 64 + 6 * 16 + kMaxSpecies * 16 + 16 + kMaxSpecies * 16 + kMaxImpostorDirections * 16 + 32,
+static_assert(sizeof(FrameUniforms) == 2 * 64 + 6 * 16 + kMaxSpecies * 16 + 16 + kMaxSpecies * 16 + (kMaxImpostorDirections + 1) * 16 + 32 +
+                                           kMaxShadowCascades * 80 + 32,
               "FrameUniforms must match frame.glsl's std140 layout");
 
 // Per quad of every element mesh (shaders/include/bark.glsl): edge identities S, E, N, W
@@ -83,6 +96,7 @@ struct BarkDrawConstants {
 };
 static_assert(sizeof(BarkDrawConstants) == SYLVA_PUSH_BARK_SIZE);
 static_assert(SYLVA_PUSH_BARK_OFFSET + SYLVA_PUSH_BARK_SIZE <= SYLVA_PUSH_BAKE_OFFSET);
+static_assert(SYLVA_PUSH_BAKE_OFFSET + SYLVA_PUSH_BAKE_SIZE <= SYLVA_PUSH_SHADOW_OFFSET);
 // The tone map pass (its own pipeline layout).
 struct ToneConstants {
     float exposure;

@@ -4,6 +4,7 @@
 #include <cstddef>
 
 #include "forest_pass.h"
+#include "ground_occlusion_pass.h"
 #include "impostor_bake_pass.h"
 #include "shaders.h"
 #include "tone_map_pass.h"
@@ -48,7 +49,47 @@ Pipelines::Pipelines(const vk::Context& ctx, const vk::PipelineCache* cache, vk:
         d.depth_test = false;
         tone_ = vk::create_graphics_pipeline(ctx, cache, d);
     }
+    // Shadow casters: depth only, both faces (element tubes are open where they join),
+    // slope-biased so a surface does not shadow itself.
+    shadow_pass_ = passes.request(ShadowPass::attachments(), "shadow");
+    auto shadow_pipeline = [&](const char* name, vk::ShaderCode vs, vk::ShaderCode fs, Vertices kind, bool biased) {
+        vk::GraphicsPipelineDesc d;
+        d.name = name;
+        d.vertex = vs;
+        d.fragment = fs;
+        vertex_layout(d, kind);
+        d.cull = VK_CULL_MODE_NONE;
+        d.colour_attachments = 0;
+        if (biased) {
+            d.depth_bias_constant = 4.0f;
+            d.depth_bias_slope = 2.0f;
+        }
+        d.layout = layout;
+        d.pass = shadow_pass_;
+        return vk::create_graphics_pipeline(ctx, cache, d);
+    };
+    shadow_branch_ = shadow_pipeline("shadow branches", SYLVA_CODE(kBranchShadowVert), {}, Vertices::Element, true);
+    shadow_.branch = shadow_branch_.get();
+    {
+        ground_occlusion_pass_ = passes.request(GroundOcclusionPass::attachments(), "ground occlusion");
+        vk::GraphicsPipelineDesc d;
+        d.name = "ground occlusion";
+        d.vertex = SYLVA_CODE(kGroundOcclusionVert);
+        d.fragment = SYLVA_CODE(kGroundOcclusionFrag);
+        d.layout = layout;
+        d.pass = ground_occlusion_pass_;
+        d.depth_write = false;
+        d.depth_test = false;
+        d.multiply_blend = true;
+        ground_occlusion_ = vk::create_graphics_pipeline(ctx, cache, d);
+    }
     if (!foliage) return;
+    // Impostors write their depth in the fragment stage (no rasterizer bias: the shader
+    // pushes it back itself).
+    shadow_impostor_ = shadow_pipeline("shadow impostors", SYLVA_CODE(kImpostorShadowVert), SYLVA_CODE(kImpostorShadowFrag), Vertices::None, false);
+    shadow_leaves_ = shadow_pipeline("shadow leaves", SYLVA_CODE(kLeavesShadowVert), SYLVA_CODE(kLeavesShadowFrag), Vertices::Leaf, true);
+    shadow_.impostor = shadow_impostor_.get();
+    shadow_.leaves = shadow_leaves_.get();
     bake_pass_ = passes.request(ImpostorBakePass::attachments(), "impostor bake");
     vk::GraphicsPipelineDesc d;
     d.name = "impostor bake";

@@ -2,11 +2,13 @@
 // The renderer's graphics pipelines: per render-target configuration the forest pass's
 // render pass and its pipelines (sky, ground, branches plain and tessellated, leaves as
 // geometry and as impostors), made on first use of the configuration; and the impostor
-// bake pass with its pipeline; the tone map pass with its pipeline. All through the
+// bake pass with its pipeline; the shadow pass (branches, impostors, leaves) and the ground
+// occlusion pass with theirs; the tone map pass with its pipeline. All through the
 // persisted pipeline cache.
 #include <map>
 
 #include "gpu_types.h"
+#include "shadow_pass.h"
 #include "sylva/vk/pipeline.h"
 #include "sylva/vk/render_pass.h"
 
@@ -28,6 +30,10 @@ public:
     VkPipeline bake() const { return bake_.get(); }
     VkRenderPass tone_pass() const { return tone_pass_; }
     VkPipeline tone() const { return tone_.get(); }
+    VkRenderPass shadow_pass() const { return shadow_pass_; }
+    const ShadowPipelines& shadow() const { return shadow_; }
+    VkRenderPass ground_occlusion_pass() const { return ground_occlusion_pass_; }
+    VkPipeline ground_occlusion() const { return ground_occlusion_.get(); }
 
 private:
     const vk::Context& ctx_;
@@ -40,6 +46,11 @@ private:
     vk::Unique<VkPipeline> bake_;
     VkRenderPass tone_pass_ = VK_NULL_HANDLE;
     vk::Unique<VkPipeline> tone_;
+    VkRenderPass shadow_pass_ = VK_NULL_HANDLE;
+    vk::Unique<VkPipeline> shadow_branch_, shadow_impostor_, shadow_leaves_;
+    ShadowPipelines shadow_;
+    VkRenderPass ground_occlusion_pass_ = VK_NULL_HANDLE;
+    vk::Unique<VkPipeline> ground_occlusion_;
 };
 
 }  // namespace sylva::render

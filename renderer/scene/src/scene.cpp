@@ -157,6 +157,12 @@ SceneSpec parse_scene_json(const json& input) {
     s.lod.coarse_px = lod.contains("coarse_px") ? lod["coarse_px"].get<float>() : -1.0f;
     s.lod.cull_px = lod.contains("cull_px") ? lod["cull_px"].get<float>() : -1.0f;
     s.lod.frustum_cull = lod["frustum_cull"].get<bool>();
+    const auto& sh = j["quality"]["shadows"];
+    s.shadows.enabled = sh["enabled"].get<bool>();
+    if (sh.contains("cascades")) s.shadows.cascades = sh["cascades"].get<int>();
+    if (sh.contains("resolution")) s.shadows.resolution = sh["resolution"].get<int>();
+    if (sh.contains("softness")) s.shadows.softness = sh["softness"].get<float>();
+    s.ambient_occlusion = j["quality"]["ambient_occlusion"].get<bool>();
 
     const auto& bk = j["bark"];
     if (bk.contains("exemplar")) s.bark.exemplar = bk["exemplar"].get<std::string>();

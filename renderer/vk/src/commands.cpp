@@ -38,8 +38,8 @@ void CommandList::bind_vertex_buffer(VkBuffer buffer) {
 
 void CommandList::bind_index_buffer(VkBuffer buffer) { vkCmdBindIndexBuffer(cmd_, buffer, 0, VK_INDEX_TYPE_UINT32); }
 
-void CommandList::draw(std::uint32_t vertices, std::uint32_t instances) {
-    vkCmdDraw(cmd_, vertices, instances, 0, 0);
+void CommandList::draw(std::uint32_t vertices, std::uint32_t instances, std::uint32_t first_instance) {
+    vkCmdDraw(cmd_, vertices, instances, 0, first_instance);
     ++draws_;
 }
 

@@ -63,14 +63,17 @@ Unique<VkPipeline> create_graphics_pipeline(const Context& ctx, const PipelineCa
         st.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
         st.pName = "main";
     }
-    stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
-    stages[0].module = vm.get();
-    stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
-    stages[1].module = fm.get();
-    stages[2].stage = VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT;
-    stages[2].module = cm.get();
-    stages[3].stage = VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT;
-    stages[3].module = em.get();
+    std::uint32_t stage_count = 0;
+    auto add_stage = [&](VkShaderStageFlagBits stage, VkShaderModule m) {
+        stages[stage_count].stage = stage;
+        stages[stage_count++].module = m;
+    };
+    add_stage(VK_SHADER_STAGE_VERTEX_BIT, vm.get());
+    if (fm.get()) add_stage(VK_SHADER_STAGE_FRAGMENT_BIT, fm.get());
+    if (tessellated) {
+        add_stage(VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT, cm.get());
+        add_stage(VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, em.get());
+    }
     const VkVertexInputBindingDescription binding{0, d.vertex_stride, VK_VERTEX_INPUT_RATE_VERTEX};
     VkPipelineVertexInputStateCreateInfo vi{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
     if (d.vertex_stride) {
@@ -91,6 +94,11 @@ Unique<VkPipeline> create_graphics_pipeline(const Context& ctx, const PipelineCa
     rs.cullMode = d.cull;
     rs.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
     rs.lineWidth = 1.0f;
+    if (d.depth_bias_constant != 0.0f || d.depth_bias_slope != 0.0f) {
+        rs.depthBiasEnable = VK_TRUE;
+        rs.depthBiasConstantFactor = d.depth_bias_constant;
+        rs.depthBiasSlopeFactor = d.depth_bias_slope;
+    }
     VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
     ms.rasterizationSamples = static_cast<VkSampleCountFlagBits>(d.samples);
     VkPipelineDepthStencilStateCreateInfo ds{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
@@ -100,7 +108,15 @@ Unique<VkPipeline> create_graphics_pipeline(const Context& ctx, const PipelineCa
     // Identical states (independentBlend is optional); single-channel targets ignore the
     // extra components.
     std::vector<VkPipelineColorBlendAttachmentState> blend(d.colour_attachments);
-    for (auto& b : blend) b.colorWriteMask = 0xf;
+    for (auto& b : blend) {
+        b.colorWriteMask = 0xf;
+        if (d.multiply_blend) {
+            b.blendEnable = VK_TRUE;
+            b.srcColorBlendFactor = b.srcAlphaBlendFactor = VK_BLEND_FACTOR_DST_COLOR;
+            b.dstColorBlendFactor = b.dstAlphaBlendFactor = VK_BLEND_FACTOR_ZERO;
+            b.colorBlendOp = b.alphaBlendOp = VK_BLEND_OP_ADD;
+        }
+    }
     VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
     cb.attachmentCount = d.colour_attachments;
     cb.pAttachments = blend.data();
@@ -109,7 +125,7 @@ Unique<VkPipeline> create_graphics_pipeline(const Context& ctx, const PipelineCa
     dy.dynamicStateCount = 2;
     dy.pDynamicStates = dyn;
     VkGraphicsPipelineCreateInfo gi{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
-    gi.stageCount = tessellated ? 4u : 2u;
+    gi.stageCount = stage_count;
     gi.pStages = stages;
     gi.pTessellationState = tessellated ? &ts : nullptr;
     gi.pVertexInputState = &vi;

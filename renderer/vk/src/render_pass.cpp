@@ -53,6 +53,7 @@ Unique<VkRenderPass> create_render_pass(const Context& ctx, const RenderPassDesc
     VkAttachmentReference depth_ref{VK_ATTACHMENT_UNUSED, VK_IMAGE_LAYOUT_UNDEFINED};
     VkAttachmentReference resolve_ref{VK_ATTACHMENT_UNUSED, VK_IMAGE_LAYOUT_UNDEFINED};
     bool has_depth = false, has_resolve = false;
+    bool depth_read_after = false;  // a depth attachment someone reads after the pass (a shadow map)
     // External → pass: wait for the image's previous users (and, for depth, the last
     // pass's depth writes) before writing the attachments. Pass → external: the
     // attachments' writes before their next users.
@@ -76,6 +77,7 @@ Unique<VkRenderPass> create_render_pass(const Context& ctx, const RenderPassDesc
                 has_depth = true;
                 before_stages |= VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
                 before_access |= VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
+                depth_read_after = a.after != Use::None;
                 break;
             case AttachmentRole::Resolve:
                 resolve_ref = ref;
@@ -100,7 +102,8 @@ Unique<VkRenderPass> create_render_pass(const Context& ctx, const RenderPassDesc
     in.srcSubpass = VK_SUBPASS_EXTERNAL;
     in.dstSubpass = 0;
     in.srcStageMask = before_stages ? before_stages : VkPipelineStageFlags(VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT);
-    in.dstStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT;
+    in.dstStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT |
+                      VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
     in.srcAccessMask = before_access;
     in.dstAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
     if (after_stages) {
@@ -110,6 +113,10 @@ Unique<VkRenderPass> create_render_pass(const Context& ctx, const RenderPassDesc
         out.srcStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
         out.dstStageMask = after_stages;
         out.srcAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
+        if (depth_read_after) {
+            out.srcStageMask |= VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
+            out.srcAccessMask |= VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
+        }
         out.dstAccessMask = after_access;
     }
     VkRenderPassCreateInfo ri{VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO};

@@ -13,6 +13,8 @@ VkSampler SamplerCache::request(const SamplerDesc& d, const char* name) {
     si.maxLod = d.mipmapped ? VK_LOD_CLAMP_NONE : 0.0f;
     si.anisotropyEnable = d.max_anisotropy > 1.0f ? VK_TRUE : VK_FALSE;
     si.maxAnisotropy = d.max_anisotropy > 1.0f ? d.max_anisotropy : 1.0f;
+    si.compareEnable = d.compare ? VK_TRUE : VK_FALSE;
+    si.compareOp = VK_COMPARE_OP_LESS_OR_EQUAL;
     VkSampler sampler;
     check(vkCreateSampler(ctx_.device(), &si, nullptr, &sampler), "vkCreateSampler");
     ctx_.set_name(VK_OBJECT_TYPE_SAMPLER, sampler, name);

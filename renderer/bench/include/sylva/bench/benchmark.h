@@ -39,11 +39,13 @@ inline constexpr float kOrbitDegreesPerFrame = 0.5f;
 
 // What one variant changes against the default quality.
 struct Variant {
-    std::string name = "default";  // default, fixed_camera, per_element, instanced, no_lod, foliage_geometry
+    std::string name = "default";  // default, fixed_camera, per_element, instanced, no_lod, foliage_geometry, no_shadows, no_ambient_occlusion
     scene::Batching batching = scene::Batching::Instanced;
     scene::FoliageMode foliage = scene::FoliageMode::Impostor;
     bool no_lod = false;  // every element tessellated at the device's maximum level
     bool fixed_camera = false;  // the first view for the whole row (default: the orbit)
+    bool no_shadows = false;    // quality.shadows.enabled false
+    bool no_ambient_occlusion = false;  // quality.ambient_occlusion false
 };
 
 struct Options {
@@ -56,7 +58,7 @@ struct Options {
     // fields above or the variant.
     nlohmann::json quality = nlohmann::json::object();
     bool fixed_camera = true;  // also run the fixed_camera variant (reported beside the default)
-    bool ablations = false;    // also run per_element, instanced, no_lod, foliage_geometry
+    bool ablations = false;    // also run per_element, instanced, no_lod, foliage_geometry, no_shadows, no_ambient_occlusion
     // no_lod rows (and the SSIM check against them) only up to this many trees; on
     // lavapipe a no-LOD frame of a big forest takes minutes. 0: the device's default
     // (10 on CPU devices, 1000 on GPUs).
@@ -79,6 +81,8 @@ struct Row {
     // CPU ms per frame (means): pose (with the LOD split), upload, record, submit + wait.
     double pose_ms = 0.0, upload_ms = 0.0, record_ms = 0.0, wait_ms = 0.0;
     double device_ms = -1.0, bake_device_ms = -1.0;  // timestamp queries; −1 unsupported
+    double shadow_device_ms = -1.0;                  // of device_ms: the shadow and ground occlusion passes
+    std::uint64_t shadow_casters = 0;                // element instances drawn into the cascades (last frame)
     double readback_ms = 0.0, encode_ms = 0.0;       // once per row, apart from the loop (PNG)
     double ssim = -1.0;  // against the no-LOD frame of the same forest; −1 not measured
     std::uint32_t impostor_bakes = 0;  // timed frames that baked the impostors (a new view or light)

@@ -23,6 +23,7 @@ struct DeviceCaps {
     bool anisotropy = false;
     float max_anisotropy = 1.0f;
     std::uint64_t heap_bytes = 0;  // largest device-local heap
+    std::uint32_t max_image_side = 0;  // maxImageDimension2D (0: unknown)
 };
 
 // Element level of detail and culling of a frame (FrameParams::lod; model::LodView).

@@ -6,6 +6,7 @@
 #include <glm/glm.hpp>
 
 #include "sylva/frame/device_caps.h"
+#include "sylva/frame/shadow.h"
 #include "sylva/model/frame_instances.h"
 #include "sylva/model/tessellation.h"
 #include "sylva/scene/forest_builder.h"
@@ -23,6 +24,8 @@ inline constexpr std::size_t kMaxInstancesPerFrame = (128u << 20) / sizeof(model
 inline constexpr std::size_t kMaxJointsPerFrame = (128u << 20) / sizeof(model::JointPose);
 // Leaf clouds likewise: 32-byte records, 4 194 304 a frame.
 inline constexpr std::size_t kMaxCloudsPerFrame = (128u << 20) / sizeof(model::FoliageData);
+// Shadow casters likewise: 4-byte indices, 33 554 432 a frame over all cascades.
+inline constexpr std::size_t kMaxCastersPerFrame = (128u << 20) / sizeof(std::uint32_t);
 // Impostor textures: 16 to 1024 texels a side.
 inline constexpr std::uint32_t kMinImpostorSize = 16, kMaxImpostorSize = 1024;
 
@@ -68,6 +71,10 @@ struct FrameParams {
     bool linear = true;
     // Multiplies the linear colour before the tone curve (scene image.exposure).
     float exposure = 1.0f;
+    // Sun shadows (the shadow pass; see shadow.h) and occlusion of the sky light (crown
+    // interiors, trunk bases, the ground under crowns).
+    ShadowSettings shadows;
+    bool ambient_occlusion = true;
     // The depth and tree-id outputs (EXR, tests; 1 sample only). Without them a frame
     // writes one colour target instead of three.
     bool aux = true;

@@ -37,6 +37,10 @@ struct FrameStats {
     double wait_ms = 0.0;       // submit and fence wait (CPU wall)
     double device_ms = -1.0;    // the frame's commands on the device (timestamp queries); −1 unsupported
     double bake_device_ms = -1.0;  // of which the impostor bake
+    double shadow_device_ms = -1.0;  // of which the shadow and ground occlusion passes
+    std::uint32_t shadow_cascades = 0;        // drawn this frame (0: no shadows)
+    std::uint64_t shadow_casters = 0;         // element instances drawn into them, over all cascades
+    std::uint64_t shadow_cloud_casters = 0;   // leaf clouds likewise
     double readback_ms = 0.0;
     std::uint64_t foliage_clouds = 0;     // leaf clouds drawn
     std::uint64_t foliage_triangles = 0;  // of the clouds in the frame (impostors: 2 a cloud)

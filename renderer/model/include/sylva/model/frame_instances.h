@@ -51,6 +51,16 @@ struct FoliageData {
 static_assert(sizeof(FoliageData) == 32);
 inline constexpr std::uint32_t kFoliageYawVariants = 4;
 
+// One tree as the lighting sees it, 32 bytes, std430 (shaders/include/instance.glsl,
+// TreeData): its crown as a sphere around its leaf clouds (posed: it sways with them) and
+// its trunk base. Shaders use it for crown-shaped foliage normals and for occlusion: the
+// inside of a crown and the bottom of a trunk are darker.
+struct TreeData {
+    glm::vec4 crown{0.0f};  // world centre (xyz), radius in metres (w): the clouds' bounding sphere about their mean
+    glm::vec4 base{0.0f};   // world position of the trunk base (xyz), trunk radius in metres (w)
+};
+static_assert(sizeof(TreeData) == 32);
+
 struct ElementRange {
     std::uint32_t first = 0;
     std::uint32_t count = 0;
@@ -92,6 +102,8 @@ public:
     // its element's joint, the cloud's centre pushed out along the anchor normal by half
     // its radius (clouds hang on the branch, not around its core).
     const std::vector<FoliageData>& foliage() const { return foliage_; }
+    // Per tree (indexed by tree index, i.e. InstanceData::tree() − 1), posed.
+    const std::vector<TreeData>& tree_data() const { return tree_data_; }
     // Level of detail and culling, per instance per frame (see LodView). Reorders each
     // element's run of records into [near | far | coarse | culled]: near instances (any
     // part nearer than lod_distance: the tessellation pipeline), far ones (the plain
@@ -125,6 +137,7 @@ private:
     std::vector<JointPose> palette_;
     std::vector<ElementRange> ranges_;
     std::vector<FoliageData> foliage_;
+    std::vector<TreeData> tree_data_;
     std::vector<std::uint32_t> tree_cursor_;  // tree × element: next record
     std::vector<std::uint32_t> joint_base_, cloud_base_;  // per tree: first joint, first cloud
     std::vector<PoseScratch> scratch_threads_;

@@ -29,6 +29,7 @@ struct StartupStats {
 class ForestRenderer final : public Renderer {
 public:
     // Uploads the element meshes, creates and warms every pipeline. Throws VulkanError.
+    // `elements` must outlive the renderer (the shadow pass sizes its casters by them).
     // `bark` (may be null: plain species colours; else it must outlive the renderer) is
     // uploaded as one texture array of Wang tiles with mipmaps per configuration; every
     // species' exemplar must be in it. `foliage` (may be null: no leaves drawn; else it

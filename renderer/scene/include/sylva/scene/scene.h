@@ -90,6 +90,13 @@ struct SceneSpec {
         float cull_px = -1.0f;
         bool frustum_cull = true;
     } lod;
+    struct Shadows {  // 0 / negative: the device's default
+        bool enabled = true;
+        int cascades = 0;
+        int resolution = 0;
+        float softness = -1.0f;
+    } shadows;
+    bool ambient_occlusion = true;
 
     struct Bark {                // empty / 0: each species' own exemplar, the default tiles
         std::string exemplar;    // a loaded exemplar's name (assets/bark/NAME.*) for every species

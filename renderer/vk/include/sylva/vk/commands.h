@@ -39,7 +39,7 @@ public:
                         const void* data);
     void bind_vertex_buffer(VkBuffer buffer);
     void bind_index_buffer(VkBuffer buffer);
-    void draw(std::uint32_t vertices, std::uint32_t instances);
+    void draw(std::uint32_t vertices, std::uint32_t instances, std::uint32_t first_instance = 0);
     void draw_indexed(std::uint32_t indices, std::uint32_t instances, std::uint32_t first_index, std::int32_t vertex_offset,
                       std::uint32_t first_instance);
     std::uint32_t draw_calls() const { return draws_; }

@@ -25,7 +25,7 @@ struct ShaderCode {
 
 struct GraphicsPipelineDesc {
     const char* name = "pipeline";
-    ShaderCode vertex, fragment;
+    ShaderCode vertex, fragment;  // fragment may be empty: a depth-only pipeline
     ShaderCode tess_control, tess_evaluation;  // both or neither; patches of 4 control points
     // One interleaved vertex buffer at binding 0 (stride 0: no vertex input).
     std::uint32_t vertex_stride = 0;
@@ -35,7 +35,10 @@ struct GraphicsPipelineDesc {
     // Depth test always; with writes LESS, without (a background drawn last) LESS_OR_EQUAL.
     bool depth_write = true;
     bool depth_test = true;  // off: a pass without a depth attachment
+    // Depth bias (shadow casters): constant in depth units, slope-scaled; 0 and 0: none.
+    float depth_bias_constant = 0.0f, depth_bias_slope = 0.0f;
     std::uint32_t colour_attachments = 1;  // colour writes of all four channels, no blending
+    bool multiply_blend = false;           // instead: the target times the fragment's colour
     VkPipelineLayout layout = VK_NULL_HANDLE;
     VkRenderPass pass = VK_NULL_HANDLE;
 };

@@ -1,0 +1,192 @@
+// Shadow cascades and casters (see shadow.h).
+#include "sylva/frame/shadow.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+namespace sylva::render {
+
+ShadowSettings default_shadows(const DeviceCaps& device) {
+    ShadowSettings s;
+    if (device.is_cpu) {
+        // lavapipe pays for every caster triangle once per cascade: two cascades, casters
+        // coarse below 8 texels (docs/benchmark.md, "Shadows").
+        s.cascades = 2;
+        s.resolution = 2048;
+        s.coarse_texels = 8.0f;
+        s.cull_texels = 1.5f;
+    } else {
+        s.cascades = 4;
+        s.resolution = 4096;
+        s.coarse_texels = 3.0f;
+        s.cull_texels = 0.5f;
+    }
+    return s;
+}
+
+namespace {
+
+// The light's rotation: view space looks along −sun (the way the light travels).
+glm::mat4 light_rotation(const glm::vec3& sun) {
+    const glm::vec3 up = std::abs(sun.y) < 0.99f ? glm::vec3(0.0f, 1.0f, 0.0f) : glm::vec3(0.0f, 0.0f, 1.0f);
+    return glm::lookAt(glm::vec3(0.0f), -sun, up);
+}
+
+float round_up_radius(float r) {
+    // To 1/16 of its power of two: the size stays put while the camera moves a little.
+    const float step = std::exp2(std::floor(std::log2(std::max(r, 1e-3f))) - 4.0f);
+    return std::ceil(r / step) * step;
+}
+
+}  // namespace
+
+ShadowCascades fit_shadow_cascades(const scene::CameraMatrices& cam, const glm::vec3& sun_in, const glm::vec3& lo, const glm::vec3& hi,
+                                   const ShadowSettings& settings) {
+    ShadowCascades out;
+    if (!settings.enabled || glm::length(sun_in) < 1e-6f) return out;
+    const glm::vec3 sun = glm::normalize(sun_in);
+    if (sun.y <= 0.0f || !(hi.x >= lo.x && hi.y >= lo.y && hi.z >= lo.z)) return out;
+    const glm::mat4 inv = glm::inverse(cam.proj * cam.view);
+    auto unproject = [&](float x, float y, float z) {
+        const glm::vec4 p = inv * glm::vec4(x, y, z, 1.0f);
+        return glm::vec3(p) / p.w;
+    };
+    const glm::vec3 forward = -glm::normalize(glm::vec3(cam.view[0][2], cam.view[1][2], cam.view[2][2]));
+    glm::vec3 near_c[4], far_c[4];
+    for (int i = 0; i < 4; ++i) {
+        const float x = (i & 1) ? 1.0f : -1.0f, y = (i & 2) ? 1.0f : -1.0f;
+        near_c[i] = unproject(x, y, 0.0f);
+        far_c[i] = unproject(x, y, 1.0f);
+    }
+    const float n = glm::dot(near_c[0] - cam.position, forward), f = glm::dot(far_c[0] - cam.position, forward);
+    // The forest's extent along the view.
+    float dmin = std::numeric_limits<float>::max(), dmax = std::numeric_limits<float>::lowest();
+    glm::vec3 corners[8];
+    for (int c = 0; c < 8; ++c) {
+        corners[c] = glm::vec3((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z);
+        const float d = glm::dot(corners[c] - cam.position, forward);
+        dmin = std::min(dmin, d);
+        dmax = std::max(dmax, d);
+    }
+    dmin = std::max(dmin, std::max(n, 0.05f));
+    dmax = std::min(dmax, f);
+    if (dmax <= dmin) return out;
+    const std::uint32_t count = std::clamp<std::uint32_t>(settings.cascades, 1, kMaxShadowCascades);
+    const glm::vec3 scene_centre = 0.5f * (lo + hi);
+    const float scene_radius = 0.5f * glm::length(hi - lo);
+    const glm::mat4 rot = light_rotation(sun);
+    const float res = static_cast<float>(std::clamp(settings.resolution, kMinShadowResolution, kMaxShadowResolution));
+    auto corner_at = [&](int i, float d) { return near_c[i] + (far_c[i] - near_c[i]) * ((d - n) / (f - n)); };
+    float split_near = dmin;
+    out.count = count;
+    for (std::uint32_t k = 0; k < count; ++k) {
+        const float t = float(k + 1) / float(count);
+        const float uniform = dmin + (dmax - dmin) * t;
+        const float logarithmic = dmin * std::pow(dmax / dmin, t);
+        const float split_far = k + 1 == count ? dmax : uniform + (logarithmic - uniform) * kCascadeSplitBlend;
+        glm::vec3 pts[8];
+        glm::vec3 centre(0.0f);
+        for (int i = 0; i < 4; ++i) {
+            pts[i] = corner_at(i, split_near);
+            pts[4 + i] = corner_at(i, split_far);
+        }
+        for (const auto& p : pts) centre += p * 0.125f;
+        float radius = 0.0f;
+        for (const auto& p : pts) radius = std::max(radius, glm::length(p - centre));
+        if (scene_radius < radius) {
+            centre = scene_centre;
+            radius = scene_radius;
+        }
+        radius = round_up_radius(std::max(radius, 0.5f));
+        const float texel = 2.0f * radius / res;
+        // Snap the centre to the texel grid of the light's view.
+        glm::vec3 cl = glm::vec3(rot * glm::vec4(centre, 1.0f));
+        cl.x = std::round(cl.x / texel) * texel;
+        cl.y = std::round(cl.y / texel) * texel;
+        centre = glm::vec3(glm::inverse(rot) * glm::vec4(cl, 1.0f));
+        // Depth: from the forest's farthest point toward the sun to the farthest away.
+        float s_min = -radius, s_max = radius;
+        for (const auto& c : corners) {
+            const float s = glm::dot(c - centre, -sun);
+            s_min = std::min(s_min, s);
+            s_max = std::max(s_max, s);
+        }
+        const float margin = 0.01f * (s_max - s_min) + 0.1f;
+        const glm::mat4 view = glm::lookAt(centre, centre - sun, std::abs(sun.y) < 0.99f ? glm::vec3(0, 1, 0) : glm::vec3(0, 0, 1));
+        const glm::mat4 proj = glm::orthoRH_ZO(-radius, radius, -radius, radius, s_min - margin, s_max + margin);
+        ShadowCascade& c = out.cascade[k];
+        c.view_proj = proj * view;
+        c.centre = centre;
+        c.radius = radius;
+        c.texel_m = texel;
+        c.near_m = split_near;
+        c.far_m = split_far;
+        split_near = split_far;
+    }
+    return out;
+}
+
+void ShadowCasters::build(const model::ElementSet& elements, const model::FrameInstances& frame, const ShadowCascades& cascades,
+                          const ShadowSettings& settings, float cloud_radius, bool clouds) {
+    indices_.clear();
+    count_ = cascades.count;
+    element_casters_ = cloud_casters_ = 0;
+    const auto& inst = frame.instances();
+    const auto& ranges = frame.ranges();
+    class_.resize(inst.size());
+    for (std::uint32_t k = 0; k < cascades.count; ++k) {
+        const ShadowCascade& sc = cascades.cascade[k];
+        Cascade& out = cascades_[k];
+        out.full.assign(ranges.size(), model::ElementRange{});
+        out.coarse.assign(ranges.size(), model::ElementRange{});
+        const float inv_r = 1.0f / sc.radius;
+        auto inside = [&](const glm::vec3& p, float r) {
+            const glm::vec4 c = sc.view_proj * glm::vec4(p, 1.0f);
+            const float rn = r * inv_r;
+            return std::abs(c.x) <= 1.0f + rn && std::abs(c.y) <= 1.0f + rn;
+        };
+        for (std::size_t e = 0; e < ranges.size() && e < elements.size(); ++e) {
+            const model::Element& el = elements[e];
+            const glm::vec3 centre = 0.5f * (el.bounds_min + el.bounds_max);
+            const glm::vec3 half = 0.5f * (el.bounds_max - el.bounds_min);
+            const float ring = el.root_face.radius;
+            const auto [first, n] = ranges[e];
+            std::uint32_t full = 0, coarse = 0;
+            for (std::uint32_t r = first; r < first + n; ++r) {
+                const model::InstanceData& d = inst[r];
+                const glm::vec4 c(centre.x, centre.y * d.stretch, centre.z, 1.0f);
+                const glm::vec3 wc(glm::dot(d.rows[0], c), glm::dot(d.rows[1], c), glm::dot(d.rows[2], c));
+                const float scale = glm::length(glm::vec3(d.rows[0].x, d.rows[1].x, d.rows[2].x));
+                const float radius = 1.25f * scale * glm::length(glm::vec3(half.x, half.y * d.stretch, half.z));
+                std::uint8_t cls = 0;  // 0 none, 1 full, 2 coarse
+                if (inside(wc, radius)) {
+                    const float texels = 2.0f * ring * scale / sc.texel_m;
+                    cls = texels < settings.cull_texels ? 0 : texels < settings.coarse_texels ? 2 : 1;
+                }
+                class_[r] = cls;
+                full += cls == 1;
+                coarse += cls == 2;
+            }
+            out.full[e] = {static_cast<std::uint32_t>(indices_.size()), full};
+            for (std::uint32_t r = first; r < first + n; ++r)
+                if (class_[r] == 1) indices_.push_back(r);
+            out.coarse[e] = {static_cast<std::uint32_t>(indices_.size()), coarse};
+            for (std::uint32_t r = first; r < first + n; ++r)
+                if (class_[r] == 2) indices_.push_back(r);
+            element_casters_ += full + coarse;
+        }
+        out.clouds = {static_cast<std::uint32_t>(indices_.size()), 0};
+        if (clouds) {
+            const auto& fol = frame.foliage();
+            for (std::uint32_t c = 0; c < fol.size(); ++c)
+                if (inside(glm::vec3(fol[c].centre_radius), fol[c].centre_radius.w * cloud_radius)) indices_.push_back(c);
+            out.clouds.count = static_cast<std::uint32_t>(indices_.size()) - out.clouds.first;
+            cloud_casters_ += out.clouds.count;
+        }
+    }
+}
+
+}  // namespace sylva::render

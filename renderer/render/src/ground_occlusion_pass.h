@@ -1,0 +1,35 @@
+#pragma once
+// The ground occlusion pass: how much sky the ground sees beside the trees, top-down into
+// a map over the forest (gpu::kGroundOcclusionSize² R16F, cleared to 1), one square a tree
+// multiplied in (shaders/ground_occlusion.frag: darker under a crown, much darker at a
+// trunk base). The forest pass's ground samples it for its sky light. Sampled before (by
+// the last frame's forest pass) and after.
+#include <cstdint>
+
+#include <glm/glm.hpp>
+
+#include "sylva/model/frame_instances.h"
+#include "sylva/vk/commands.h"
+#include "sylva/vk/context.h"
+#include "sylva/vk/render_pass.h"
+#include "sylva/vk/resources.h"
+
+namespace sylva::render {
+
+struct GroundOcclusionMap {
+    vk::Image image;
+    vk::Unique<VkFramebuffer> framebuffer;
+    void create(vk::Context& ctx, VkRenderPass pass);
+};
+
+// The map's rectangle for a frame: the trees' footprint (their crowns' reach) as x, z of a
+// corner and the side twice (xy, zw); zw 0 without trees.
+glm::vec4 ground_occlusion_rect(const model::FrameInstances& frame);
+
+struct GroundOcclusionPass {
+    static vk::RenderPassDesc attachments();
+    static void record(vk::CommandList& cmd, VkRenderPass pass, VkPipeline pipeline, const GroundOcclusionMap& map, VkPipelineLayout layout,
+                       const VkDescriptorSet* sets, std::uint32_t set_count, std::uint32_t trees);
+};
+
+}  // namespace sylva::render
