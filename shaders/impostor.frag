@@ -33,7 +33,7 @@ layout(location = 2) out uint out_id;
 #endif
 
 void main() {
-    vec4 t = texture(impostors, vec3(v_uv, float(v_layer)));
+    vec4 t = textureLod(impostors, vec3(v_uv, float(v_layer)), 0.0);  // one level: no derivatives
     if (t.a > 2.0) discard;  // no leaf there (cleared to 4)
 #ifdef SYLVA_SHADOW
     vec3 world = v_world + v_dir.xyz * (t.a * v_dir.w + 2.0 * frame.shadow_cascade[shadow.cascade].x);

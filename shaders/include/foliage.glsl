@@ -49,7 +49,7 @@ vec3 shade_foliage(vec3 albedo, vec3 p, vec3 leaf_n, vec3 cloud_centre, uint tre
         vec3 nc = p - T.crown.xyz;
         float d = length(nc) / T.crown.w;
         n = normalize(normalize(nc + vec3(0.0, 1e-4, 0.0)) * 0.6 + n * 0.3 + leaf_n * 0.1);
-        if (occlusion_on()) ao = crown_occlusion(p, T.crown, 0.28);
+        if (occlusion_on()) ao = crown_occlusion(p, T.crown, 0.4);
         rim = smoothstep(0.35, 1.0, d);
     }
     vec3 L = frame.sun_dir.xyz;

@@ -13,7 +13,10 @@ using test::RenderTest;
 
 TEST_F(RenderTest, FramesAtTwoTimesDifferInTheCrownNotOnTheGround) {
     const char* scene = R"({"seed": 6, "forest": {"trees": 6}, "wind": {"strength": 12, "gustiness": 0.8},
-                           "image": {"width": 320, "height": 200}, "output": {"frames": 2, "fps": 1}})";
+                           "image": {"width": 320, "height": 200}, "output": {"frames": 2, "fps": 1},
+                           "quality": {"shadows": {"enabled": false}, "ambient_occlusion": false}})";
+    // Without shadows and occlusion (both follow the swaying crowns onto the ground: that is
+    // test_lighting_render's WindMovesTheShadowsAndCalmDoesNot).
     const auto r = test::render_json(scene);
     ASSERT_EQ(r.frames.size(), 2u);
     const auto& a = r.frames[0];

@@ -12,15 +12,16 @@ namespace sylva::render {
 ShadowSettings default_shadows(const DeviceCaps& device) {
     ShadowSettings s;
     if (device.is_cpu) {
-        // lavapipe pays for every caster triangle once per cascade: two cascades, casters
-        // coarse below 8 texels (docs/benchmark.md, "Shadows").
+        // lavapipe pays for every caster triangle and every impostor texel once per
+        // cascade. Measured at 100 trees, 1280×720 (shadow pass device ms): 2 × 2048² 112,
+        // 1 × 2048² 50, 2 × 1024² 44, 1 × 1024² 24 (docs/benchmark.md, "Shadows").
         s.cascades = 2;
-        s.resolution = 2048;
+        s.resolution = 1024;
         s.coarse_texels = 8.0f;
         s.cull_texels = 1.5f;
     } else {
         s.cascades = 4;
-        s.resolution = 4096;
+        s.resolution = 2048;
         s.coarse_texels = 3.0f;
         s.cull_texels = 0.5f;
     }
@@ -43,12 +44,23 @@ float round_up_radius(float r) {
 
 }  // namespace
 
-ShadowCascades fit_shadow_cascades(const scene::CameraMatrices& cam, const glm::vec3& sun_in, const glm::vec3& lo, const glm::vec3& hi,
-                                   const ShadowSettings& settings) {
+ShadowCascades fit_shadow_cascades(const scene::CameraMatrices& cam, const glm::vec3& sun_in, const glm::vec3& casters_lo,
+                                   const glm::vec3& casters_hi, const ShadowSettings& settings) {
     ShadowCascades out;
     if (!settings.enabled || glm::length(sun_in) < 1e-6f) return out;
     const glm::vec3 sun = glm::normalize(sun_in);
-    if (sun.y <= 0.0f || !(hi.x >= lo.x && hi.y >= lo.y && hi.z >= lo.z)) return out;
+    if (sun.y <= 0.0f || !(casters_hi.x >= casters_lo.x && casters_hi.y >= casters_lo.y && casters_hi.z >= casters_lo.z)) return out;
+    // Receivers: the casters' bounds and where their shadows fall on the ground (at most
+    // five times their height away, for a sun near the horizon).
+    glm::vec3 lo = casters_lo, hi = casters_hi;
+    const float height = casters_hi.y - casters_lo.y;
+    for (int c = 0; c < 4; ++c) {
+        const glm::vec3 top((c & 1) ? casters_hi.x : casters_lo.x, casters_hi.y, (c & 2) ? casters_hi.z : casters_lo.z);
+        const float t = std::min(height / sun.y, 5.0f * height);
+        const glm::vec3 g = top - sun * t;
+        lo = glm::min(lo, glm::vec3(g.x, casters_lo.y, g.z));
+        hi = glm::max(hi, glm::vec3(g.x, casters_lo.y, g.z));
+    }
     const glm::mat4 inv = glm::inverse(cam.proj * cam.view);
     auto unproject = [&](float x, float y, float z) {
         const glm::vec4 p = inv * glm::vec4(x, y, z, 1.0f);

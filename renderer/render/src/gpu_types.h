@@ -33,7 +33,7 @@ static_assert(kMaxShadowCascades == render::kMaxShadowCascades);
 inline constexpr VkFormat kShadowFormat = VK_FORMAT_D32_SFLOAT;
 // The ground occlusion map: a top-down R16F (sky visibility, 1 open ground).
 inline constexpr VkFormat kGroundOcclusionFormat = VK_FORMAT_R16_SFLOAT;
-inline constexpr std::uint32_t kGroundOcclusionSize = 1024;
+inline constexpr std::uint32_t kGroundOcclusionSize = 512;
 
 // std140 mirror of shaders/include/frame.glsl.
 struct FrameUniforms {

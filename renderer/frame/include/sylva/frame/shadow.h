@@ -38,7 +38,7 @@ inline constexpr float kCascadeSplitBlend = 0.75f;  // 0 uniform splits, 1 logar
 struct ShadowSettings {
     bool enabled = true;
     std::uint32_t cascades = 2;       // 1 … kMaxShadowCascades
-    std::uint32_t resolution = 2048;  // texels a side of each cascade
+    std::uint32_t resolution = 1024;  // texels a side of each cascade
     float softness = 1.5f;            // filter radius in texels (0: one bilinear comparison)
     float coarse_texels = 8.0f;       // casters thinner than this: the coarse mesh
     float cull_texels = 1.5f;         // thinner than this: no shadow of their own
@@ -60,9 +60,10 @@ struct ShadowCascades {
     std::array<ShadowCascade, kMaxShadowCascades> cascade{};
 };
 
-// `sun_direction` toward the sun (normalised); `lo`, `hi` the world bounds of everything
-// that casts or receives (the forest, ground level included). Count 0 when the sun is at
-// or below the horizon or the forest is not in view.
+// `sun_direction` toward the sun (normalised); `lo`, `hi` the world bounds of the casters
+// (the forest, ground level included); the receivers are those and the ground their
+// shadows fall on. Count 0 when the sun is at or below the horizon or the forest is not in
+// view.
 ShadowCascades fit_shadow_cascades(const scene::CameraMatrices& camera, const glm::vec3& sun_direction, const glm::vec3& lo,
                                    const glm::vec3& hi, const ShadowSettings& settings);
 
