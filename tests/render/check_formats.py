@@ -20,7 +20,7 @@ import sys
 from PIL import Image, ImageChops, ImageStat
 import OpenImageIO as oiio
 
-PSNR_MIN = 32.0  # dB at quality 90; measured 36.4 (JPEG) and 37.2 (WebP) on the grove at 1280×720
+PSNR_MIN = 30.0  # dB at quality 90 on this 320×200 scene; measured 31.96 (JPEG) and 32.48 (WebP) with shadows, 36.4 and 37.2 on the grove at 1280×720 before them
 
 sylva, out = sys.argv[1], sys.argv[2]
 os.makedirs(out, exist_ok=True)

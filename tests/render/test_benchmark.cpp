@@ -43,7 +43,7 @@ TEST_F(RenderTest, BenchmarkReportValidatesAndItsCountsAgree) {
     EXPECT_EQ(json["format"], "sylva-benchmark/1");
     EXPECT_EQ(report.device, test::env().ctx->info().name);
     EXPECT_EQ(report.width, 320u);
-    ASSERT_EQ(report.variants.size(), 6u);  // default (orbit), fixed_camera, four ablations
+    ASSERT_EQ(report.variants.size(), 8u);  // default (orbit), fixed_camera, six ablations
     const std::size_t meshes = test::env().elements.size();
     for (const auto& v : report.variants) {
         SCOPED_TRACE(v.variant.name);
@@ -57,6 +57,9 @@ TEST_F(RenderTest, BenchmarkReportValidatesAndItsCountsAgree) {
             EXPECT_LE(row.coarse + row.culled + row.tessellated, row.instances);
             EXPECT_GE(row.frame_ms_p95, row.frame_ms_p50);
             EXPECT_GT(row.primitives, 0u);
+            // Shadow casters in every variant but no_shadows.
+            if (v.variant.no_shadows) EXPECT_EQ(row.shadow_casters, 0u);
+            else EXPECT_GT(row.shadow_casters, 0u);
             if (v.variant.no_lod) {
                 EXPECT_EQ(row.tessellated, row.instances);  // every element, tessellated
                 EXPECT_EQ(row.coarse + row.culled, 0u);
@@ -80,8 +83,9 @@ TEST_F(RenderTest, BenchmarkReportValidatesAndItsCountsAgree) {
     // Draw calls as recorded in a row's last timed frame. Instancing: bounded by the meshes
     // (sky, ground, leaves, one a mesh and level), whatever the count; per element: one a
     // drawn instance plus the same three. The orbit's frames also bake the impostors, one
-    // draw a layer (9 directions × the yaw variants); a fixed camera's timed frames never do.
-    const std::uint64_t bake_draws = 9u * model::kFoliageYawVariants;
+    // draw a layer (9 directions and the sun's × the yaw variants); a fixed camera's timed
+    // frames never do. The shadow and ground occlusion passes' draws are counted apart.
+    const std::uint64_t bake_draws = (9u + 1u) * model::kFoliageYawVariants;  // and the sun's 4 for the shadow pass
     for (const auto& row : variant(report, "instanced").rows) EXPECT_LE(row.draw_calls, 3 + 3 * meshes + bake_draws) << row.trees;
     for (const auto& row : variant(report, "fixed_camera").rows) EXPECT_LE(row.draw_calls, 3 + 3 * meshes) << row.trees;
     const auto& a = variant(report, "instanced").rows;

@@ -90,12 +90,13 @@ TEST_F(RenderTest, ImpostorsMatchTheLeafCloudGeometry) {
     const auto again = render_frame(scene_with("impostor"));
     const auto billboard = render_frame(scene_with("billboard"));
     ASSERT_GT(geometry.stats.foliage_clouds, 20u);
-    // A new view direction bakes all 36 layers; the same view again reuses them.
-    EXPECT_EQ(impostor.stats.impostor_layers, 36u);
+    // A new view direction bakes all 36 layers (and the sun's 4 for the shadow pass); the
+    // same view again reuses them.
+    EXPECT_EQ(impostor.stats.impostor_layers, 40u);
     EXPECT_EQ(again.stats.impostor_layers, 0u);
     EXPECT_TRUE(impostor.image().rgba_half == again.image().rgba_half);
-    // All clouds in one draw (plus, when baking, the 36 bake draws of one cloud each).
-    EXPECT_EQ(impostor.stats.draw_calls, geometry.stats.draw_calls + 36);
+    // All clouds in one draw (plus, when baking, the 40 bake draws of one cloud each).
+    EXPECT_EQ(impostor.stats.draw_calls, geometry.stats.draw_calls + 40);
     EXPECT_EQ(again.stats.draw_calls, geometry.stats.draw_calls);
     EXPECT_EQ(impostor.stats.foliage_triangles, 2 * impostor.stats.foliage_clouds);
     const Comparison ci = compare(impostor.image(), geometry.image());

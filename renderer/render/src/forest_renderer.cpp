@@ -256,7 +256,7 @@ RenderedImage ForestRenderer::Impl::render(const model::FrameInstances& fi, cons
 
     t0 = Clock::now();
     double record_ms = 0.0;
-    std::uint32_t draws = 0;
+    std::uint32_t draws = 0, shadow_draws = 0;
     ctx.submit_and_wait([&](vk::CommandList& cmd) {
         const auto record_start = Clock::now();
         statistics.reset(cmd);
@@ -264,14 +264,16 @@ RenderedImage ForestRenderer::Impl::render(const model::FrameInstances& fi, cons
         timestamps.write(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, 0);
         if (bake) ImpostorBakePass::record(cmd, pipelines.bake_pass(), foliage, bake_layers, pipelines.bake(), in.layout, sets, in.set_count);
         timestamps.write(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, 1);
+        const std::uint32_t before_shadow = cmd.draw_calls();
         if (cascades.count)
             ShadowPass::record(cmd, pipelines.shadow_pass(), pipelines.shadow(), shadow_map, meshes, foliage, shadow_in);
         if (ground_occlusion)
             GroundOcclusionPass::record(cmd, pipelines.ground_occlusion_pass(), pipelines.ground_occlusion(), ground_ao, in.layout, sets,
                                         in.set_count, static_cast<std::uint32_t>(fi.tree_data().size()));
         timestamps.write(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, 2);
+        shadow_draws = cmd.draw_calls() - before_shadow;
         ForestPass::record(cmd, pipes, targets, meshes, foliage, in);
-        draws = cmd.draw_calls();  // the bake's, shadow and ground occlusion passes' and forest's draws
+        draws = cmd.draw_calls() - shadow_draws;  // the forest's (and bake's) draws: the method's count
         // Without a readback (a benchmark's steady state) the 8-bit frame is still made: it
         // is part of what a frame costs.
         if (!p.readback || p.colour8) ToneMapPass::record(cmd, pipelines.tone_pass(), pipelines.tone(), layouts.tone_pipeline.get(), targets, p.exposure);
@@ -282,6 +284,7 @@ RenderedImage ForestRenderer::Impl::render(const model::FrameInstances& fi, cons
     stats.gpu_ms = ms_since(t0);
     stats.record_ms = record_ms;
     stats.draw_calls = draws;
+    stats.shadow_draw_calls = shadow_draws;
     stats.wait_ms = stats.gpu_ms - record_ms;
     stats.device_ms = stats.bake_device_ms = stats.shadow_device_ms = -1.0;
     double ms[vk::TimestampQueries::kMaxCount];

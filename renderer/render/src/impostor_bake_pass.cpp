@@ -21,7 +21,7 @@ void ImpostorBakePass::record(vk::CommandList& cmd, VkRenderPass pass, const Fol
         cmd.begin_render_pass(pass, f.impostor_framebuffers[l].get(), f.impostor_size, f.impostor_size, clears, 2);
         cmd.bind_pipeline(pipeline);
         cmd.bind_sets(layout, sets, set_count);
-        cmd.push_constants(layout, VK_SHADER_STAGE_VERTEX_BIT, SYLVA_PUSH_BAKE_OFFSET, SYLVA_PUSH_BAKE_SIZE, &l);
+        cmd.push_constants(layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, SYLVA_PUSH_BAKE_OFFSET, SYLVA_PUSH_BAKE_SIZE, &l);
         cmd.bind_vertex_buffer(f.vertices.get());
         cmd.bind_index_buffer(f.indices.get());
         cmd.draw_indexed(f.index_count, 1, 0, 0, 0);

@@ -32,9 +32,11 @@ Layouts::Layouts(const vk::Context& ctx) {
         ctx, {frame.get(), bark.get(), foliage.get()},
         {{VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT | VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, SYLVA_PUSH_TESSELLATION_OFFSET,
           SYLVA_PUSH_TESSELLATION_SIZE},
-         {VK_SHADER_STAGE_FRAGMENT_BIT, SYLVA_PUSH_BARK_OFFSET, SYLVA_PUSH_BARK_SIZE},
-         {VK_SHADER_STAGE_VERTEX_BIT, SYLVA_PUSH_BAKE_OFFSET, SYLVA_PUSH_BAKE_SIZE},
-         {VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, SYLVA_PUSH_SHADOW_OFFSET, SYLVA_PUSH_SHADOW_SIZE}},
+         // One range a stage: the fragment stage's reaches from the bark draw to the shadow
+         // cascade, the vertex stage's from the bake layer to it; so a push of the bake
+         // layer (bytes both ranges hold) names both stages.
+         {VK_SHADER_STAGE_FRAGMENT_BIT, SYLVA_PUSH_BARK_OFFSET, SYLVA_PUSH_SHADOW_OFFSET + SYLVA_PUSH_SHADOW_SIZE - SYLVA_PUSH_BARK_OFFSET},
+         {VK_SHADER_STAGE_VERTEX_BIT, SYLVA_PUSH_BAKE_OFFSET, SYLVA_PUSH_SHADOW_OFFSET + SYLVA_PUSH_SHADOW_SIZE - SYLVA_PUSH_BAKE_OFFSET}},
         "forest pipeline layout");
     tone = vk::create_set_layout(
         ctx, {{SYLVA_BINDING_TONE_INPUT, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT}}, "tone map: input");

@@ -39,6 +39,7 @@ struct FrameStats {
     double bake_device_ms = -1.0;  // of which the impostor bake
     double shadow_device_ms = -1.0;  // of which the shadow and ground occlusion passes
     std::uint32_t shadow_cascades = 0;        // drawn this frame (0: no shadows)
+    std::uint32_t shadow_draw_calls = 0;      // of the shadow and ground occlusion passes (not in draw_calls)
     std::uint64_t shadow_casters = 0;         // element instances drawn into them, over all cascades
     std::uint64_t shadow_cloud_casters = 0;   // leaf clouds likewise
     double readback_ms = 0.0;
