@@ -38,7 +38,12 @@ CostEstimate estimate_cost(const model::ElementSet& elements, const model::Frame
     const bool linear = p.readback && p.linear;
     c.target_bytes = px * (s * (8 + 4) + (s > 1 ? 8 : 0) + (p.aux ? 8 : 0) + 4 + 4 + (linear ? 8 : 0) + (p.aux ? 8 : 0));
     c.frame_bytes = frame.instances().size() * sizeof(model::InstanceData) + frame.palette().size() * sizeof(model::JointPose) +
-                    frame.foliage().size() * sizeof(model::FoliageData);
+                    frame.foliage().size() * sizeof(model::FoliageData) + frame.tree_data().size() * sizeof(model::TreeData);
+    // Shadows: one D32 layer a cascade, the caster lists (at most every record and cloud in
+    // every cascade); the ground occlusion map (R16F).
+    const std::uint64_t cascades = p.shadows.enabled ? p.shadows.cascades : 0u;
+    c.target_bytes += cascades * std::uint64_t(p.shadows.resolution) * p.shadows.resolution * 4 + 512u * 512u * 2u;
+    c.frame_bytes += cascades * (frame.instances().size() + frame.foliage().size()) * sizeof(std::uint32_t);
     const auto& far = frame.far_ranges();
     const auto& coarse = frame.coarse_ranges();
     const auto& near = frame.near_ranges();
@@ -52,7 +57,17 @@ CostEstimate estimate_cost(const model::ElementSet& elements, const model::Frame
     }
     if (p.foliage != scene::FoliageMode::None)
         c.primitives += frame.foliage().size() * (p.foliage == scene::FoliageMode::Geometry ? leaf_triangles : 2u);
-    c.pixels = px * s;
+    // The shadow pass draws the casters again, once a cascade (untessellated, some coarse:
+    // the view's count is an upper bound), and fills every cascade's texels.
+    std::uint64_t casters = 0;
+    for (std::size_t e = 0; e < elements.size() && e < far.size(); ++e) {
+        const auto& el = elements[e];
+        casters += (far[e].count + near[e].count) * el.mesh.quads.size() * 2 + coarse[e].count * (el.coarse_triangles.size() / 3);
+    }
+    if (p.foliage != scene::FoliageMode::None)
+        casters += frame.foliage().size() * (p.foliage == scene::FoliageMode::Geometry ? leaf_triangles : 2u);
+    c.primitives += cascades * casters;
+    c.pixels = px * s + cascades * std::uint64_t(p.shadows.resolution) * p.shadows.resolution;
     c.geometry_ms = double(frames) * double(c.primitives) / rates.primitives_per_ms;
     c.fill_ms = double(frames) * double(c.pixels) / rates.pixels_per_ms;
     c.cpu_ms = double(frames) * (double(frame.instances().size()) * rates.pose_ms_per_element + double(px) * rates.encode_ms_per_pixel);

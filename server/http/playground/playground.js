@@ -93,6 +93,9 @@
     const tess = num('tess');
     if (tess !== undefined) scene.quality.tessellation = { max_level: tess };
     scene.quality.foliage = $('foliage').value;
+    scene.quality.shadows = { enabled: $('shadows').checked };
+    setIf(scene.quality.shadows, 'softness', num('shadow-softness'));
+    scene.quality.ambient_occlusion = $('occlusion').checked;
 
     const format = $('format').value;
     scene.output.format = format;
@@ -197,7 +200,8 @@
     '/seed': 'seed', '/time': 'time', '/forest/trees': 'trees', '/forest/spacing': 'spacing',
     '/wind/strength': 'wind-strength', '/wind/gustiness': 'wind-gust', '/camera/fov_deg': 'fov',
     '/camera/position': 'orbit-height', '/image/width': 'width', '/image/height': 'height', '/image/msaa': 'msaa',
-    '/quality/tessellation/max_level': 'tess', '/quality/foliage': 'foliage', '/output/format': 'format', '/output/quality': 'quality',
+    '/quality/tessellation/max_level': 'tess', '/quality/foliage': 'foliage',
+    '/quality/shadows/enabled': 'shadows', '/quality/shadows/softness': 'shadow-softness', '/quality/ambient_occlusion': 'occlusion', '/output/format': 'format', '/output/quality': 'quality',
     '/output/frames': 'frames', '/output/fps': 'fps',
   };
 
