@@ -156,6 +156,7 @@ TEST_F(RenderTest, CostEstimateGrowsWithTheScene) {
     const auto big = test::render_json(R"({"forest": {"trees": 20}, "image": {"width": 160, "height": 90}})");
     EXPECT_GT(big.cost.primitives, small.cost.primitives);
     EXPECT_GT(big.cost.frame_bytes, 5 * small.cost.frame_bytes);
-    EXPECT_EQ(small.cost.pixels, 160u * 90u);
+    // The frame's pixels and every shadow cascade's texels (the device default: 2 × 1024²).
+    EXPECT_EQ(small.cost.pixels, 160u * 90u + 2u * 1024u * 1024u);
     EXPECT_GT(small.cost.work_ms(), 0.0);
 }
