@@ -17,6 +17,7 @@ add_executable(sylva_unit_tests
   test_frame.cpp
   test_render_service.cpp
   test_forest_cache.cpp
+  test_shadow.cpp
 )
 target_link_libraries(sylva_unit_tests PRIVATE sylva::model sylva::scene sylva::frame sylva::api sylva::texture sylva_elementgen
   assimp::assimp nlohmann_json::nlohmann_json GTest::gtest_main)

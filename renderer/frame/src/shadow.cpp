@@ -36,6 +36,36 @@ glm::mat4 light_rotation(const glm::vec3& sun) {
     return glm::lookAt(glm::vec3(0.0f), -sun, up);
 }
 
+// The bounding sphere (about the points' mean) of the part of box [lo, hi] between the
+// planes at depths d0 and d1 along `forward` from `eye`: the box's corners in that slab and
+// where its edges cross the slab's two planes are the vertices of that convex part, so a
+// sphere holding them holds it. Radius 0 when the slab misses the box.
+void slab_sphere(const glm::vec3& lo, const glm::vec3& hi, const glm::vec3& eye, const glm::vec3& forward, float d0, float d1,
+                 glm::vec3& centre, float& radius) {
+    glm::vec3 corner[8], pts[8 + 24];
+    float depth[8];
+    int n = 0;
+    for (int c = 0; c < 8; ++c) {
+        corner[c] = glm::vec3((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z);
+        depth[c] = glm::dot(corner[c] - eye, forward);
+        if (depth[c] >= d0 && depth[c] <= d1) pts[n++] = corner[c];
+    }
+    for (int a = 0; a < 8; ++a)
+        for (int bit = 1; bit < 8; bit <<= 1) {
+            const int b = a | bit;
+            if (b == a) continue;
+            for (const float d : {d0, d1}) {
+                const float da = depth[a], db = depth[b];
+                if ((da - d) * (db - d) < 0.0f) pts[n++] = corner[a] + (corner[b] - corner[a]) * ((d - da) / (db - da));
+            }
+        }
+    centre = glm::vec3(0.0f);
+    radius = 0.0f;
+    if (n == 0) return;
+    for (int i = 0; i < n; ++i) centre += pts[i] / float(n);
+    for (int i = 0; i < n; ++i) radius = std::max(radius, glm::length(pts[i] - centre));
+}
+
 float round_up_radius(float r) {
     // To 1/16 of its power of two: the size stays put while the camera moves a little.
     const float step = std::exp2(std::floor(std::log2(std::max(r, 1e-3f))) - 4.0f);
@@ -87,12 +117,14 @@ ShadowCascades fit_shadow_cascades(const scene::CameraMatrices& cam, const glm::
     dmax = std::min(dmax, f);
     if (dmax <= dmin) return out;
     const std::uint32_t count = std::clamp<std::uint32_t>(settings.cascades, 1, kMaxShadowCascades);
-    const glm::vec3 scene_centre = 0.5f * (lo + hi);
-    const float scene_radius = 0.5f * glm::length(hi - lo);
     const glm::mat4 rot = light_rotation(sun);
     const float res = static_cast<float>(std::clamp(settings.resolution, kMinShadowResolution, kMaxShadowResolution));
     auto corner_at = [&](int i, float d) { return near_c[i] + (far_c[i] - near_c[i]) * ((d - n) / (f - n)); };
-    float split_near = dmin;
+    // Nested: cascade k covers the view from the forest's near edge to its split, the
+    // smaller of the bounding spheres of that slice of the frustum and of the part of the
+    // bounds between its depths (both hold what of the forest the slice sees); the last
+    // reaches the far edge. A receiver takes the first cascade that holds it.
+    const float split_near = dmin;
     out.count = count;
     for (std::uint32_t k = 0; k < count; ++k) {
         const float t = float(k + 1) / float(count);
@@ -108,9 +140,12 @@ ShadowCascades fit_shadow_cascades(const scene::CameraMatrices& cam, const glm::
         for (const auto& p : pts) centre += p * 0.125f;
         float radius = 0.0f;
         for (const auto& p : pts) radius = std::max(radius, glm::length(p - centre));
-        if (scene_radius < radius) {
-            centre = scene_centre;
-            radius = scene_radius;
+        glm::vec3 slab_centre;
+        float slab_radius;
+        slab_sphere(lo, hi, cam.position, forward, split_near, split_far, slab_centre, slab_radius);
+        if (slab_radius > 0.0f && slab_radius < radius) {
+            centre = slab_centre;
+            radius = slab_radius;
         }
         radius = round_up_radius(std::max(radius, 0.5f));
         const float texel = 2.0f * radius / res;
@@ -136,8 +171,13 @@ ShadowCascades fit_shadow_cascades(const scene::CameraMatrices& cam, const glm::
         c.texel_m = texel;
         c.near_m = split_near;
         c.far_m = split_far;
-        split_near = split_far;
     }
+    // A cascade is worth its casters only when it is sharper than the next by
+    // kMinCascadeGain: one that is not (the forest seen whole, from afar) is dropped.
+    std::uint32_t kept = 0;
+    for (std::uint32_t k = 0; k < out.count; ++k)
+        if (k + 1 == out.count || out.cascade[k].radius * kMinCascadeGain <= out.cascade[k + 1].radius) out.cascade[kept++] = out.cascade[k];
+    out.count = kept;
     return out;
 }
 

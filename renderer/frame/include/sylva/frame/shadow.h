@@ -2,11 +2,13 @@
 // Sun shadows without Vulkan: the settings a frame asks for, the cascades fitted to its
 // view, and the shadow casters of each cascade with their level of detail.
 //
-// Cascades split the part of the view the forest occupies (the view depths of its bounds,
-// clipped to the camera's near and far) at a blend of logarithmic and uniform splits
-// (kCascadeSplitBlend). Each covers the bounding sphere of its slice of the view frustum
-// (or of the whole forest, where that is smaller), so the cascade does not change size as
-// the camera turns; the sphere's radius is rounded up to 1/16 of its power of two and its
+// Cascades nest along the part of the view the forest occupies (the view depths of its
+// bounds, clipped to the camera's near and far): cascade k reaches from its near edge to a
+// split at a blend of logarithmic and uniform splits (kCascadeSplitBlend), the last to its
+// far edge. Each covers the bounding sphere of its part of the view frustum where it meets
+// the forest's bounds (the last: of all of it, or of the whole forest, where that is
+// smaller), so the cascade does not change size as the camera turns; a receiver takes the
+// first cascade that holds it; the sphere's radius is rounded up to 1/16 of its power of two and its
 // centre snapped to the shadow map's texel grid in light space, so a camera moving a little
 // moves neither texel edges nor texel size and still shadows do not shimmer. The depth
 // range of every cascade reaches the forest's bounds on the sun's side: casters between the
@@ -34,10 +36,13 @@ inline constexpr std::uint32_t kMaxShadowCascades = 4;
 inline constexpr std::uint32_t kMinShadowResolution = 256, kMaxShadowResolution = 8192;
 inline constexpr float kMaxShadowSoftness = 8.0f;
 inline constexpr float kCascadeSplitBlend = 0.75f;  // 0 uniform splits, 1 logarithmic
+// A cascade is drawn only when its texels are at least this much smaller than the next
+// one's (else the next alone serves it as well): ShadowSettings::cascades is a maximum.
+inline constexpr float kMinCascadeGain = 1.6f;
 
 struct ShadowSettings {
     bool enabled = true;
-    std::uint32_t cascades = 2;       // 1 … kMaxShadowCascades
+    std::uint32_t cascades = 2;       // at most (1 … kMaxShadowCascades; see kMinCascadeGain)
     std::uint32_t resolution = 1024;  // texels a side of each cascade
     float softness = 1.5f;            // filter radius in texels (0: one bilinear comparison)
     float coarse_texels = 8.0f;       // casters thinner than this: the coarse mesh
