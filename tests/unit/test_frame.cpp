@@ -53,6 +53,29 @@ TEST(FrameParams, ATessellationLevelOverTheDeviceLimitNamesTheField) {
     EXPECT_FLOAT_EQ(p.tess.full_detail_distance, render::default_tessellation(d.caps).full_detail_distance) << "unset fields keep the device default";
 }
 
+TEST(FrameParams, ShadowsTakeTheDeviceDefaultsFieldByFieldAndItsImageLimit) {
+    render::DeviceProfile d{cpu_caps(), {}, 0};
+    d.caps.max_image_side = 4096;
+    const auto def = render::frame_params(d, scene::parse_scene("{}"));
+    EXPECT_TRUE(def.shadows.enabled);
+    EXPECT_EQ(def.shadows.cascades, render::default_shadows(d.caps).cascades);
+    EXPECT_EQ(def.shadows.resolution, 1024u) << "lavapipe's measured default";
+    render::DeviceCaps gpu = d.caps;
+    gpu.is_cpu = false;
+    EXPECT_GT(render::default_shadows(gpu).resolution, def.shadows.resolution);
+    const auto p = render::frame_params(d, scene::parse_scene(R"({"quality": {"shadows": {"cascades": 3}, "ambient_occlusion": false}})"));
+    EXPECT_EQ(p.shadows.cascades, 3u);
+    EXPECT_EQ(p.shadows.resolution, def.shadows.resolution) << "unset fields keep the device default";
+    EXPECT_FALSE(p.ambient_occlusion);
+    try {
+        render::frame_params(d, scene::parse_scene(R"({"quality": {"shadows": {"resolution": 8192}}})"));
+        FAIL() << "a shadow map over the device's image limit accepted";
+    } catch (const scene::SceneError& e) {
+        EXPECT_EQ(e.issues().front().field, "/quality/shadows/resolution");
+        EXPECT_NE(e.issues().front().message.find("at most 4096"), std::string::npos) << e.issues().front().message;
+    }
+}
+
 TEST(FrameParams, BarkIsResolvedAgainstWhatIsLoaded) {
     render::BarkCatalogue cat{{"furrowed", "plated"}, {texture::WangParams{64, 2, 2, 1}, texture::WangParams{128, 3, 2, 1}}};
     render::FrameParams p;

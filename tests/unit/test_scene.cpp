@@ -267,3 +267,25 @@ TEST(Scene, FoliageModeAndBarkChoice) {
     expect_refused(R"({"bark": {"edge_colors": 5}})", "/bark/edge_colors", "");
     expect_refused(R"({"bark": {"exemplar": "plated", "size": 3}})", "/bark/size", "");
 }
+
+TEST(Scene, ShadowsAndOcclusionDefaultOnAndTheirLimitsNameTheField) {
+    const auto d = parse_scene("{}");
+    EXPECT_TRUE(d.shadows.enabled);
+    EXPECT_TRUE(d.ambient_occlusion);
+    EXPECT_EQ(d.shadows.cascades, 0);      // the device's
+    EXPECT_EQ(d.shadows.resolution, 0);
+    EXPECT_LT(d.shadows.softness, 0.0f);
+    const auto s = parse_scene(R"({"quality": {"shadows": {"enabled": false, "cascades": 3, "resolution": 2048, "softness": 0},
+                                               "ambient_occlusion": false}})");
+    EXPECT_FALSE(s.shadows.enabled);
+    EXPECT_EQ(s.shadows.cascades, 3);
+    EXPECT_EQ(s.shadows.resolution, 2048);
+    EXPECT_EQ(s.shadows.softness, 0.0f);
+    EXPECT_FALSE(s.ambient_occlusion);
+    EXPECT_NE(s.canonical, d.canonical);
+    expect_refused(R"({"quality": {"shadows": {"cascades": 5}}})", "/quality/shadows/cascades", "[1, 4]");
+    expect_refused(R"({"quality": {"shadows": {"resolution": 100}}})", "/quality/shadows/resolution", "[256, 8192]");
+    expect_refused(R"({"quality": {"shadows": {"softness": 9}}})", "/quality/shadows/softness", "[0, 8]");
+    expect_refused(R"({"quality": {"shadows": {"blur": 1}}})", "/quality/shadows/blur", "");
+    expect_refused(R"({"quality": {"ambient_occlusion": 1}})", "/quality/ambient_occlusion", "");
+}
