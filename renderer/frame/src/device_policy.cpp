@@ -1,8 +1,9 @@
-// Device policy: the default tessellation and element level of detail of a device, from
+// Device policy: the default tessellation, element level of detail and shadows of a device, from
 // its caps alone (see device_caps.h).
 #include <algorithm>
 
 #include "sylva/frame/device_caps.h"
+#include "sylva/frame/shadow.h"
 
 namespace sylva::render {
 
@@ -22,6 +23,25 @@ model::TessellationParams default_tessellation(const DeviceCaps& device) {
     t.max_level = std::min(t.max_level, static_cast<float>(device.max_tessellation_level));
     if (!device.tessellation) t.max_level = 1.0f;
     return t;
+}
+
+ShadowSettings default_shadows(const DeviceCaps& device) {
+    ShadowSettings s;
+    if (device.is_cpu) {
+        // lavapipe pays for every caster triangle and every impostor texel once per
+        // cascade. Measured at 100 trees, 1280×720 (shadow pass device ms): 2 × 2048² 112,
+        // 1 × 2048² 50, 2 × 1024² 44, 1 × 1024² 24 (docs/benchmark.md, "Shadows").
+        s.cascades = 2;
+        s.resolution = 1024;
+        s.coarse_texels = 8.0f;
+        s.cull_texels = 1.5f;
+    } else {
+        s.cascades = 4;
+        s.resolution = 2048;
+        s.coarse_texels = 3.0f;
+        s.cull_texels = 0.5f;
+    }
+    return s;
 }
 
 LodPolicy default_lod(const DeviceCaps& device) {

@@ -29,6 +29,12 @@ void check_frame_limits(const model::FrameInstances& frame, const FrameParams& p
     if (p.width == 0 || p.height == 0 || p.width > kMaxImageSide || p.height > kMaxImageSide)
         throw std::invalid_argument("image size must be 1 to " + std::to_string(kMaxImageSide) + " pixels a side");
     if (p.msaa != 1 && p.msaa != 4) throw std::invalid_argument("msaa must be 1 or 4");
+    const ShadowSettings& s = p.shadows;
+    if (s.enabled && (s.cascades < 1 || s.cascades > kMaxShadowCascades || s.resolution < kMinShadowResolution ||
+                      s.resolution > kMaxShadowResolution || !(s.softness >= 0.0f && s.softness <= kMaxShadowSoftness)))
+        throw std::invalid_argument("shadows: 1 to " + std::to_string(kMaxShadowCascades) + " cascades of " +
+                                    std::to_string(kMinShadowResolution) + " to " + std::to_string(kMaxShadowResolution) +
+                                    " texels, softness 0 to 8");
     if (p.bark_config < 0 || std::size_t(p.bark_config) >= bark_configs)
         throw std::invalid_argument("bark configuration " + std::to_string(p.bark_config) + " is not loaded");
     const auto& inst = frame.instances();

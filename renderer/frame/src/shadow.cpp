@@ -9,25 +9,6 @@
 
 namespace sylva::render {
 
-ShadowSettings default_shadows(const DeviceCaps& device) {
-    ShadowSettings s;
-    if (device.is_cpu) {
-        // lavapipe pays for every caster triangle and every impostor texel once per
-        // cascade. Measured at 100 trees, 1280×720 (shadow pass device ms): 2 × 2048² 112,
-        // 1 × 2048² 50, 2 × 1024² 44, 1 × 1024² 24 (docs/benchmark.md, "Shadows").
-        s.cascades = 2;
-        s.resolution = 1024;
-        s.coarse_texels = 8.0f;
-        s.cull_texels = 1.5f;
-    } else {
-        s.cascades = 4;
-        s.resolution = 2048;
-        s.coarse_texels = 3.0f;
-        s.cull_texels = 0.5f;
-    }
-    return s;
-}
-
 namespace {
 
 // The light's rotation: view space looks along −sun (the way the light travels).
@@ -202,17 +183,11 @@ void ShadowCasters::build(const model::ElementSet& elements, const model::FrameI
         };
         for (std::size_t e = 0; e < ranges.size() && e < elements.size(); ++e) {
             const model::Element& el = elements[e];
-            const glm::vec3 centre = 0.5f * (el.bounds_min + el.bounds_max);
-            const glm::vec3 half = 0.5f * (el.bounds_max - el.bounds_min);
             const float ring = el.root_face.radius;
             const auto [first, n] = ranges[e];
             std::uint32_t full = 0, coarse = 0;
             for (std::uint32_t r = first; r < first + n; ++r) {
-                const model::InstanceData& d = inst[r];
-                const glm::vec4 c(centre.x, centre.y * d.stretch, centre.z, 1.0f);
-                const glm::vec3 wc(glm::dot(d.rows[0], c), glm::dot(d.rows[1], c), glm::dot(d.rows[2], c));
-                const float scale = glm::length(glm::vec3(d.rows[0].x, d.rows[1].x, d.rows[2].x));
-                const float radius = 1.25f * scale * glm::length(glm::vec3(half.x, half.y * d.stretch, half.z));
+                const auto [wc, radius, scale] = model::instance_sphere(el, inst[r]);
                 std::uint8_t cls = 0;  // 0 none, 1 full, 2 coarse
                 if (inside(wc, radius)) {
                     const float texels = 2.0f * ring * scale / sc.texel_m;

@@ -261,18 +261,11 @@ void FrameInstances::cull(const ElementSet& elements, const LodView& view) {
     const bool sized = view.focal_px > 0.0f;
     for (std::size_t e = 0; e < ranges_.size(); ++e) {
         const Element& el = elements[e];
-        const glm::vec3 centre = 0.5f * (el.bounds_min + el.bounds_max);
-        const glm::vec3 half = 0.5f * (el.bounds_max - el.bounds_min);
         const float ring = el.root_face.radius;
         const auto [first, count] = ranges_[e];
         std::uint32_t n[4] = {0, 0, 0, 0};
         for (std::uint32_t r = first; r < first + count; ++r) {
-            const InstanceData& d = instances_[r];
-            const glm::vec4 c(centre.x, centre.y * d.stretch, centre.z, 1.0f);
-            const glm::vec3 wc(glm::dot(d.rows[0], c), glm::dot(d.rows[1], c), glm::dot(d.rows[2], c));
-            const float scale = glm::length(glm::vec3(d.rows[0].x, d.rows[1].x, d.rows[2].x));
-            // The bounds are of the rest pose; wind bends an element a little past them.
-            const float radius = 1.25f * scale * glm::length(glm::vec3(half.x, half.y * d.stretch, half.z));
+            const auto [wc, radius, scale] = instance_sphere(el, instances_[r]);
             const float distance = glm::length(wc - view.camera);
             std::uint8_t k = Far;
             if (view.frustum) {
@@ -305,6 +298,17 @@ void FrameInstances::cull(const ElementSet& elements, const LodView& view) {
     instances_.swap(scratch_);
     record_owner_.swap(scratch_owner_);
     for (std::uint32_t r = 0; r < record_owner_.size(); ++r) record_index_[record_owner_[r]] = r;
+}
+
+InstanceSphere instance_sphere(const Element& e, const InstanceData& d) {
+    const glm::vec3 centre = 0.5f * (e.bounds_min + e.bounds_max);
+    const glm::vec3 half = 0.5f * (e.bounds_max - e.bounds_min);
+    const glm::vec4 c(centre.x, centre.y * d.stretch, centre.z, 1.0f);
+    InstanceSphere s;
+    s.centre = glm::vec3(glm::dot(d.rows[0], c), glm::dot(d.rows[1], c), glm::dot(d.rows[2], c));
+    s.scale = glm::length(glm::vec3(d.rows[0].x, d.rows[1].x, d.rows[2].x));
+    s.radius = 1.25f * s.scale * glm::length(glm::vec3(half.x, half.y * d.stretch, half.z));
+    return s;
 }
 
 glm::vec3 skinned_position(const Element& e, const InstanceData& d, const JointPose* palette, std::uint32_t v) {

@@ -172,10 +172,6 @@ RenderedImage ForestRenderer::Impl::render(const model::FrameInstances& fi, cons
     const bool impostors = leaves && p.foliage != scene::FoliageMode::Geometry;
     // Shadows: cascades fitted to the view of the forest (ground level included), casters
     // chosen per cascade.
-    if (p.shadows.enabled && (p.shadows.cascades < 1 || p.shadows.cascades > kMaxShadowCascades ||
-                              p.shadows.resolution < kMinShadowResolution || p.shadows.resolution > kMaxShadowResolution ||
-                              !(p.shadows.softness >= 0.0f && p.shadows.softness <= kMaxShadowSoftness)))
-        throw std::invalid_argument("shadows: 1 to 4 cascades of 256 to 8192 texels, softness 0 to 8");
     glm::vec3 lo = fi.bounds_min(), hi = fi.bounds_max();
     lo.y = std::min(lo.y, 0.0f);
     cascades = fit_shadow_cascades(p.camera, p.light.sun_direction, lo, hi, p.shadows);

@@ -101,10 +101,6 @@ BakeKey FrameResources::write_uniforms(const FrameParams& p, const UniformInputs
     BakeKey key;
     std::memset(&key, 0, sizeof key);
     for (std::size_t i = 0; i <= gpu::kMaxImpostorDirections; ++i) key.dirs[i] = u.impostor_dirs[i];
-    key.sun_dir = u.sun_dir;
-    key.sun_colour = u.sun_colour;
-    key.sky_colour = u.sky_colour;
-    key.ground = u.ground;
     key.params = glm::uvec4(u.impostor_params.x, u.impostor_params.y, in.impostor_size, in.impostor_layers);
     std::memcpy(uniforms_.mapped(), &u, sizeof u);
     return key;

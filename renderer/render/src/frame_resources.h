@@ -16,11 +16,11 @@
 
 namespace sylva::render {
 
-// What a bake depends on (directions, light, layers): the bake is redone only when the
-// view direction or the light changes (method §6), not for every frame.
+// What a bake depends on (the view's directions, then the sun's; layers): the bake is
+// unlit, so it is redone only when the view direction or the sun's direction changes
+// (method §6), not for every frame nor for the light's colours.
 struct BakeKey {
     glm::vec4 dirs[gpu::kMaxImpostorDirections + 1];
-    glm::vec4 sun_dir, sun_colour, sky_colour, ground;
     glm::uvec4 params;
     bool operator==(const BakeKey& o) const { return std::memcmp(this, &o, sizeof *this) == 0; }
 };

@@ -32,23 +32,29 @@ void vertex_layout(vk::GraphicsPipelineDesc& d, Vertices kind) {
 
 #define SYLVA_CODE(symbol) vk::ShaderCode{symbol, symbol##_size}
 
+// A pass that covers its target without depth (the tone map, the ground occlusion map):
+// no vertex input, no depth test, written or multiplied in.
+vk::Unique<VkPipeline> target_pipeline(const vk::Context& ctx, const vk::PipelineCache* cache, const char* name, vk::ShaderCode vs,
+                                       vk::ShaderCode fs, VkPipelineLayout layout, VkRenderPass pass, bool multiply) {
+    vk::GraphicsPipelineDesc d;
+    d.name = name;
+    d.vertex = vs;
+    d.fragment = fs;
+    d.layout = layout;
+    d.pass = pass;
+    d.depth_write = false;
+    d.depth_test = false;
+    d.multiply_blend = multiply;
+    return vk::create_graphics_pipeline(ctx, cache, d);
+}
+
 }  // namespace
 
 Pipelines::Pipelines(const vk::Context& ctx, const vk::PipelineCache* cache, vk::RenderPassCache& passes, VkPipelineLayout layout,
                      VkPipelineLayout tone_layout, bool tessellation, bool foliage)
     : ctx_(ctx), cache_(cache), passes_(passes), layout_(layout), tessellation_(tessellation), foliage_(foliage) {
     tone_pass_ = passes.request(ToneMapPass::attachments(), "tone map");
-    {
-        vk::GraphicsPipelineDesc d;
-        d.name = "tone map";
-        d.vertex = SYLVA_CODE(kToneVert);
-        d.fragment = SYLVA_CODE(kToneFrag);
-        d.layout = tone_layout;
-        d.pass = tone_pass_;
-        d.depth_write = false;
-        d.depth_test = false;
-        tone_ = vk::create_graphics_pipeline(ctx, cache, d);
-    }
+    tone_ = target_pipeline(ctx, cache, "tone map", SYLVA_CODE(kToneVert), SYLVA_CODE(kToneFrag), tone_layout, tone_pass_, false);
     // Shadow casters: depth only, both faces (element tubes are open where they join),
     // slope-biased so a surface does not shadow itself.
     shadow_pass_ = passes.request(ShadowPass::attachments(), "shadow");
@@ -70,19 +76,9 @@ Pipelines::Pipelines(const vk::Context& ctx, const vk::PipelineCache* cache, vk:
     };
     shadow_branch_ = shadow_pipeline("shadow branches", SYLVA_CODE(kBranchShadowVert), {}, Vertices::Element, true);
     shadow_.branch = shadow_branch_.get();
-    {
-        ground_occlusion_pass_ = passes.request(GroundOcclusionPass::attachments(), "ground occlusion");
-        vk::GraphicsPipelineDesc d;
-        d.name = "ground occlusion";
-        d.vertex = SYLVA_CODE(kGroundOcclusionVert);
-        d.fragment = SYLVA_CODE(kGroundOcclusionFrag);
-        d.layout = layout;
-        d.pass = ground_occlusion_pass_;
-        d.depth_write = false;
-        d.depth_test = false;
-        d.multiply_blend = true;
-        ground_occlusion_ = vk::create_graphics_pipeline(ctx, cache, d);
-    }
+    ground_occlusion_pass_ = passes.request(GroundOcclusionPass::attachments(), "ground occlusion");
+    ground_occlusion_ = target_pipeline(ctx, cache, "ground occlusion", SYLVA_CODE(kGroundOcclusionVert), SYLVA_CODE(kGroundOcclusionFrag),
+                                        layout, ground_occlusion_pass_, true);
     if (!foliage) return;
     // Impostors write their depth in the fragment stage (no rasterizer bias: the shader
     // pushes it back itself).

@@ -61,6 +61,18 @@ struct TreeData {
 };
 static_assert(sizeof(TreeData) == 32);
 
+// An element instance's bounding sphere in the world (its element's rest-pose bounds,
+// stretched and transformed, the radius widened by a quarter: wind bends an element a
+// little past them) and its scale (metres per element unit). What view culling and the
+// shadow casters test.
+struct InstanceSphere {
+    glm::vec3 centre{0.0f};
+    float radius = 0.0f;
+    float scale = 0.0f;
+};
+struct Element;
+InstanceSphere instance_sphere(const Element& element, const InstanceData& record);
+
 struct ElementRange {
     std::uint32_t first = 0;
     std::uint32_t count = 0;
