@@ -1,10 +1,12 @@
 // The service end to end: renders, representations, ETags, metrics, probes.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <regex>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
@@ -181,7 +183,15 @@ TEST(Http, MetricsParseAsPrometheusAndCountersMove) {
     const auto rendered = test::post_scene(c, kScene);
     ASSERT_TRUE(rendered);
     ASSERT_EQ(rendered->status, 200) << rendered->body;
-    const std::string after = scrape();
+    // cpp-httplib runs the logger, which counts the request, after it has written the
+    // response: a scrape right after the response may come first. Scrape until it is
+    // counted (at most 5 s).
+    const std::string series = "sylva_http_requests_total{route=\"POST /v1/render\",status=\"200\"}";
+    std::string after = scrape();
+    for (int i = 0; i < 50 && counter(after, series) < counter(before, series) + 1; ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        after = scrape();
+    }
     std::istringstream lines(after);
     std::string line;
     int samples = 0;
@@ -196,7 +206,6 @@ TEST(Http, MetricsParseAsPrometheusAndCountersMove) {
         ++samples;
     }
     EXPECT_GT(samples, 20);
-    const std::string series = "sylva_http_requests_total{route=\"POST /v1/render\",status=\"200\"}";
     // At least this request (an earlier test's abandoned request may finish meanwhile).
     EXPECT_GE(counter(after, series), counter(before, series) + 1);
     EXPECT_GT(counter(after, "sylva_frame_seconds_count"), counter(before, "sylva_frame_seconds_count"));
