@@ -13,6 +13,9 @@
 #include "test_support.h"
 
 #include <map>
+#include <string>
+#include <utility>
+#include <vector>
 
 using namespace sylva;
 using namespace sylva::texture;
@@ -177,9 +180,105 @@ TEST(WangTiles, InteriorsVaryAndTypesDiffer) {
     EXPECT_THROW(synthesize_wang_tiles(ex, WangParams{32, 1, 2, 1}), std::invalid_argument);
 }
 
+namespace {
+
+float luminance(const glm::vec3& c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
+
+double mean_luminance(const std::vector<glm::vec3>& pixels) {
+    double s = 0;
+    for (const auto& p : pixels) s += luminance(p);
+    return s / double(pixels.size());
+}
+
+double fraction_below(const std::vector<glm::vec3>& pixels, float l) {
+    std::size_t n = 0;
+    for (const auto& p : pixels) n += luminance(p) < l;
+    return double(n) / double(pixels.size());
+}
+
+// Autocorrelation of the luminance at a lag of `k` texels along u (a row) or v (a column),
+// the exemplar wrapping around: near 1 where structure runs that far in that direction.
+double autocorrelation(const Image& im, int k, bool along_v) {
+    const double m = mean_luminance(im.pixels);
+    double num = 0, den = 0;
+    for (int y = 0; y < im.height; ++y)
+        for (int x = 0; x < im.width; ++x) {
+            const double a = luminance(im.at(x, y)) - m;
+            const double b = luminance(im.wrap(along_v ? x : x + k, along_v ? y + k : y)) - m;
+            num += a * b;
+            den += a * a;
+        }
+    return num / den;
+}
+
+// The same for a mask (1 where `mark` holds): of the marked texels, how many are still
+// marked `k` texels on.
+double mask_persistence(const Image& im, int k, bool along_v, const std::function<bool(const glm::vec3&)>& mark) {
+    std::size_t marked = 0, kept = 0;
+    for (int y = 0; y < im.height; ++y)
+        for (int x = 0; x < im.width; ++x)
+            if (mark(im.at(x, y))) {
+                ++marked;
+                kept += mark(im.wrap(along_v ? x : x + k, along_v ? y + k : y));
+            }
+    return marked ? double(kept) / double(marked) : 0.0;
+}
+
+// Mean squared discrete Laplacian of the luminance: the energy of the finest detail.
+double fine_detail(const Image& im) {
+    double s = 0;
+    for (int y = 0; y < im.height; ++y)
+        for (int x = 0; x < im.width; ++x) {
+            const double d = 4.0 * luminance(im.at(x, y)) - luminance(im.wrap(x + 1, y)) - luminance(im.wrap(x - 1, y)) -
+                             luminance(im.wrap(x, y + 1)) - luminance(im.wrap(x, y - 1));
+            s += d * d;
+        }
+    return s / double(im.pixels.size());
+}
+
+// Connected (4-neighbour, wrapping) regions brighter than the median, of at least 3 texels:
+// their count and median area.
+std::pair<int, int> bright_blobs(const Image& im) {
+    std::vector<float> l;
+    for (const auto& p : im.pixels) l.push_back(luminance(p));
+    std::vector<float> sorted = l;
+    std::nth_element(sorted.begin(), sorted.begin() + std::ptrdiff_t(sorted.size() / 2), sorted.end());
+    const float median = sorted[sorted.size() / 2];
+    std::vector<char> seen(l.size(), 0);
+    std::vector<int> areas;
+    const int W = im.width, H = im.height;
+    for (std::size_t i = 0; i < l.size(); ++i) {
+        if (l[i] <= median || seen[i]) continue;
+        std::vector<std::size_t> stack{i};
+        seen[i] = 1;
+        int area = 0;
+        while (!stack.empty()) {
+            const std::size_t j = stack.back();
+            stack.pop_back();
+            ++area;
+            const int x = int(j % std::size_t(W)), y = int(j / std::size_t(W));
+            const int nx[4] = {(x + 1) % W, (x + W - 1) % W, x, x}, ny[4] = {y, y, (y + 1) % H, (y + H - 1) % H};
+            for (int k = 0; k < 4; ++k) {
+                const std::size_t o = std::size_t(ny[k]) * std::size_t(W) + std::size_t(nx[k]);
+                if (l[o] > median && !seen[o]) {
+                    seen[o] = 1;
+                    stack.push_back(o);
+                }
+            }
+        }
+        if (area >= 3) areas.push_back(area);
+    }
+    if (areas.empty()) return {0, 0};
+    std::nth_element(areas.begin(), areas.begin() + std::ptrdiff_t(areas.size() / 2), areas.end());
+    return {int(areas.size()), areas[areas.size() / 2]};
+}
+
+}  // namespace
+
 TEST(BarkExemplars, HaveStructureAlongTheBranch) {
-    // Furrows run along v: texels correlate far more along a column than along a row.
-    for (const char* kind : {"furrowed", "plated"}) {
+    // Furrows, cracks and fissures run along v: texels correlate far more along a column
+    // than along a row.
+    for (const char* kind : {"furrowed", "plated", "fissured"}) {
         const Image ex = make_bark_exemplar(kind, 128, 1);
         double along = 0, across = 0;
         for (int y = 0; y < 127; ++y)
@@ -190,6 +289,143 @@ TEST(BarkExemplars, HaveStructureAlongTheBranch) {
         EXPECT_LT(along, across) << kind;
     }
     EXPECT_THROW(make_bark_exemplar("marble", 64, 1), std::invalid_argument);
+}
+
+TEST(BarkExemplars, EveryKindIsReproducibleInRangeAndMakesWangTiles) {
+    const auto& kinds = bark_exemplar_kinds();
+    EXPECT_EQ(kinds, (std::vector<std::string>{"furrowed", "plated", "birch", "smooth", "scaly", "fissured"}));
+    for (const auto& kind : kinds) {
+        const Image ex = make_bark_exemplar(kind, 128, 1);
+        ASSERT_EQ(ex.width, 128) << kind;
+        ASSERT_EQ(ex.height, 128) << kind;
+        ASSERT_EQ(ex.pixels.size(), std::size_t(128 * 128)) << kind;
+        for (const auto& p : ex.pixels)
+            for (int c = 0; c < 3; ++c) ASSERT_TRUE(p[c] >= 0.0f && p[c] <= 1.0f) << kind << ": " << p[c];
+        EXPECT_TRUE(ex.pixels == make_bark_exemplar(kind, 128, 1).pixels) << kind << ": the same seed, the same bark";
+        EXPECT_TRUE(ex.pixels != make_bark_exemplar(kind, 128, 2).pixels) << kind << ": another seed, other bark";
+        const double m = mean_luminance(ex.pixels);
+        EXPECT_GT(m, 0.1) << kind;
+        EXPECT_LT(m, 0.9) << kind;
+        WangParams p;
+        p.tile_size = 32;
+        const WangTileSet set = synthesize_wang_tiles(ex, p);
+        EXPECT_EQ(set.tiles.size(), std::size_t(3 * 16 * p.variants)) << kind;
+    }
+}
+
+TEST(BarkExemplars, BirchSmoothScalyAndFissuredTileSeamlessly) {
+    // Across the exemplar's wrap-around (last column to first, last row to first) texels
+    // change no more than between neighbours inside it: the exemplar is one period of a
+    // periodic pattern, as quilting's wrapped crops assume. (furrowed and plated are older:
+    // their noise lattices do not all repeat with the exemplar, and they are kept as they are.)
+    for (const char* kind : {"birch", "smooth", "scaly", "fissured"})
+        for (int size : {128, 256}) {
+            const Image ex = make_bark_exemplar(kind, size, 1);
+            const int N = size;
+            double inside_u = 0, inside_v = 0, wrap_u = 0, wrap_v = 0;
+            for (int a = 0; a < N; ++a) {
+                for (int b = 0; b + 1 < N; ++b) {
+                    inside_u += std::abs(luminance(ex.at(b, a)) - luminance(ex.at(b + 1, a)));
+                    inside_v += std::abs(luminance(ex.at(a, b)) - luminance(ex.at(a, b + 1)));
+                }
+                wrap_u += std::abs(luminance(ex.at(N - 1, a)) - luminance(ex.at(0, a)));
+                wrap_v += std::abs(luminance(ex.at(a, N - 1)) - luminance(ex.at(a, 0)));
+            }
+            inside_u /= double(N - 1);
+            inside_v /= double(N - 1);
+            EXPECT_LT(wrap_u, 1.6 * inside_u) << kind << " " << size << ": a seam where u wraps";
+            EXPECT_LT(wrap_v, 1.6 * inside_v) << kind << " " << size << ": a seam where v wraps";
+        }
+}
+
+TEST(BarkExemplars, BirchIsChalkWhiteWithDarkMarksAcrossTheStem) {
+    const Image ex = make_bark_exemplar("birch", 256, 1);
+    EXPECT_GT(mean_luminance(ex.pixels), 0.55) << "chalk-white";
+    const double dark = fraction_below(ex.pixels, 0.15f);
+    EXPECT_GT(dark, 0.03) << "lenticels and black patches";
+    EXPECT_LT(dark, 0.3);
+    // White, slightly warm: the colour is the exemplar's own (the species tints it near-white).
+    double r = 0, b = 0;
+    for (const auto& p : ex.pixels) {
+        r += p.x;
+        b += p.z;
+    }
+    EXPECT_GT(r, b);
+    EXPECT_LT(r, 1.15 * b);
+    // The dark marks run across the stem: a dark texel's neighbour 3 texels along u is
+    // mostly dark too, 3 texels along v mostly not.
+    auto is_dark = [](const glm::vec3& c) { return luminance(c) < 0.15f; };
+    const double along_u = mask_persistence(ex, 3, false, is_dark), along_v = mask_persistence(ex, 3, true, is_dark);
+    EXPECT_GT(along_u, 1.5 * along_v) << "along u " << along_u << ", along v " << along_v;
+    EXPECT_GT(autocorrelation(ex, 4, false), autocorrelation(ex, 4, true));
+    // The synthesized tiles stay birch: bright, with dark marks (contrast that reads from afar).
+    WangParams p;
+    p.tile_size = 64;
+    const WangTileSet set = synthesize_wang_tiles(ex, p);
+    std::vector<glm::vec3> texels;
+    for (const auto& t : set.tiles)
+        if (t.type == model::PolygonType::Plain) texels.insert(texels.end(), t.image.pixels.begin(), t.image.pixels.end());
+    EXPECT_GT(mean_luminance(texels), 0.55);
+    EXPECT_GT(fraction_below(texels, 0.15f), 0.015);
+}
+
+TEST(BarkExemplars, SmoothHasLittleFineDetail) {
+    const Image smooth = make_bark_exemplar("smooth", 256, 1);
+    const double detail = fine_detail(smooth);
+    for (const auto& kind : bark_exemplar_kinds()) {
+        if (kind == "smooth") continue;
+        EXPECT_LT(detail, 0.25 * fine_detail(make_bark_exemplar(kind, 256, 1))) << kind;
+    }
+    // Light grey, fairly uniform: no furrows, no dark texels, small spread.
+    const double m = mean_luminance(smooth.pixels);
+    EXPECT_GT(m, 0.3);
+    EXPECT_LT(m, 0.5);
+    EXPECT_EQ(fraction_below(smooth.pixels, 0.25f), 0.0);
+    double var = 0;
+    for (const auto& p : smooth.pixels) var += (luminance(p) - m) * (luminance(p) - m);
+    EXPECT_LT(std::sqrt(var / double(smooth.pixels.size())), 0.1 * m);
+    // Near neutral (lichen shifts hue a little, never far).
+    float hue = 0.0f;
+    for (const auto& p : smooth.pixels) hue = std::max({hue, std::abs(p.x - p.y) / p.y, std::abs(p.z - p.y) / p.y});
+    EXPECT_LT(hue, 0.15f);
+}
+
+TEST(BarkExemplars, ScalyIsManySmallScales) {
+    // Many small rounded scales: hundreds of separate bright regions of a few texels to
+    // ~15 px across, where furrows and plates make a few large ones.
+    const auto [scales, area] = bright_blobs(make_bark_exemplar("scaly", 256, 1));
+    EXPECT_GT(scales, 150);
+    EXPECT_GT(area, 4);
+    EXPECT_LT(area, 15 * 15);
+    for (const char* kind : {"furrowed", "plated", "fissured"}) EXPECT_LT(bright_blobs(make_bark_exemplar(kind, 256, 1)).first, 100) << kind;
+    // Each scale darker at its lower edge: going down (v) the luminance drops more often
+    // than it rises by a step of 0.02.
+    const Image ex = make_bark_exemplar("scaly", 256, 1);
+    int drops = 0, rises = 0;
+    for (int y = 0; y < 255; ++y)
+        for (int x = 0; x < 256; ++x) {
+            const float d = luminance(ex.at(x, y + 1)) - luminance(ex.at(x, y));
+            drops += d < -0.02f;
+            rises += d > 0.02f;
+        }
+    EXPECT_GT(drops, rises);
+}
+
+TEST(BarkExemplars, FissuredIsAFineShallowNetAlongTheStem) {
+    const Image fissured = make_bark_exemplar("fissured", 256, 1), furrowed = make_bark_exemplar("furrowed", 256, 1);
+    // Structure along the stem: correlation lasts far longer along v than along u.
+    EXPECT_GT(autocorrelation(fissured, 4, true), autocorrelation(fissured, 4, false) + 0.4);
+    // Finer than furrowed: across the stem it decorrelates within a few texels.
+    EXPECT_LT(autocorrelation(fissured, 4, false), autocorrelation(furrowed, 4, false) - 0.3);
+    // Shallower: fewer dark texels, and the darkest tenth not as dark relative to the bark.
+    EXPECT_LT(fraction_below(fissured.pixels, 0.15f), 0.6 * fraction_below(furrowed.pixels, 0.15f));
+    auto darkest_tenth_over_median = [](const Image& im) {
+        std::vector<float> l;
+        for (const auto& p : im.pixels) l.push_back(luminance(p));
+        std::sort(l.begin(), l.end());
+        return l[l.size() / 10] / l[l.size() / 2];
+    };
+    EXPECT_GT(darkest_tenth_over_median(fissured), 1.8f * darkest_tenth_over_median(furrowed));
 }
 
 TEST(WangTiles, SharedEdgesOfGrownTreesGetTheSameColourOnBothSides) {

@@ -1,4 +1,6 @@
-// sylva-barkgen OUT_DIR            writes furrowed.png and plated.png (256², sRGB)
+// sylva-barkgen OUT_DIR            writes every procedural bark exemplar as KIND.png (256², sRGB):
+//                                  furrowed, plated, birch, smooth, scaly and fissured
+//                                  (texture::bark_exemplar_kinds())
 // sylva-barkgen --atlas KIND FILE  writes an atlas of KIND's Wang tiles (rows: type × colours)
 #include <algorithm>
 #include <cmath>
@@ -44,7 +46,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "usage: %s OUT_DIR | --atlas KIND FILE\n", argv[0]);
         return 2;
     }
-    for (const char* kind : {"furrowed", "plated"})
+    for (const std::string& kind : bark_exemplar_kinds())
         if (!write(std::string(argv[1]) + "/" + kind + ".png", make_bark_exemplar(kind, 256, 1))) return 1;
     return 0;
 }

@@ -42,10 +42,24 @@ struct WangTileSet {
 // 2..4, variants 2..4) or an exemplar smaller than a tile.
 WangTileSet synthesize_wang_tiles(const Image& exemplar, const WangParams& params);
 
-// Procedural bark exemplars with real structure: "furrowed" (deep vertical furrows between
-// ridges that split and merge, oak-like) and "plated" (flat plates separated by vertical
-// cracks with fine horizontal fissures, pine-like). Rows run along the branch (v).
+// Procedural bark exemplars with real structure; rows run along the branch (v), row 0 at
+// the top, and every kind tiles seamlessly.
+//   "furrowed"  deep vertical furrows between ridges that split and merge (oak)
+//   "plated"    flat plates separated by vertical cracks with fine horizontal fissures (pine)
+//   "birch"     chalk-white with dark lenticels across the stem, peeling grey bands and black
+//               patches and diamonds (silver birch); carries its own colour, to be tinted
+//               with a near-white one
+//   "smooth"    smooth light grey, softly mottled, faint lichen, rings and vertical flutes
+//               (beech, hornbeam)
+//   "scaly"     small rounded overlapping scales, darker at their free lower edges (spruce)
+//   "fissured"  a fine net of shallow narrow fissures around long diamonds (aspen, lime,
+//               maple)
+// All but "birch" are a neutral grey-brown albedo that a species' bark colour tints.
+// Throws std::invalid_argument for another kind.
 Image make_bark_exemplar(const std::string& kind, int size, std::uint64_t seed);
+
+// The kinds make_bark_exemplar knows, in the order above.
+const std::vector<std::string>& bark_exemplar_kinds();
 
 }  // namespace sylva::texture
 
