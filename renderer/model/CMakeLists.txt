@@ -14,6 +14,7 @@ add_library(sylva_model STATIC
   src/animation.cpp
   src/tessellation.cpp
   src/leaf_cloud.cpp
+  src/tree_measure.cpp
 )
 add_library(sylva::model ALIAS sylva_model)
 target_include_directories(sylva_model PUBLIC include PRIVATE src)

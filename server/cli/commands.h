@@ -20,7 +20,12 @@ struct GrowOptions {
 int cmd_grow(const Assets& assets, const GrowOptions& opt, std::ostream& out);
 int cmd_export(const Assets& assets, const GrowOptions& opt, const std::filesystem::path& file,
                std::ostream& out);
-int cmd_species(const Assets& assets, std::ostream& out);
+struct SpeciesOptions {
+    int measure = 0;        // > 0: grow this many seeds of each and measure them
+    bool json = false;
+    bool markdown = false;  // docs/species.md
+};
+int cmd_species(const Assets& assets, const SpeciesOptions& opt, std::ostream& out);
 
 // Species index by name; throws std::invalid_argument listing the known names.
 int species_index(const Assets& assets, const std::string& name);

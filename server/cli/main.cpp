@@ -37,7 +37,12 @@ int main(int argc, char** argv) {
         app.add_subcommand("export", "grow one tree and write it as glTF binary (.glb)");
     add_tree_options(export_cmd);
     export_cmd->add_option("-o,--output", out_file, "output file")->capture_default_str();
-    CLI::App* species_cmd = app.add_subcommand("species", "list the species");
+    CLI::App* species_cmd = app.add_subcommand("species", "list the species with their reference sizes");
+    sylva::app::SpeciesOptions species_opt;
+    species_cmd->add_option("--measure", species_opt.measure, "grow this many seeds of each species and measure them")
+        ->check(CLI::Range(1, 1000));
+    species_cmd->add_flag("--json", species_opt.json, "print JSON");
+    species_cmd->add_flag("--markdown", species_opt.markdown, "print docs/species.md");
     sylva::app::RenderOptions render;
     CLI::App* render_cmd = app.add_subcommand("render", "render a scene (JSON, schema/scene.schema.json) to PNG or EXR");
     render_cmd->add_option("scene", render.scene, "scene file, or - for standard input")->required();
@@ -106,7 +111,7 @@ int main(int argc, char** argv) {
         const auto assets = sylva::app::load_assets(sylva::app::resolve_assets_dir(assets_flag));
         if (grow_cmd->parsed()) return sylva::app::cmd_grow(assets, grow, std::cout);
         if (export_cmd->parsed()) return sylva::app::cmd_export(assets, grow, out_file, std::cout);
-        if (species_cmd->parsed()) return sylva::app::cmd_species(assets, std::cout);
+        if (species_cmd->parsed()) return sylva::app::cmd_species(assets, species_opt, std::cout);
         if (render_cmd->parsed()) return sylva::app::cmd_render(assets, render, std::cout);
         if (bench_cmd->parsed()) return sylva::app::cmd_bench(assets, bench, std::cout);
         if (serve_cmd->parsed()) {

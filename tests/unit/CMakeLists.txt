@@ -18,6 +18,7 @@ add_executable(sylva_unit_tests
   test_render_service.cpp
   test_forest_cache.cpp
   test_shadow.cpp
+  test_species.cpp
 )
 target_link_libraries(sylva_unit_tests PRIVATE sylva::model sylva::scene sylva::frame sylva::api sylva::texture sylva_elementgen
   assimp::assimp nlohmann_json::nlohmann_json GTest::gtest_main)
@@ -38,6 +39,10 @@ add_test(NAME scene_docs_are_current
   COMMAND ${CMAKE_COMMAND} -DSYLVA=$<TARGET_FILE:sylva> -DDOC=${PROJECT_SOURCE_DIR}/docs/scene.md
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/scene.md -P ${CMAKE_CURRENT_SOURCE_DIR}/check_scene_docs.cmake)
 set_tests_properties(scene_docs_are_current PROPERTIES LABELS fast)
+add_test(NAME species_docs_are_current
+  COMMAND ${CMAKE_COMMAND} -DSYLVA=$<TARGET_FILE:sylva> -DASSETS=${SYLVA_ASSETS_DIR} -DDOC=${PROJECT_SOURCE_DIR}/docs/species.md
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/species.md -P ${CMAKE_CURRENT_SOURCE_DIR}/check_species_docs.cmake)
+set_tests_properties(species_docs_are_current PROPERTIES LABELS fast)
 
 add_executable(sylva_pose_alloc_test test_pose_alloc.cpp test_support.cpp)
 target_link_libraries(sylva_pose_alloc_test PRIVATE sylva::model GTest::gtest_main)

@@ -24,8 +24,8 @@ TEST(Forest, PlantsNonOverlappingTreesInsideTheArea) {
     for (std::size_t i = 0; i < trees.size(); ++i) {
         EXPECT_LE(std::abs(trees[i].position.x), 30.0f);
         EXPECT_LE(std::abs(trees[i].position.z), 20.0f);
-        EXPECT_GE(trees[i].scale, 0.85f);
-        EXPECT_LE(trees[i].scale, 1.15f);
+        EXPECT_GE(trees[i].height_m, 20.0f);
+        EXPECT_LE(trees[i].height_m, 25.0f);
         for (std::size_t j = 0; j < i; ++j)
             EXPECT_GE(glm::length(trees[i].position - trees[j].position), 3.0f) << i << " " << j;
     }
@@ -86,4 +86,44 @@ TEST(Forest, BadSpecsAreRefused) {
     auto none = spec(5);
     none.species.clear();
     EXPECT_THROW(plant_forest(none), ModelError);
+}
+
+TEST(Forest, SuppressedTreesStandUnderTheCanopyAndClustersForm) {
+    auto s = spec(200);
+    s.species = {{0, 1.0f, {20.0f, 30.0f}}};
+    s.suppressed = 0.3f;
+    s.clustering = 0.8f;
+    const auto trees = plant_forest(s);
+    int under = 0;
+    for (std::size_t i = 0; i < trees.size(); ++i) {
+        const auto& t = trees[i];
+        if (t.suppressed) {
+            ++under;
+            EXPECT_LE(t.height_m, 0.65f * 20.0f + 1e-4f);
+            EXPECT_GE(t.height_m, 0.35f * 20.0f - 1e-4f);
+        } else {
+            EXPECT_GE(t.height_m, 20.0f);
+            EXPECT_LE(t.height_m, 30.0f);
+        }
+        for (std::size_t j = 0; j < i; ++j) {
+            const float need = (t.suppressed || trees[j].suppressed) ? 1.5f : 3.0f;
+            EXPECT_GE(glm::length(t.position - trees[j].position), need) << i << " " << j;
+        }
+    }
+    EXPECT_GT(under, 30);
+    EXPECT_LT(under, 120);  // a suppressed candidate fits more often: its share rises above 0.3
+    // Clustered: trees have more neighbours within 2.5 spacings (Ripley's K at that
+    // distance) than in an even planting of the same count.
+    auto neighbours = [](const std::vector<TreePlacement>& v) {
+        int n = 0;
+        for (std::size_t i = 0; i < v.size(); ++i)
+            for (std::size_t j = 0; j < v.size(); ++j)
+                if (i != j && glm::length(v[i].position - v[j].position) < 7.5f) ++n;
+        return static_cast<double>(n) / static_cast<double>(v.size());
+    };
+    auto sparse = spec(60);  // far from full, where clustering can show
+    sparse.clustering = 0.8f;
+    auto even = sparse;
+    even.clustering = 0.0f;
+    EXPECT_GT(neighbours(plant_forest(sparse)), 1.3 * neighbours(plant_forest(even)));
 }

@@ -377,7 +377,12 @@ TEST(ForestCache, ConcurrentGetOrBuildOfRealForestsIsSafeAndEqual) {
     }
     scene::Forest kept = expected[0];
     scene::shrink_to_fit(kept);  // as the cache keeps it
-    const std::size_t one = scene::ForestCache::entry_bytes(key_of(specs[0]), kept);
+    std::size_t one = 0;  // the largest of the four: the cache holds two at most
+    for (const auto& e : expected) {
+        scene::Forest k = e;
+        scene::shrink_to_fit(k);
+        one = std::max(one, scene::ForestCache::entry_bytes(key_of(specs[0]), k));
+    }
     scene::ForestCache cache(2 * one);
     std::atomic<int> wrong{0};
     std::vector<std::thread> threads;

@@ -132,9 +132,17 @@ TEST(Growth, TopologyHashesAreTheSameOnEveryMachine) {
     // arithmetic without contraction, so these hold on any machine. They change only when
     // the shipped element set, a species file or the growth algorithm changes: then
     // `sylva grow --species NAME --seed 1` prints the new value.
-    EXPECT_EQ(grow("oak", 1).topology_hash, 0xaf8972dcd79eff32ull);
-    EXPECT_EQ(grow("spruce", 1).topology_hash, 0xe287c0d824dd2cd8ull);
-    EXPECT_EQ(grow("birch", 1).topology_hash, 0x3b629e942eab0a32ull);
+    EXPECT_EQ(grow("aspen", 1).topology_hash, 0x902ae15d06bc406bull);
+    EXPECT_EQ(grow("beech", 1).topology_hash, 0xe132747bad44ba13ull);
+    EXPECT_EQ(grow("birch", 1).topology_hash, 0x0809069eb3dd8b95ull);
+    EXPECT_EQ(grow("fir", 1).topology_hash, 0xb8037f6d06a6e938ull);
+    EXPECT_EQ(grow("hornbeam", 1).topology_hash, 0xd3e056624baae9a7ull);
+    EXPECT_EQ(grow("larch", 1).topology_hash, 0xa40f770b341ec563ull);
+    EXPECT_EQ(grow("lime", 1).topology_hash, 0x73031bce474e7ee6ull);
+    EXPECT_EQ(grow("maple", 1).topology_hash, 0xc5fe23c60edfab16ull);
+    EXPECT_EQ(grow("oak", 1).topology_hash, 0x3d090104051e4f8eull);
+    EXPECT_EQ(grow("pine", 1).topology_hash, 0x21e24225f12abc08ull);
+    EXPECT_EQ(grow("spruce", 1).topology_hash, 0xecbcee2b11bc4adaull);
 }
 
 TEST(Growth, DifferentSeedsDifferentTrees) {
@@ -180,23 +188,7 @@ TEST(Growth, UnboundedRulesStopAtTheElementLimit) {
     EXPECT_LE(check_joins(tree).worst_position, 1e-5f);
 }
 
-TEST(Growth, SpeciesGrowVisiblyDifferentCrowns) {
-    std::map<std::string, double> ratio;
-    for (const auto& name : default_species().names()) {
-        double sum = 0.0;
-        for (std::uint64_t seed = 1; seed <= 10; ++seed) {
-            const auto st = model::compute_stats(default_elements(), grow(name, seed));
-            EXPECT_GT(st.height_m, 1.0f) << name;
-            sum += st.crown_width_m / st.height_m;
-        }
-        ratio[name] = sum / 10.0;
-    }
-    for (const auto& [a, ra] : ratio)
-        for (const auto& [b, rb] : ratio)
-            if (a < b) {
-                EXPECT_GE(std::max(ra, rb) / std::min(ra, rb), 1.2) << a << " " << ra << " vs " << b << " " << rb;
-            }
-}
+// How species differ from each other: tests/unit/test_species.cpp.
 
 TEST(Growth, FoliageNeverOnTheTrunk) {
     // The trunk is the order-0 chain from the base up; leaves grow on side branches, and

@@ -82,7 +82,7 @@ TEST(RuleSet, ADuplicateKeyOrTextNotUtf8IsAnAssetError) {
 TEST(RuleSet, UnknownElement) {
     auto j = minimal();
     j["rules"]["I"][0]["choices"][0]["element"] = "Z";
-    expect_error(j, {"t.json", "/rules/I/0/choices/0/element", "'Z'", "I, Y, Yl, tip"});
+    expect_error(j, {"t.json", "/rules/I/0/choices/0/element", "'Z'", "I, Is, Y, Yb, Yl, Yw, tip"});
 }
 
 TEST(RuleSet, RulesNeedOneEntryPerLeafFace) {

@@ -44,7 +44,9 @@ TEST(Scene, EmptySceneTakesTheDefaults) {
     EXPECT_EQ(s.image.width, 1280u);
     EXPECT_EQ(s.image.height, 720u);
     EXPECT_EQ(s.image.msaa, 1u);
-    EXPECT_EQ(s.forest.species.size(), 3u);
+    EXPECT_EQ(s.forest.species.size(), 5u);
+    EXPECT_FLOAT_EQ(s.forest.clustering, 0.3f);
+    EXPECT_FLOAT_EQ(s.forest.suppressed, 0.15f);
     EXPECT_TRUE(s.camera.automatic);
     EXPECT_EQ(s.batching, scene::Batching::Instanced);
     EXPECT_EQ(s.format, scene::OutputFormat::Unset);
@@ -220,7 +222,7 @@ TEST(Scene, UnknownSpeciesAndCrowdedAreasNameTheirField) {
         FAIL();
     } catch (const scene::SceneError& e) {
         EXPECT_EQ(e.issues()[0].field, "/forest/species/1/name");
-        EXPECT_NE(e.issues()[0].message.find("unknown species 'palm' (known: birch, oak, spruce)"), std::string::npos);
+        EXPECT_NE(e.issues()[0].message.find("unknown species 'palm' (known: aspen, beech, birch, fir, hornbeam, larch, lime, maple, oak, pine, spruce)"), std::string::npos);
     }
     try {
         scene::build_forest(parse_scene(R"({"forest": {"trees": 500, "spacing": 5, "area": {"width": 20, "depth": 20}}})"), el, sp);
@@ -288,4 +290,18 @@ TEST(Scene, ShadowsAndOcclusionDefaultOnAndTheirLimitsNameTheField) {
     expect_refused(R"({"quality": {"shadows": {"softness": 9}}})", "/quality/shadows/softness", "[0, 8]");
     expect_refused(R"({"quality": {"shadows": {"blur": 1}}})", "/quality/shadows/blur", "");
     expect_refused(R"({"quality": {"ambient_occlusion": 1}})", "/quality/ambient_occlusion", "");
+}
+
+TEST(Scene, DensitySetsTheAreaAndSizesComeByHeightOrAge) {
+    const auto s = parse_scene(R"({"forest": {"trees": 400, "density": 400, "species": [{"name": "beech", "height": [28, 32]}, {"name": "spruce", "age": [60, 80]}]}})");
+    EXPECT_NEAR(s.forest.width_m, 100.0f, 1e-3f);  // 400 trees at 400 per hectare: one hectare
+    EXPECT_NEAR(s.forest.spacing_m, 0.55f * 5.0f, 1e-3f);
+    ASSERT_EQ(s.forest.species.size(), 2u);
+    EXPECT_EQ(s.forest.species[0].size_by, scene::SpeciesShare::SizeBy::Height);
+    EXPECT_EQ(s.forest.species[1].size_by, scene::SpeciesShare::SizeBy::Age);
+    expect_refused(R"({"forest": {"density": 400, "area": {"width": 50, "depth": 50}}})", "/forest/density", "not both");
+    expect_refused(R"({"forest": {"species": [{"name": "oak", "height": [30, 20]}]}})", "/forest/species/0/height", "min <= max");
+    expect_refused(R"({"forest": {"species": [{"name": "oak", "height": [20, 30], "age": [50, 60]}]}})", "/forest/species/0/age", "not both");
+    expect_refused(R"({"forest": {"density": 5}})", "/forest/density", "");
+    expect_refused(R"({"forest": {"suppressed": 0.9}})", "/forest/suppressed", "");
 }

@@ -197,6 +197,43 @@ GeneratedElement make_segment() {
             "stretchable along its axis."};
 }
 
+// "Is": a long stem segment, 8 rows over 8 root radii, tapering only to 0.96: the bole and
+// leader of tall trees, which would otherwise thin out before they reach their height.
+GeneratedElement make_stem() {
+    constexpr float kLength = 8.0f;
+    constexpr float kTopRadius = 0.96f;
+    constexpr int kRows = 8;
+    Builder b("Is");
+    const int j0 = b.joint("j0", -1, glm::mat4(1.0f), 0.0f);
+    const int j1 = b.joint("j1", j0, translate({0, kLength / 3.0f, 0}), 3.0f);
+    const int j2 = b.joint("j2", j1, translate({0, 2.0f * kLength / 3.0f, 0}), 4.0f);
+    std::vector<Ring> rings;
+    for (int r = 0; r <= kRows; ++r) {
+        const float t = static_cast<float>(r) / kRows;
+        // Weights blend linearly between neighbouring joints along the segment.
+        const float u = 3.0f * t;
+        Weights w;
+        if (r == 0) w = {{j0, 1.0f}};
+        else if (r == kRows) w = {{j2, 1.0f}};
+        else if (u < 1.0f) w = {{j0, 1.0f - u}, {j1, u}};
+        else if (u < 2.0f) w = {{j1, 2.0f - u}, {j2, u - 1.0f}};
+        else w = {{j2, 1.0f}};
+        rings.push_back(b.ring(level_frame(t * kLength, 1.0f + (kTopRadius - 1.0f) * t), 0.0f,
+                               static_cast<float>(r), w, r == 0 || r == kRows));
+    }
+    for (int r = 0; r < kRows; ++r)
+        b.band(rings[r], rings[r + 1], [&](std::size_t col) {
+            return ((r == 2 && col == 4) || (r == 5 && col == 1)) ? PolygonType::Hollow : PolygonType::Plain;
+        });
+    b.face(true, rings[0], j0, glm::mat4(1.0f), false);
+    b.face(false, rings[kRows], j2, building(level_frame(kLength, kTopRadius)), false);
+    b.anchor({0.0f, 0.55f * kLength, -0.99f}, {0.0f, 0.3f, -1.0f}, j1, 0.6f);
+    b.anchor({0.0f, 0.85f * kLength, 0.98f}, {0.0f, 0.3f, 1.0f}, j2, 0.6f);
+    return {b.finish(),
+            "Long stem segment: 8 rings of quads over 8 root radii, tapering to 0.96 of the "
+            "root face; stretchable along its axis."};
+}
+
 // "tip": the end piece, a tapered cone closed by three quads around the apex.
 GeneratedElement make_tip() {
     Builder b("tip");
@@ -333,6 +370,7 @@ GeneratedElement make_fork(const ForkParams& p) {
 std::vector<GeneratedElement> make_default_elements() {
     std::vector<GeneratedElement> out;
     out.push_back(make_segment());
+    out.push_back(make_stem());
     out.push_back(make_fork({"Y",
                              "Open fork with a real crotch: a main branch (22°, 0.80) and a "
                              "side branch (48°, 0.62).",
@@ -343,6 +381,16 @@ std::vector<GeneratedElement> make_default_elements() {
                              "thin side branch leaves at 64° (0.45).",
                              {6.0f, 0.90f, 2.4f, 0.10f, false},
                              {64.0f, 0.45f, 1.7f, 0.45f, true}}));
+    out.push_back(make_fork({"Yw",
+                             "Whorl fork of a conifer: the leader goes on straight (2°, 0.975) and a "
+                             "thin branch leaves it level (84°, 0.34).",
+                             {2.0f, 0.975f, 2.2f, 0.05f, false},
+                             {84.0f, 0.34f, 1.6f, 0.50f, true}}));
+    out.push_back(make_fork({"Yb",
+                             "Broad fork of a spreading crown: two near-equal limbs, 30° (0.76) "
+                             "and 42° (0.70).",
+                             {30.0f, 0.76f, 2.5f, 0.32f, false},
+                             {42.0f, 0.70f, 2.4f, 0.34f, true}}));
     out.push_back(make_tip());
     return out;
 }

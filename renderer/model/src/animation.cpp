@@ -38,6 +38,7 @@ RestPose make_rest_pose(const ElementSet& elements, const RuleSet& rules, const 
     pose.joint_base.reserve(tree.instances.size());
     const float bend = glm::radians(rules.rest_bend_deg);
     const float twist = glm::radians(rules.rest_twist_deg);
+    const float droop = glm::radians(rules.droop_deg);
     for (const auto& inst : tree.instances) {
         const Element& e = elements[inst.element];
         pose.joint_base.push_back(static_cast<std::uint32_t>(pose.rotations.size()));
@@ -55,7 +56,20 @@ RestPose make_rest_pose(const ElementSet& elements, const RuleSet& rules, const 
             const glm::vec3 axis(std::cos(azimuth), 0.0f, std::sin(azimuth));  // ⟂ the joint's Y
             const glm::quat b = glm::angleAxis(amount * limit, axis);
             const glm::quat t = glm::angleAxis(spin * twist, glm::vec3(0.0f, 1.0f, 0.0f));
-            pose.rotations.push_back(b * t);
+            glm::quat g(1.0f, 0.0f, 0.0f, 0.0f);
+            if (droop > 0.0f && inst.order > 0) {
+                // Gravity: side branches bend toward the ground, most where they stand level
+                // (the joint's frame at rest, in tree space, tells which way is down).
+                const glm::mat3 frame(inst.topology * j.joint_transform);
+                const glm::vec3 down = glm::normalize(glm::inverse(frame) * glm::vec3(0.0f, -1.0f, 0.0f));
+                const glm::vec3 across(down.x, 0.0f, down.z);  // down, ⟂ the joint's Y
+                const float level = glm::length(across);
+                if (level > 1e-4f) {
+                    const glm::vec3 toward = glm::cross(glm::vec3(0.0f, 1.0f, 0.0f), across / level);
+                    g = glm::angleAxis(std::min(droop, glm::radians(j.max_bend_deg)) * level, toward);
+                }
+            }
+            pose.rotations.push_back(g * b * t);
         }
     }
     return pose;

@@ -2,6 +2,7 @@
 // drawn from the scene seed (see forest.h).
 #include "sylva/model/forest.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <unordered_map>
@@ -28,36 +29,64 @@ std::vector<TreePlacement> plant_forest(const ForestSpec& spec) {
         if (!(s.weight > 0.0f)) bad("species weights must be positive");
         total_weight += s.weight;
     }
-    if (!(spec.scale_min > 0.0f) || spec.scale_min > spec.scale_max) bad("bad scale range");
+    for (const auto& s : spec.species)
+        if (!(s.height_m.min > 0.0f) || s.height_m.min > s.height_m.max) bad("species heights must be a range of positive metres");
+    if (!(spec.clustering >= 0.0f && spec.clustering <= 1.0f)) bad("clustering must be in [0, 1]");
+    if (!(spec.suppressed >= 0.0f && spec.suppressed <= 0.5f)) bad("the suppressed share must be in [0, 0.5]");
 
-    // Random sequential planting on a hashed grid (cell = spacing / sqrt 2, so a cell holds
-    // at most one trunk): uniform over the whole area, never two trunks closer than the
-    // spacing, and it stops as soon as the requested count stands.
+    // Random sequential planting on a hashed grid: never two canopy trunks closer than the
+    // spacing, a suppressed tree no closer than half of it to any trunk. A candidate is drawn
+    // uniformly over the area, or (with probability `clustering`) beside a tree already
+    // standing, one to two spacings away (see below); it stops as soon as the requested count stands.
     const float r = spec.min_spacing_m;
-    const float cell = r / std::sqrt(2.0f);
+    const float cell = 0.5f * r / std::sqrt(2.0f);
     const auto key = [](long x, long z) {
         return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(x)) << 32) |
                static_cast<std::uint32_t>(z);
     };
     std::unordered_map<std::uint64_t, std::uint32_t> grid;
     std::vector<glm::vec2> points;
+    std::vector<bool> under;
     points.reserve(spec.trees);
     Pcg32 rng(derive_seed(spec.seed, 0x706c616e74), 0x706c);  // "plant"
     const std::uint64_t max_attempts = 200ull * spec.trees + 20000ull;
+    // The first trees stand anywhere; once (1 − clustering) of the count stand, the rest are
+    // planted beside them, unless 100 tries in a row found no room there.
+    const auto anywhere = static_cast<std::size_t>(std::max(1.0, std::ceil(static_cast<double>(spec.trees) * (1.0 - spec.clustering))));
+    std::uint64_t misses = 0;
     for (std::uint64_t attempt = 0; attempt < max_attempts && points.size() < spec.trees; ++attempt) {
-        const glm::vec2 p(rng.uniform(-0.5f, 0.5f) * spec.width_m,
-                          rng.uniform(-0.5f, 0.5f) * spec.depth_m);
+        const float kind = rng.uniform01();
+        const bool suppressed = kind < spec.suppressed;
+        glm::vec2 p(rng.uniform(-0.5f, 0.5f) * spec.width_m, rng.uniform(-0.5f, 0.5f) * spec.depth_m);
+        if (points.size() >= anywhere && misses < 100) {
+            // Reuse the two uniform draws as an angle and a distance about a standing tree.
+            const glm::vec2 parent = points[static_cast<std::size_t>(rng.next_u32() % points.size())];
+            const float angle = (p.x / spec.width_m + 0.5f) * 6.283185307179586f;
+            const float dist = r * (1.0f + (p.y / spec.depth_m + 0.5f));
+            p = parent + dist * glm::vec2(std::cos(angle), std::sin(angle));
+            if (std::abs(p.x) > 0.5f * spec.width_m || std::abs(p.y) > 0.5f * spec.depth_m) {
+                ++misses;
+                continue;
+            }
+        }
         const long cx = std::lround(std::floor(p.x / cell));
         const long cz = std::lround(std::floor(p.y / cell));
         bool free = true;
-        for (long dx = -2; dx <= 2 && free; ++dx)
-            for (long dz = -2; dz <= 2 && free; ++dz) {
+        for (long dx = -4; dx <= 4 && free; ++dx)
+            for (long dz = -4; dz <= 4 && free; ++dz) {
                 const auto it = grid.find(key(cx + dx, cz + dz));
-                if (it != grid.end() && glm::length(points[it->second] - p) < r) free = false;
+                if (it == grid.end()) continue;
+                const float need = (suppressed || under[it->second]) ? 0.5f * r : r;
+                if (glm::length(points[it->second] - p) < need) free = false;
             }
-        if (!free) continue;
+        if (!free) {
+            ++misses;
+            continue;
+        }
+        misses = 0;
         grid.emplace(key(cx, cz), static_cast<std::uint32_t>(points.size()));
         points.push_back(p);
+        under.push_back(suppressed);
     }
     if (points.size() < spec.trees) {
         std::ostringstream m;
@@ -76,20 +105,27 @@ std::vector<TreePlacement> plant_forest(const ForestSpec& spec) {
         pl.position = {points[i].x, 0.0f, points[i].y};
         const float u = t.uniform01() * total_weight;
         float acc = 0.0f;
-        pl.species = spec.species.back().species;
+        const SpeciesShare* share = &spec.species.back();
         for (const auto& s : spec.species) {
             acc += s.weight;
             if (u < acc) {
-                pl.species = s.species;
+                share = &s;
                 break;
             }
         }
+        pl.species = share->species;
         pl.yaw = t.uniform(0.0f, 6.283185307179586f);
-        pl.scale = t.uniform(spec.scale_min, spec.scale_max);
+        pl.height_m = t.uniform(share->height_m.min, share->height_m.max);
+        pl.suppressed = under[i];
+        if (pl.suppressed) pl.height_m = share->height_m.min * t.uniform(0.35f, 0.65f);
         pl.seed = derive_seed(spec.seed, 0x5eedull + i);
         out.push_back(pl);
     }
     return out;
+}
+
+void size_tree(TreePlacement& placement, const Tree& tree) {
+    placement.scale = tree.height_units > 0.0f ? placement.height_m / (tree.height_units * tree.trunk_radius_m) : 1.0f;
 }
 
 glm::mat4 model_transform(const TreePlacement& placement, const Tree& tree) {

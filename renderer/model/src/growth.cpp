@@ -198,6 +198,19 @@ Tree grow_tree(const ElementSet& elements, const RuleSet& rules, int species, st
         }
     }
     tree.topology_hash = hash.digest();
+    // Its height, which sizes it: a planted tree is scaled as a whole to the height drawn
+    // for it (a similarity, so every join stays sealed).
+    for (const auto& inst : tree.instances) {
+        const Element& e = elements[inst.element];
+        const glm::vec4 row(inst.topology[0][1], inst.topology[1][1], inst.topology[2][1], inst.topology[3][1]);
+        for (const auto& p : e.mesh.positions) tree.height_units = std::max(tree.height_units, glm::dot(row, glm::vec4(p, 1.0f)));
+    }
+    for (const auto& f : tree.foliage) {
+        const ElementInstance& inst = tree.instances[f.instance];
+        const FoliageAnchor& a = elements[inst.element].foliage_anchors[f.anchor];
+        const float y = (inst.topology * glm::vec4(a.position, 1.0f)).y;
+        tree.height_units = std::max(tree.height_units, y + 1.5f * f.size);
+    }
     // Exactly as large as it grew: a tree reserved for its species' max_elements held 10 to
     // 30 times its data (a 1000-tree forest 318 MiB of capacity for 25 MiB), which every
     // later pass over the forest walks through cold memory.

@@ -2,6 +2,7 @@
 #include "sylva/model/rule_set.h"
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -82,8 +83,8 @@ RuleSet RuleSet::parse(std::string_view json_text, std::string_view origin,
                        const ElementSet& elements) {
     const nlohmann::json doc = JsonField::parse(json_text, origin);
     const JsonField root(doc, "", origin);
-    root.allow_only({"format", "name", "description", "trunk", "seal_element", "limits",
-                     "tropism", "foliage", "appearance", "pose", "rules"});
+    root.allow_only({"format", "name", "description", "common_name", "latin", "crown", "reference", "growth",
+                     "trunk", "seal_element", "limits", "tropism", "foliage", "appearance", "pose", "rules"});
     if (root["format"].string() != "sylva-species/1")
         root["format"].fail("must be \"sylva-species/1\"");
     RuleSet rs;
@@ -95,6 +96,35 @@ RuleSet RuleSet::parse(std::string_view json_text, std::string_view origin,
                          });
     if (!name_ok) root["name"].fail("must be 1 to 64 of a-z, 0-9, '-', '_'");
     if (root.has("description")) rs.description = root["description"].string();
+    rs.common_name = root.has("common_name") ? root["common_name"].string() : rs.name;
+    if (root.has("latin")) rs.latin = root["latin"].string();
+    if (root.has("crown")) {
+        const std::string c = root["crown"].string();
+        if (c == "conical") rs.crown_class = CrownClass::Conical;
+        else if (c == "broad") rs.crown_class = CrownClass::Broad;
+        else root["crown"].fail("must be \"conical\" or \"broad\", got \"" + c + "\"");
+    }
+    if (root.has("reference")) {
+        const auto ref = root["reference"];
+        ref.allow_only({"height_m", "crown_width_m", "crown_base_m", "dbh_m", "source"});
+        rs.reference.height_m = read_range(ref["height_m"], 1.0f, 80.0f);
+        rs.reference.crown_width_m = read_range(ref["crown_width_m"], 0.2f, 60.0f);
+        rs.reference.crown_base_m = read_range(ref["crown_base_m"], 0.0f, 60.0f);
+        rs.reference.dbh_m = read_range(ref["dbh_m"], 0.01f, 5.0f);
+        rs.reference.source = ref["source"].string();
+        if (rs.reference.source.empty()) ref["source"].fail("must name the published source of the ranges");
+    } else {
+        rs.reference.height_m = {15.0f, 25.0f};  // no reference: trees of 15 to 25 m
+    }
+    if (root.has("growth")) {
+        const auto g = root["growth"];
+        g.allow_only({"max_height_m", "rate", "shape"});
+        rs.growth.max_height_m = g["max_height_m"].real(1.0f, 100.0f);
+        rs.growth.rate = g["rate"].real(0.001f, 1.0f);
+        rs.growth.shape = g["shape"].real(0.2f, 5.0f);
+        if (rs.growth.max_height_m <= rs.reference.height_m.max)
+            g["max_height_m"].fail("must exceed the reference height's maximum");
+    }
 
     const auto trunk = root["trunk"];
     trunk.allow_only({"element", "length", "radius_m"});
@@ -127,16 +157,22 @@ RuleSet RuleSet::parse(std::string_view json_text, std::string_view origin,
     }
     if (root.has("foliage")) {
         const auto f = root["foliage"];
-        f.allow_only({"size", "min_order", "anchor_probability"});
+        f.allow_only({"size", "min_order", "anchor_probability", "leaf"});
+        if (f.has("leaf")) {
+            rs.leaf = f["leaf"].string();
+            if (rs.leaf.empty() || rs.leaf.size() > 64 || rs.leaf.find('/') != std::string::npos)
+                f["leaf"].fail("must be the name of a leaf texture (a file stem in assets/foliage/)");
+        }
         rs.foliage_size = f["size"].real(0.01f, 100.0f);
         rs.foliage_min_order = static_cast<int>(f["min_order"].integer(0, kMaxTreeDepth));
         rs.foliage_anchor_probability = f["anchor_probability"].real(0.0f, 1.0f);
     }
     if (root.has("pose")) {
         const auto p = root["pose"];
-        p.allow_only({"rest_bend_deg", "rest_twist_deg"});
+        p.allow_only({"rest_bend_deg", "rest_twist_deg", "droop_deg"});
         rs.rest_bend_deg = p["rest_bend_deg"].real(0.0f, 45.0f);
         rs.rest_twist_deg = p["rest_twist_deg"].real(0.0f, 180.0f);
+        if (p.has("droop_deg")) rs.droop_deg = p["droop_deg"].real(0.0f, 45.0f);
     }
     if (root.has("appearance")) {
         const auto a = root["appearance"];
@@ -170,6 +206,16 @@ RuleSet RuleSet::parse(std::string_view json_text, std::string_view origin,
         }
     }
     return rs;
+}
+
+float GrowthCurve::height_at(float age_years) const {
+    return max_height_m * std::pow(1.0f - std::exp(-rate * std::max(age_years, 0.0f)), shape);
+}
+
+float GrowthCurve::age_at(float height_m) const {
+    if (height_m >= max_height_m) return INFINITY;
+    if (height_m <= 0.0f) return 0.0f;
+    return -std::log(1.0f - std::pow(height_m / max_height_m, 1.0f / shape)) / rate;
 }
 
 RuleSet RuleSet::load(const std::filesystem::path& file, const ElementSet& elements) {

@@ -10,6 +10,14 @@
 
 namespace sylva::scene {
 
+model::Range default_height_range(const model::RuleSet& rules) {
+    // The middle 90 % of the reference range: rest pose and gravity may lower a tree by a
+    // little, and it must still measure within the range.
+    const model::Range r = rules.reference.height_m;
+    const float margin = 0.05f * (r.max - r.min);
+    return {r.min + margin, r.max - margin};
+}
+
 Forest build_forest(const SceneSpec& spec, const model::ElementSet& elements, const model::SpeciesLibrary& species) {
     model::ForestSpec fs;
     fs.seed = spec.seed;
@@ -25,8 +33,21 @@ Forest build_forest(const SceneSpec& spec, const model::ElementSet& elements, co
             throw SceneError("/forest/species/" + std::to_string(i) + "/name",
                              "unknown species '" + spec.forest.species[i].name + "' (known: " + list + ")");
         }
-        fs.species.push_back({s, spec.forest.species[i].weight});
+        const auto& share = spec.forest.species[i];
+        const auto& rules = species.species()[static_cast<std::size_t>(s)];
+        model::SpeciesShare out{s, share.weight, default_height_range(rules)};
+        if (share.size_by == SpeciesShare::SizeBy::Height) {
+            out.height_m = {share.size_min, share.size_max};
+        } else if (share.size_by == SpeciesShare::SizeBy::Age) {
+            out.height_m = {rules.growth.height_at(share.size_min), rules.growth.height_at(share.size_max)};
+            if (!(out.height_m.min >= 1.0f))
+                throw SceneError("/forest/species/" + std::to_string(i) + "/age",
+                                 rules.name + " is under 1 m tall at " + std::to_string(share.size_min) + " years; ask for an older stand");
+        }
+        fs.species.push_back(out);
     }
+    fs.clustering = spec.forest.clustering;
+    fs.suppressed = spec.forest.suppressed;
     Forest f;
     try {
         f.placements = model::plant_forest(fs);
@@ -35,14 +56,37 @@ Forest build_forest(const SceneSpec& spec, const model::ElementSet& elements, co
     }
     f.trees.reserve(f.placements.size());
     f.rest.reserve(f.placements.size());
-    for (const auto& p : f.placements) {
+    for (auto& p : f.placements) {
         const auto& rules = species.species()[static_cast<std::size_t>(p.species)];
         f.trees.push_back(model::grow_tree(elements, rules, p.species, p.seed));
+        model::size_tree(p, f.trees.back());
         f.rest.push_back(model::make_rest_pose(elements, rules, f.trees.back()));
         f.elements += f.trees.back().instances.size();
         f.joints += f.rest.back().rotations.size();
     }
     return f;
+}
+
+Stand describe_stand(const SceneSpec& spec, const Forest& forest, const model::SpeciesLibrary& species) {
+    Stand st;
+    st.area_ha = spec.forest.width_m * spec.forest.depth_m / 10000.0f;
+    st.stems_per_ha = st.area_ha > 0.0f ? static_cast<float>(forest.placements.size()) / st.area_ha : 0.0f;
+    for (const auto& share : spec.forest.species) {
+        Stand::Species s;
+        s.name = share.name;
+        const int index = species.find(share.name);
+        bool first = true;
+        for (const auto& p : forest.placements) {
+            if (p.species != index) continue;
+            ++s.trees;
+            s.suppressed += p.suppressed ? 1u : 0u;
+            s.min_height_m = first ? p.height_m : std::min(s.min_height_m, p.height_m);
+            s.max_height_m = first ? p.height_m : std::max(s.max_height_m, p.height_m);
+            first = false;
+        }
+        st.species.push_back(s);
+    }
+    return st;
 }
 
 CameraMatrices resolve_camera(const SceneSpec& spec, const glm::vec3& lo, const glm::vec3& hi) {

@@ -14,7 +14,7 @@ namespace sylva::scene {
 namespace {
 
 // Tags the layout of the key bytes; change it with the fields.
-constexpr char kKeyVersion[] = "sylva.forest.v1";
+constexpr char kKeyVersion[] = "sylva.forest.v2";
 
 template <typename T>
 void put(std::string& out, T v) {
@@ -65,10 +65,15 @@ ForestKey forest_key(const SceneSpec& spec, const model::ElementSet& elements, c
     put(k.bytes, spec.forest.width_m);
     put(k.bytes, spec.forest.depth_m);
     put(k.bytes, spec.forest.spacing_m);
+    put(k.bytes, spec.forest.clustering);
+    put(k.bytes, spec.forest.suppressed);
     put(k.bytes, static_cast<std::uint64_t>(spec.forest.species.size()));
     for (const auto& s : spec.forest.species) {
         put_string(k.bytes, s.name);
         put(k.bytes, s.weight);
+        put(k.bytes, static_cast<std::uint32_t>(s.size_by));
+        put(k.bytes, s.size_min);
+        put(k.bytes, s.size_max);
     }
     k.hash = XXH3_64bits(k.bytes.data(), k.bytes.size());
     return k;

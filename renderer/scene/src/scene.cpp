@@ -72,16 +72,46 @@ SceneSpec parse_scene_json(const json& input) {
     const auto& f = j["forest"];
     s.forest.trees = f["trees"].get<std::uint32_t>();
     s.forest.spacing_m = f["spacing"].get<float>();
+    s.forest.clustering = f["clustering"].get<float>();
+    s.forest.suppressed = f["suppressed"].get<float>();
+    if (f.contains("density")) {
+        s.forest.density_per_ha = f["density"].get<float>();
+        if (f.contains("area"))
+            issues.push_back({"/forest/density", "give the area or the density, not both (the density sets the area for the trees)"});
+        // Unless the spacing is given, canopy trunks keep 0.55 of the mean distance.
+        const bool spacing_given = input.is_object() && input.contains("forest") && input["forest"].is_object() &&
+                                   input["forest"].contains("spacing");
+        if (!spacing_given) s.forest.spacing_m = std::max(0.5f, 0.55f * std::sqrt(10000.0f / s.forest.density_per_ha));
+    }
     if (f.contains("area")) {
         s.forest.has_area = true;
         s.forest.width_m = f["area"]["width"].get<float>();
         s.forest.depth_m = f["area"]["depth"].get<float>();
+    } else if (s.forest.density_per_ha > 0.0f) {
+        const float side = std::sqrt(static_cast<float>(s.forest.trees) * 10000.0f / s.forest.density_per_ha);
+        s.forest.width_m = side;
+        s.forest.depth_m = side;
     } else {
         const float side = 1.6f * s.forest.spacing_m * std::sqrt(static_cast<float>(s.forest.trees));
         s.forest.width_m = side;
         s.forest.depth_m = side;
     }
-    for (const auto& sp : f["species"]) s.forest.species.push_back({sp["name"], sp["weight"].get<float>()});
+    for (std::size_t i = 0; i < f["species"].size(); ++i) {
+        const auto& sp = f["species"][i];
+        SpeciesShare share{sp["name"], sp["weight"].get<float>()};
+        const std::string at = "/forest/species/" + std::to_string(i);
+        if (sp.contains("height") && sp.contains("age"))
+            issues.push_back({at + "/age", "give a height or an age range, not both"});
+        for (const char* key : {"height", "age"})
+            if (sp.contains(key)) {
+                share.size_by = std::string_view(key) == "height" ? SpeciesShare::SizeBy::Height : SpeciesShare::SizeBy::Age;
+                share.size_min = sp[key][0].get<float>();
+                share.size_max = sp[key][1].get<float>();
+                if (share.size_min > share.size_max)
+                    issues.push_back({at + "/" + key, "must be [min, max] with min <= max"});
+            }
+        s.forest.species.push_back(share);
+    }
 
     const auto& c = j["camera"];
     const bool has_pos = c.contains("position"), has_target = c.contains("target");

@@ -15,6 +15,7 @@ inline constexpr std::uint32_t kMaxTreesPerForest = 10000;
 struct SpeciesShare {
     int species = 0;      // index into the SpeciesLibrary
     float weight = 1.0f;  // relative share, > 0
+    Range height_m{20.0f, 25.0f};  // heights of its canopy trees, metres
 };
 
 struct ForestSpec {
@@ -24,14 +25,19 @@ struct ForestSpec {
     float depth_m = 40.0f;        // area along z
     float min_spacing_m = 3.0f;   // smallest trunk-to-trunk distance
     std::vector<SpeciesShare> species;
-    float scale_min = 0.85f;      // per-tree uniform scale variety
-    float scale_max = 1.15f;
+    // Natural variation: the share of trees planted beside another (0: uniform, 1: every
+    // tree in a cluster), and the share of suppressed trees, shorter (35–65 % of their
+    // species' height) and allowed under the canopy at half the spacing.
+    float clustering = 0.0f;
+    float suppressed = 0.0f;
 };
 
 struct TreePlacement {
     glm::vec3 position{0.0f};  // trunk base, metres (y = 0)
     float yaw = 0.0f;          // radians about +Y
-    float scale = 1.0f;
+    float height_m = 20.0f;    // the height drawn for it; the tree is scaled to it when grown
+    float scale = 1.0f;        // tree-space units to metres ÷ trunk radius (set by size_tree)
+    bool suppressed = false;   // an understorey tree
     int species = 0;
     std::uint64_t seed = 0;    // the tree's own growth seed
 };
@@ -40,6 +46,9 @@ struct TreePlacement {
 // (Bridson), then draws `trees` of them. Throws ModelError when the area cannot hold that
 // many trees at that spacing, naming the numbers. Order is stable for a given spec.
 std::vector<TreePlacement> plant_forest(const ForestSpec& spec);
+
+// Sets placement.scale so the grown tree stands placement.height_m tall.
+void size_tree(TreePlacement& placement, const Tree& tree);
 
 // M = translate(position) · rotateY(yaw) · scale(scale × trunk radius): tree space to world.
 glm::mat4 model_transform(const TreePlacement& placement, const Tree& tree);

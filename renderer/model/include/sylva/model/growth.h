@@ -34,6 +34,7 @@ struct Tree {
     float trunk_radius_m = 0.25f;  // metres per tree-space unit
     std::vector<ElementInstance> instances;  // parents always before children
     std::vector<FoliageInstance> foliage;
+    float height_units = 0.0f;       // highest point of bark or leaf cloud at rest, tree-space units
     bool hit_element_limit = false;  // growth was cut by the species' max_elements
     // Hash of the discrete choices of growth (elements, faces, rotations, the raw draws of
     // stretch), not of floating-point transforms: equal on every machine for equal trees.

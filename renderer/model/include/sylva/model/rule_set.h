@@ -4,6 +4,7 @@
 // order, and a tropism that biases the rotation choice. Data files in assets/species/,
 // format in docs/species-format.md.
 #include <climits>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -46,9 +47,36 @@ struct FaceRule {
     std::vector<Choice> choices;  // empty: nothing grows here
 };
 
+// What a species looks like from outside, for the tests of its form (crown profile).
+enum class CrownClass : std::uint8_t { Conical, Broad };
+
+// Published reference sizes of a mature stand-grown tree of the species (docs/species.md):
+// what the grown trees are measured against.
+struct SpeciesReference {
+    Range height_m{0.0f, 0.0f};
+    Range crown_width_m{0.0f, 0.0f};
+    Range crown_base_m{0.0f, 0.0f};  // height of the lowest live foliage
+    Range dbh_m{0.0f, 0.0f};         // trunk diameter at 1.3 m
+    std::string source;
+};
+
+// Height over age (Chapman–Richards): H(a) = max_height · (1 − e^(−rate·a))^shape.
+struct GrowthCurve {
+    float max_height_m = 30.0f;
+    float rate = 0.03f;
+    float shape = 1.5f;
+    float height_at(float age_years) const;
+    float age_at(float height_m) const;  // inverse; +inf at or above max_height
+};
+
 struct RuleSet {
     std::string name;
     std::string description;
+    std::string common_name;  // "Norway spruce"
+    std::string latin;        // "Picea abies"
+    CrownClass crown_class = CrownClass::Broad;
+    SpeciesReference reference;
+    GrowthCurve growth;
     int trunk_element = -1;   // the root element of every tree of this species
     Range trunk_length;       // its stretch
     Range trunk_radius_m;     // world size of the root face's circumradius, metres
@@ -62,6 +90,8 @@ struct RuleSet {
     float foliage_anchor_probability = 0.0f;
     float rest_bend_deg = 6.0f;    // rest-pose bend per joint, up to this (and the joint's limit)
     float rest_twist_deg = 20.0f;  // rest-pose twist about the joint's axis, ± this
+    float droop_deg = 0.0f;        // rest-pose bend of side-branch joints toward the ground, up to this
+    std::string leaf = "leaf";     // leaf texture of the clouds (assets/foliage/NAME.png)
     glm::vec3 bark_colour{0.35f, 0.27f, 0.2f};  // linear RGB; tints the bark exemplar
     std::string bark_exemplar = "furrowed";     // name of a bark exemplar (assets/bark/NAME.*)
     glm::vec3 leaf_colour{0.2f, 0.4f, 0.1f};    // linear RGB

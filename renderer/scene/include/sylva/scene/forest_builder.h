@@ -20,6 +20,25 @@ struct Forest {
     std::size_t joints = 0;
 };
 
+// The heights a species' canopy trees are drawn from when the scene does not say: the
+// middle 90 % of its reference range.
+model::Range default_height_range(const model::RuleSet& rules);
+
+// The stand as planted, for a user to audit the randomisation.
+struct Stand {
+    float area_ha = 0.0f;
+    float stems_per_ha = 0.0f;
+    struct Species {
+        std::string name;
+        std::uint32_t trees = 0;
+        std::uint32_t suppressed = 0;
+        float min_height_m = 0.0f;
+        float max_height_m = 0.0f;
+    };
+    std::vector<Species> species;  // in the order of the scene's species list
+};
+Stand describe_stand(const SceneSpec& spec, const Forest& forest, const model::SpeciesLibrary& species);
+
 // Refuses unknown species (field /forest/species/i/name) and areas too small for the trees
 // (field /forest/trees) with SceneError.
 Forest build_forest(const SceneSpec& spec, const model::ElementSet& elements,

@@ -27,6 +27,11 @@ enum class FoliageMode : std::uint8_t { Impostor, Geometry, Billboard, None };
 struct SpeciesShare {
     std::string name;
     float weight = 1.0f;
+    // The size of its canopy trees: the species' reference height (Default), a height
+    // range in metres, or an age range in years (through the species' growth curve).
+    enum class SizeBy : std::uint8_t { Default, Height, Age } size_by = SizeBy::Default;
+    float size_min = 0.0f;
+    float size_max = 0.0f;
 };
 
 struct SceneSpec {
@@ -44,6 +49,9 @@ struct SceneSpec {
         bool has_area = false;
         float width_m = 0.0f;
         float depth_m = 0.0f;
+        float density_per_ha = 0.0f;  // > 0: the area follows from trees ÷ density
+        float clustering = 0.3f;
+        float suppressed = 0.15f;
         std::vector<SpeciesShare> species;
     } forest;
     struct Camera {

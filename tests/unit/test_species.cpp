@@ -1,0 +1,197 @@
+// The shipped species against their published reference sizes and crown forms
+// (docs/species.md), their differences, and their determinism.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <vector>
+
+#include "sylva/model/leaf_cloud.h"
+#include "sylva/model/tree_measure.h"
+#include "sylva/scene/species_survey.h"
+#include "test_support.h"
+
+using namespace sylva;
+using sylva::test::default_elements;
+using sylva::test::default_species;
+
+namespace {
+
+constexpr int kSeeds = 20;
+// Of the 20 trees of a species, at least this many (70 %) measure within each reference range,
+// and the median always does. Growth is random: a few trees of a stand fall outside a
+// published range, as real ones do; the median of a species that misses its range does not.
+constexpr int kMinWithin = 14;
+
+float cloud_radius() {
+    static const float r = model::LeafCloud::load(sylva::test::assets_dir() / "foliage" / "leafcloud.gltf").radius;
+    return r;
+}
+
+const std::map<std::string, std::vector<scene::SurveyedTree>>& surveys() {
+    static const auto all = [] {
+        std::map<std::string, std::vector<scene::SurveyedTree>> m;
+        const auto& lib = default_species();
+        for (std::size_t i = 0; i < lib.species().size(); ++i)
+            m[lib.species()[i].name] = scene::survey_species(default_elements(), lib, static_cast<int>(i), kSeeds, cloud_radius());
+        return m;
+    }();
+    return all;
+}
+
+const model::RuleSet& rules(const std::string& name) {
+    return default_species().species()[static_cast<std::size_t>(default_species().find(name))];
+}
+
+// Form features, free of size: crown width, crown base and dbh over height, and the profile
+// over its widest band.
+std::vector<double> features(const model::TreeDimensions& d) {
+    std::vector<double> f{d.crown_width_m / d.height_m, d.crown_base_m / d.height_m, 20.0 * d.dbh_m / d.height_m};
+    const float widest = std::max(1e-6f, *std::max_element(d.profile_m.begin(), d.profile_m.end()));
+    for (float w : d.profile_m) f.push_back(w / widest);
+    return f;
+}
+
+double distance(const std::vector<double>& a, const std::vector<double>& b) {
+    double s = 0.0;
+    for (std::size_t i = 0; i < a.size(); ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
+    return std::sqrt(s);
+}
+
+}  // namespace
+
+TEST(Species, TenOrMoreSpeciesWithSourcedReferences) {
+    const auto& lib = default_species();
+    EXPECT_GE(lib.species().size(), 10u);
+    int conical = 0;
+    for (const auto& s : lib.species()) {
+        EXPECT_FALSE(s.common_name.empty()) << s.name;
+        EXPECT_FALSE(s.latin.empty()) << s.name;
+        EXPECT_FALSE(s.reference.source.empty()) << s.name;
+        EXPECT_GT(s.reference.height_m.min, 10.0f) << s.name << ": reference sizes are mature trees";
+        conical += s.crown_class == model::CrownClass::Conical;
+    }
+    EXPECT_GE(conical, 3);
+    EXPECT_GE(static_cast<int>(lib.species().size()) - conical, 6);
+}
+
+TEST(Species, DimensionsFallInTheirReferenceRanges) {
+    for (const auto& [name, trees] : surveys()) {
+        const auto& ref = rules(name).reference;
+        const model::Range ranges[4] = {ref.height_m, ref.crown_width_m, ref.crown_base_m, ref.dbh_m};
+        const char* what[4] = {"height", "crown width", "crown base", "dbh"};
+        for (int q = 0; q < 4; ++q) {
+            std::vector<float> v;
+            for (const auto& t : trees) {
+                const auto& d = t.dimensions;
+                v.push_back(q == 0 ? d.height_m : q == 1 ? d.crown_width_m : q == 2 ? d.crown_base_m : d.dbh_m);
+            }
+            const int within = static_cast<int>(std::count_if(v.begin(), v.end(), [&](float x) {
+                return x >= ranges[q].min && x <= ranges[q].max;
+            }));
+            std::sort(v.begin(), v.end());
+            const float median = 0.5f * (v[kSeeds / 2 - 1] + v[kSeeds / 2]);
+            std::printf("%-9s %-11s %6.2f–%6.2f (median %6.2f), reference %6.2f–%6.2f, %2d/%d within\n", name.c_str(), what[q],
+                        v.front(), v.back(), median, ranges[q].min, ranges[q].max, within, kSeeds);
+            EXPECT_GE(within, kMinWithin) << name << " " << what[q];
+            EXPECT_GE(median, ranges[q].min) << name << " " << what[q];
+            EXPECT_LE(median, ranges[q].max) << name << " " << what[q];
+        }
+    }
+}
+
+TEST(Species, CrownProfileMatchesTheClass) {
+    for (const auto& [name, trees] : surveys()) {
+        const bool conical = rules(name).crown_class == model::CrownClass::Conical;
+        int agree = 0;
+        for (const auto& t : trees) agree += model::profile_is_conical(t.dimensions.profile_m) == conical;
+        std::printf("%-9s %-8s %2d/%d trees of its class\n", name.c_str(), conical ? "conical" : "broad", agree, kSeeds);
+        EXPECT_GE(agree, kMinWithin) << name;
+    }
+}
+
+TEST(Species, ConicalAndBroadProfilesAreTold) {
+    std::array<float, model::kProfileBands> cone{}, dome{}, column{};
+    for (int b = 0; b < model::kProfileBands; ++b) {
+        cone[static_cast<std::size_t>(b)] = 1.0f - 0.09f * static_cast<float>(b);
+        const float x = (static_cast<float>(b) + 0.5f) / model::kProfileBands;
+        dome[static_cast<std::size_t>(b)] = std::sqrt(std::max(0.0f, 1.0f - (2.0f * x - 0.9f) * (2.0f * x - 0.9f)));
+        column[static_cast<std::size_t>(b)] = 1.0f;
+    }
+    EXPECT_TRUE(model::profile_is_conical(cone));
+    EXPECT_FALSE(model::profile_is_conical(dome));
+    EXPECT_FALSE(model::profile_is_conical(column));
+}
+
+// The statistic: a tree's features are its form (crown width, crown base and trunk diameter
+// over height, the profile over its widest band) and its species' look (bark and leaf
+// colour, linear RGB, and which leaf texture and bark exemplar it wears, one-hot). A
+// species' spread is the RMS distance of its 20 trees from their mean; two species differ by
+// the distance between their means. Every pair must differ by more than the larger spread.
+// Form alone is printed too: species grown from similar rules (aspen and birch) share it.
+TEST(Species, SpeciesDifferMoreThanSeeds) {
+    std::map<std::string, std::vector<double>> mean, form_mean;
+    std::map<std::string, double> spread, form_spread;
+    std::vector<std::string> leaves, barks;
+    for (const auto& s : default_species().species()) {
+        if (std::find(leaves.begin(), leaves.end(), s.leaf) == leaves.end()) leaves.push_back(s.leaf);
+        if (std::find(barks.begin(), barks.end(), s.bark_exemplar) == barks.end()) barks.push_back(s.bark_exemplar);
+    }
+    for (const auto& [name, trees] : surveys()) {
+        const auto& r = rules(name);
+        std::vector<std::vector<double>> f, g;
+        for (const auto& t : trees) {
+            g.push_back(features(t.dimensions));
+            auto x = g.back();
+            for (int c = 0; c < 3; ++c) x.push_back(r.bark_colour[c]);
+            for (int c = 0; c < 3; ++c) x.push_back(2.0 * r.leaf_colour[c]);
+            for (const auto& l : leaves) x.push_back(l == r.leaf ? 0.5 : 0.0);
+            for (const auto& b : barks) x.push_back(b == r.bark_exemplar ? 0.5 : 0.0);
+            f.push_back(x);
+        }
+        auto stats = [](const std::vector<std::vector<double>>& v, std::vector<double>& m, double& sd) {
+            m.assign(v[0].size(), 0.0);
+            for (const auto& x : v)
+                for (std::size_t i = 0; i < m.size(); ++i) m[i] += x[i] / static_cast<double>(v.size());
+            double s2 = 0.0;
+            for (const auto& x : v) s2 += distance(x, m) * distance(x, m);
+            sd = std::sqrt(s2 / static_cast<double>(v.size()));
+        };
+        stats(f, mean[name], spread[name]);
+        stats(g, form_mean[name], form_spread[name]);
+    }
+    int form_apart = 0, pairs = 0;
+    for (const auto& [a, ma] : form_mean)
+        for (const auto& [b, mb] : form_mean)
+            if (a < b) {
+                ++pairs;
+                form_apart += distance(ma, mb) > std::max(form_spread[a], form_spread[b]);
+            }
+    std::printf("by form alone %d of %d pairs of species differ more than their seeds\n", form_apart, pairs);
+    double worst = 1e9;
+    std::string worst_pair;
+    for (const auto& [a, ma] : mean)
+        for (const auto& [b, mb] : mean) {
+            if (!(a < b)) continue;
+            const double ratio = distance(ma, mb) / std::max(spread[a], spread[b]);
+            if (ratio < worst) worst = ratio, worst_pair = a + " / " + b;
+            EXPECT_GT(ratio, 1.0) << a << " vs " << b << ": " << distance(ma, mb) << " apart, spreads " << spread[a] << ", "
+                                  << spread[b];
+        }
+    std::printf("closest pair %s: means %.2f × the larger spread apart\n", worst_pair.c_str(), worst);
+}
+
+TEST(Species, SurveysAreDeterministic) {
+    const auto& lib = default_species();
+    for (std::size_t i = 0; i < lib.species().size(); ++i) {
+        const auto a = scene::survey_species(default_elements(), lib, static_cast<int>(i), 3, 1.0f);
+        const auto b = scene::survey_species(default_elements(), lib, static_cast<int>(i), 3, 1.0f);
+        for (std::size_t k = 0; k < a.size(); ++k) {
+            EXPECT_EQ(a[k].topology_hash, b[k].topology_hash);
+            EXPECT_EQ(a[k].dimensions.height_m, b[k].dimensions.height_m);
+            EXPECT_EQ(a[k].dimensions.profile_m, b[k].dimensions.profile_m);
+        }
+    }
+}
