@@ -9,7 +9,7 @@ namespace sylva {
 namespace {
 using test::RenderTest;
 
-constexpr const char* kForkCloseUp = R"({"seed": 2, "forest": {"trees": 1, "species": [{"name": "oak"}]},
+constexpr const char* kForkCloseUp = R"({"seed": 2, "forest": {"trees": 1, "species": [{"name": "oak", "height": [8, 9]}]},
     "camera": {"position": [-1.9, 1.5, -1.9], "target": [0, 1.4, 0], "fov_deg": 20},
     "wind": {"strength": 0}, "image": {"width": 640, "height": 480}, "light": {"haze": 0},
     "quality": {"tessellation": {"max_level": 4}, "foliage": "none"}})";

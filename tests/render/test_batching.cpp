@@ -12,7 +12,7 @@ using test::RenderTest;
 TEST_F(RenderTest, InstancedDrawCallsAndMeshBuffersDoNotGrowWithTrees) {
     // A one-tree forest whose tree uses every element mesh, against a hundred trees.
     const std::size_t meshes = test::env().elements.size();
-    const char* fmt = R"({"seed": %d, "forest": {"trees": %d, "species": [{"name": "birch"}]},
+    const char* fmt = R"({"seed": %d, "forest": {"trees": %d, "species": [{"name": "lime", "height": [11, 12]}]},
                          "image": {"width": 160, "height": 90}, "quality": {"batching": "instanced", "foliage": "none",
                                                                     "lod": {"coarse_px": 0, "cull_px": 0, "frustum_cull": false}}})";
     char text[512];

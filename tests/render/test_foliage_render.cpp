@@ -15,7 +15,7 @@ constexpr std::uint32_t kFoliageBit = 0x80000000u;
 
 std::string scene_with(const std::string& mode, const std::string& camera = R"("position": [-14, 7, -14], "target": [0, 4.5, 0])",
                        int width = 480, int height = 360) {
-    return R"({"seed": 5, "forest": {"trees": 3, "spacing": 4, "species": [{"name": "oak"}, {"name": "birch"}]},
+    return R"({"seed": 5, "forest": {"trees": 3, "spacing": 4, "species": [{"name": "oak", "height": [8, 9]}, {"name": "birch", "height": [11, 12]}]},
                "camera": {)" + camera + R"(}, "wind": {"strength": 0},
                "image": {"width": )" + std::to_string(width) + R"(, "height": )" + std::to_string(height) + R"(},
                "quality": {"foliage": ")" + mode + R"(", "tessellation": {"max_level": 1}}})";

@@ -22,7 +22,7 @@ std::string lone_tree(const glm::vec3& sun, const std::string& quality = "{}", c
                       const std::string& extra = "", int width = 480, int height = 320) {
     char s[96];
     std::snprintf(s, sizeof s, "[%.4f, %.4f, %.4f]", sun.x, sun.y, sun.z);
-    return R"({"seed": 3, "forest": {"trees": 1, "area": {"width": 1, "depth": 1}, "species": [{"name": "oak"}]},
+    return R"({"seed": 3, "forest": {"trees": 1, "area": {"width": 1, "depth": 1}, "species": [{"name": "oak", "height": [8, 9]}]},
                "camera": {)" + camera + R"(}, "light": {"sun_direction": )" + s + R"(},
                "image": {"width": )" + std::to_string(width) + R"(, "height": )" + std::to_string(height) + R"(},
                "quality": )" + quality + extra + "}";

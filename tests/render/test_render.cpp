@@ -22,7 +22,7 @@ TEST_F(RenderTest, DefaultForestMatchesGolden) {
 
 TEST_F(RenderTest, MsaaForestMatchesGolden) {
     const auto r = test::render_golden_json(
-        R"({"seed": 4, "forest": {"trees": 30, "species": [{"name": "spruce"}, {"name": "birch"}]},
+        R"({"seed": 4, "forest": {"trees": 30, "species": [{"name": "spruce", "height": [13, 14]}, {"name": "birch", "height": [11, 12]}]},
             "image": {"width": 320, "height": 180, "msaa": 4}})");
     EXPECT_FALSE(r.image().has_aux);
     test::expect_matches_golden("forest-msaa-320x180", test::to_rgba8(r.image()));
@@ -73,7 +73,7 @@ TEST_F(RenderTest, FrameShowsTreesSkyAndGround) {
 
 TEST_F(RenderTest, TreePixelsLookLikeBark) {
     // Tree pixels differ from the ground around them: darker or lighter, not green.
-    const auto r = test::render_json(R"({"seed": 2, "forest": {"trees": 6, "species": [{"name": "oak"}]}, "image": {"width": 320, "height": 180}})");
+    const auto r = test::render_json(R"({"seed": 2, "forest": {"trees": 6, "species": [{"name": "oak", "height": [8, 9]}]}, "image": {"width": 320, "height": 180}})");
     const auto rgb = test::to_rgba8(r.image());
     double tree_g = 0, tree_r = 0;
     std::size_t n = 0;
