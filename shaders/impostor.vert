@@ -48,7 +48,9 @@ void main() {
     v_uv.y = 1.0 - v_uv.y;  // texture row 0 is the top (bake y up → framebuffer row 0)
     v_meta = uvec3(c.meta.x & 0xffffffu, c.meta.y, c.meta.x >> 24);
     v_tint = uintBitsToFloat(c.meta.w);
-    v_layer = layer_base + c.meta.z;
+    // Each leaf kind of the frame has its slot: a block of (directions + sun) × variants layers.
+    uint slot = uint(frame.leaf[min(c.meta.x >> 24, 15u)].w) >> 8;
+    v_layer = slot * (SYLVA_MAX_IMPOSTOR_DIRECTIONS + 1u) * frame.impostor_params.y + layer_base + c.meta.z;
     v_dir = vec4(d, half_size);
     v_centre = c.centre_radius.xyz;
 #ifdef SYLVA_SHADOW

@@ -9,7 +9,7 @@
 #include "include/lighting.glsl"
 #include "include/foliage.glsl"
 
-layout(set = SYLVA_SET_FOLIAGE, binding = SYLVA_BINDING_LEAF_TEXTURE) uniform sampler2D leaf_texture;
+layout(set = SYLVA_SET_FOLIAGE, binding = SYLVA_BINDING_LEAF_TEXTURE) uniform sampler2DArray leaf_texture;
 
 layout(location = 0) in vec3 v_world;
 layout(location = 1) in vec3 v_normal;
@@ -19,6 +19,7 @@ layout(location = 4) flat in float v_tint;
 layout(location = 5) in float v_offset;
 layout(location = 6) flat in vec3 v_dir;
 layout(location = 7) flat in vec3 v_centre;
+layout(location = 8) flat in uint v_leaf;
 
 #ifndef SYLVA_SHADOW
 layout(location = 0) out vec4 out_colour;
@@ -29,7 +30,7 @@ layout(location = 2) out uint out_id;
 #endif
 
 void main() {
-    vec4 t = texture(leaf_texture, v_uv);
+    vec4 t = texture(leaf_texture, vec3(v_uv, float(v_leaf)));
     if (t.a < 0.5) discard;
 #ifdef SYLVA_BAKE
     // Leaves facing along the bake direction a little brighter than those seen edge-on.

@@ -23,6 +23,7 @@ layout(location = 4) flat out float v_tint;
 layout(location = 5) out float v_offset;     // bake: depth along the bake direction, in cloud radii
 layout(location = 6) flat out vec3 v_dir;    // bake: the bake direction
 layout(location = 7) flat out vec3 v_centre; // the cloud's centre
+layout(location = 8) flat out uint v_leaf;    // layer of the leaf texture array (the species' shoot kind)
 
 #ifdef SYLVA_BAKE
 layout(push_constant) uniform Bake { layout(offset = SYLVA_PUSH_BAKE_OFFSET) uint layer; } bake;
@@ -30,8 +31,11 @@ layout(push_constant) uniform Bake { layout(offset = SYLVA_PUSH_BAKE_OFFSET) uin
 
 void main() {
 #ifdef SYLVA_BAKE
-    uint variant = bake.layer % frame.impostor_params.y;
-    vec3 d = frame.impostor_dirs[bake.layer / frame.impostor_params.y].xyz;
+    // The layer within its slot's block in the low half, the slot's leaf texture in the high.
+    uint local = bake.layer & 0xffffu;
+    v_leaf = bake.layer >> 16;
+    uint variant = local % frame.impostor_params.y;
+    vec3 d = frame.impostor_dirs[local / frame.impostor_params.y].xyz;
     vec3 right, up;
     impostor_basis(d, right, up);
     vec3 p = rotate_y(in_pos, float(variant) * kYawStep);
@@ -55,6 +59,7 @@ void main() {
     v_world = c.centre_radius.xyz + p * c.centre_radius.w;
     v_normal = rotate_y(in_normal, float(c.meta.z) * kYawStep);
     v_meta = uvec3(c.meta.x & 0xffffffu, c.meta.y, c.meta.x >> 24);
+    v_leaf = uint(frame.leaf[min(v_meta.z, 15u)].w) & 255u;
     v_tint = uintBitsToFloat(c.meta.w);
     v_offset = 0.0;
     v_dir = vec3(0.0);

@@ -54,6 +54,10 @@ Assets load_assets(const std::filesystem::path& dir) {
     } catch (const std::exception& e) {
         throw model::AssetError(e.what());
     }
+    for (const auto& s : species.species())
+        if (foliage.find(s.leaf) < 0)
+            throw model::AssetError("species '" + s.name + "': /foliage/leaf names '" + s.leaf + "', which is not a leaf texture in " +
+                                    (dir / "foliage").string());
     return {std::move(elements), std::move(species), std::move(bark), std::move(foliage)};
 }
 

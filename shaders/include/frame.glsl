@@ -11,7 +11,7 @@ layout(set = SYLVA_SET_FRAME, binding = SYLVA_BINDING_FRAME, std140) uniform Fra
     vec4 ground;          // rgb albedo, w half size of the ground quad
     vec4 bark[SYLVA_MAX_SPECIES];        // per species: rgb bark tint, w first texture layer of its exemplar
     uvec4 bark_params;    // x edge colours, y variants, z 1 when bark tiles are loaded, w diagnostic (BarkDiagnostic)
-    vec4 leaf[SYLVA_MAX_SPECIES];        // per species: rgb leaf colour (linear)
+    vec4 leaf[SYLVA_MAX_SPECIES];        // per species: rgb leaf colour (linear), w leaf texture layer + 256 × impostor slot
     vec4 impostor_dirs[SYLVA_MAX_IMPOSTOR_DIRECTIONS + 1];  // the bake directions (unit, world), one per impostor bucket, then the sun's
     uvec4 impostor_params;  // x directions, y yaw variants, z 1 for flat billboards (no depth), w first layer baked along the sun
     vec4 cloud;             // x the leaf cloud's radius (model units)

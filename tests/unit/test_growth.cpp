@@ -132,16 +132,16 @@ TEST(Growth, TopologyHashesAreTheSameOnEveryMachine) {
     // arithmetic without contraction, so these hold on any machine. They change only when
     // the shipped element set, a species file or the growth algorithm changes: then
     // `sylva grow --species NAME --seed 1` prints the new value.
-    EXPECT_EQ(grow("aspen", 1).topology_hash, 0x902ae15d06bc406bull);
-    EXPECT_EQ(grow("beech", 1).topology_hash, 0xe132747bad44ba13ull);
-    EXPECT_EQ(grow("birch", 1).topology_hash, 0x0809069eb3dd8b95ull);
+    EXPECT_EQ(grow("aspen", 1).topology_hash, 0x4cceed1ec2105ef6ull);
+    EXPECT_EQ(grow("beech", 1).topology_hash, 0x97684e1adbf84282ull);
+    EXPECT_EQ(grow("birch", 1).topology_hash, 0x737a9162d8f26f93ull);
     EXPECT_EQ(grow("fir", 1).topology_hash, 0xb8037f6d06a6e938ull);
-    EXPECT_EQ(grow("hornbeam", 1).topology_hash, 0xd3e056624baae9a7ull);
+    EXPECT_EQ(grow("hornbeam", 1).topology_hash, 0x48565f919dd7970eull);
     EXPECT_EQ(grow("larch", 1).topology_hash, 0xa40f770b341ec563ull);
-    EXPECT_EQ(grow("lime", 1).topology_hash, 0x73031bce474e7ee6ull);
-    EXPECT_EQ(grow("maple", 1).topology_hash, 0xc5fe23c60edfab16ull);
-    EXPECT_EQ(grow("oak", 1).topology_hash, 0x3d090104051e4f8eull);
-    EXPECT_EQ(grow("pine", 1).topology_hash, 0x21e24225f12abc08ull);
+    EXPECT_EQ(grow("lime", 1).topology_hash, 0x0eab35b890f146efull);
+    EXPECT_EQ(grow("maple", 1).topology_hash, 0x2cc46c948c227c15ull);
+    EXPECT_EQ(grow("oak", 1).topology_hash, 0xdef5222f800314e6ull);
+    EXPECT_EQ(grow("pine", 1).topology_hash, 0xd54071b8044a0ab3ull);
     EXPECT_EQ(grow("spruce", 1).topology_hash, 0xecbcee2b11bc4adaull);
 }
 

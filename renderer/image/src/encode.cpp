@@ -152,15 +152,33 @@ texture::BarkLibrary load_bark_library(const std::filesystem::path& dir, const s
 model::Foliage load_foliage(const std::filesystem::path& dir) {
     model::Foliage f;
     f.cloud = model::LeafCloud::load(dir / "leafcloud.gltf");
-    const auto file = (dir / "leaf.png").string();
-    auto in = OIIO::ImageInput::open(file);
-    if (!in) throw std::runtime_error(file + ": cannot be read as an image: " + OIIO::geterror());
-    const auto& spec = in->spec();
-    if (spec.width != spec.height || spec.width < 4 || spec.width > 2048 || spec.nchannels != 4)
-        throw std::runtime_error(file + ": the leaf texture must be square RGBA, 4 to 2048 pixels a side");
-    f.texture_size = static_cast<std::uint32_t>(spec.width);
-    f.texture_rgba8.resize(std::size_t(spec.width) * std::size_t(spec.height) * 4);
-    if (!in->read_image(0, 0, 0, 4, OIIO::TypeDesc::UINT8, f.texture_rgba8.data())) throw std::runtime_error(file + ": " + in->geterror());
+    // leaf.png, then every other PNG of the folder by name: one layer each.
+    std::vector<std::filesystem::path> files{dir / "leaf.png"};
+    std::vector<std::filesystem::path> more;
+    std::error_code ec;
+    for (const auto& entry : std::filesystem::directory_iterator(dir, ec))
+        if (entry.is_regular_file() && entry.path().extension() == ".png" && entry.path().filename() != "leaf.png") more.push_back(entry.path());
+    std::sort(more.begin(), more.end());
+    files.insert(files.end(), more.begin(), more.end());
+    if (files.size() > 64) throw std::runtime_error(dir.string() + ": at most 64 leaf textures");
+    for (const auto& path : files) {
+        const auto file = path.string();
+        // Straight alpha, as written: no premultiplication on the way in.
+        OIIO::ImageSpec config;
+        config.attribute("oiio:UnassociatedAlpha", 1);
+        auto in = OIIO::ImageInput::open(file, &config);
+        if (!in) throw std::runtime_error(file + ": cannot be read as an image: " + OIIO::geterror());
+        const auto& spec = in->spec();
+        if (spec.width != spec.height || spec.width < 4 || spec.width > 2048 || spec.nchannels != 4)
+            throw std::runtime_error(file + ": a leaf texture must be square RGBA, 4 to 2048 pixels a side");
+        if (f.texture_size == 0) f.texture_size = static_cast<std::uint32_t>(spec.width);
+        if (static_cast<std::uint32_t>(spec.width) != f.texture_size)
+            throw std::runtime_error(file + ": every leaf texture must be " + std::to_string(f.texture_size) + " pixels a side, like leaf.png");
+        const std::size_t at = f.texture_rgba8.size();
+        f.texture_rgba8.resize(at + std::size_t(spec.width) * std::size_t(spec.height) * 4);
+        if (!in->read_image(0, 0, 0, 4, OIIO::TypeDesc::UINT8, f.texture_rgba8.data() + at)) throw std::runtime_error(file + ": " + in->geterror());
+        f.leaf_names.push_back(path.stem().string());
+    }
     return f;
 }
 

@@ -52,7 +52,8 @@ RestPose make_rest_pose(const ElementSet& elements, const RuleSet& rules, const 
                 pose.rotations.emplace_back(1.0f, 0.0f, 0.0f, 0.0f);
                 continue;
             }
-            const float limit = std::min(bend, glm::radians(j.max_bend_deg));
+            // The stem stays nearly straight: many joints bending at random would curve it.
+            const float limit = std::min(inst.order == 0 ? 0.25f * bend : bend, glm::radians(j.max_bend_deg));
             const glm::vec3 axis(std::cos(azimuth), 0.0f, std::sin(azimuth));  // ⟂ the joint's Y
             const glm::quat b = glm::angleAxis(amount * limit, axis);
             const glm::quat t = glm::angleAxis(spin * twist, glm::vec3(0.0f, 1.0f, 0.0f));

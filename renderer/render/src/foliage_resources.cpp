@@ -23,12 +23,14 @@ FoliageResources::FoliageResources(vk::Context& ctx, vk::SamplerCache& samplers,
     indices = vk::host_buffer(ctx, f->cloud.indices.data(), f->cloud.indices.size() * 4, VK_BUFFER_USAGE_INDEX_BUFFER_BIT, "leaf indices");
     index_count = static_cast<std::uint32_t>(f->cloud.indices.size());
     cloud_radius = f->cloud.radius;
-    if (f->texture_rgba8.size() != std::size_t(f->texture_size) * f->texture_size * 4 || f->texture_size == 0)
-        throw std::invalid_argument("the leaf texture must be square RGBA");
-    const auto chain = texture::srgb_mip_chain(f->texture_rgba8.data(), f->texture_size, 1);
+    const std::size_t layer_bytes = std::size_t(f->texture_size) * f->texture_size * 4;
+    leaf_layers = static_cast<std::uint32_t>(f->leaf_names.empty() ? 1 : f->leaf_names.size());
+    if (f->texture_size == 0 || f->texture_rgba8.size() != layer_bytes * leaf_layers)
+        throw std::invalid_argument("the leaf textures must be square RGBA, one layer per leaf name");
+    const auto chain = texture::srgb_mip_chain(f->texture_rgba8.data(), f->texture_size, leaf_layers);
     leaf_texture_ = vk::Image(ctx, {VK_FORMAT_R8G8B8A8_SRGB, f->texture_size, f->texture_size,
                                     VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, VK_SAMPLE_COUNT_1_BIT,
-                                    VK_IMAGE_ASPECT_COLOR_BIT, texture::mip_levels(f->texture_size), 1, false, "leaf texture"});
+                                    VK_IMAGE_ASPECT_COLOR_BIT, texture::mip_levels(f->texture_size), leaf_layers, true, "leaf textures"});
     vk::upload_image(ctx, leaf_texture_, chain.data(), chain.size(), 4);
     pool_ = vk::DescriptorPool(ctx, 1, {{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 2}}, "foliage set");
     set = pool_.allocate(layout, "set 2: foliage");

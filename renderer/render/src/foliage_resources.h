@@ -25,6 +25,7 @@ public:
 
     vk::Buffer vertices, indices;
     std::uint32_t index_count = 0;
+    std::uint32_t leaf_layers = 0;  // leaf textures (shoot kinds), one array layer each
     float cloud_radius = 1.0f;
     VkDescriptorSet set = VK_NULL_HANDLE;  // set 2
     std::uint32_t impostor_size = 0, impostor_layers = 0;

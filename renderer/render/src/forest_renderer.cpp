@@ -117,6 +117,8 @@ struct ForestRenderer::Impl {
     GroundOcclusionMap ground_ao;
     ShadowCascades cascades;
     ShadowCasters casters;
+    std::array<std::uint32_t, gpu::kMaxSpecies> species_leaf{};  // leaf texture layer per species
+    static constexpr std::uint32_t kImpostorBlock = (gpu::kMaxImpostorDirections + 1) * model::kFoliageYawVariants;
 
     Impl(vk::Context& c, const model::ElementSet& elements, const model::SpeciesLibrary& species, const texture::BarkLibrary* lib,
          const model::Foliage* f, const std::filesystem::path& cache_file)
@@ -147,11 +149,40 @@ struct ForestRenderer::Impl {
         for (std::size_t i = 0; i < species.species().size(); ++i) {
             uniforms.bark_tint[i] = glm::vec4(species.species()[i].bark_colour, 0.0f);
             uniforms.leaf_colour[i] = glm::vec4(species.species()[i].leaf_colour, 0.0f);
+            int leaf = 0;
+            if (f && !f->leaf_names.empty()) {
+                leaf = f->find(species.species()[i].leaf);
+                if (leaf < 0)
+                    throw std::invalid_argument("species '" + species.species()[i].name + "' names leaf texture '" +
+                                                species.species()[i].leaf + "', which is not loaded");
+            }
+            species_leaf[i] = static_cast<std::uint32_t>(leaf);
         }
         uniforms.species_exemplar = &bark.species_exemplar();
         uniforms.cloud_radius = foliage.cloud_radius;
         if (!foliage.empty())
-            foliage.ensure_impostors(128, (gpu::kMaxImpostorDirections + 1) * model::kFoliageYawVariants, pipelines.bake_pass());
+            foliage.ensure_impostors(128, kImpostorBlock, pipelines.bake_pass());
+    }
+
+    // The leaf kinds this frame's clouds wear, each a slot of kImpostorBlock impostor layers;
+    // species i's leaf colour carries its texture layer + 256 × its slot in w.
+    std::uint32_t assign_leaf_slots(const model::FrameInstances& fi) {
+        std::array<bool, gpu::kMaxSpecies> present{};
+        for (const auto& c : fi.foliage()) present[std::min<std::size_t>(c.tree_species >> 24, gpu::kMaxSpecies - 1)] = true;
+        std::uint32_t slots = 0;
+        for (std::size_t i = 0; i < gpu::kMaxSpecies; ++i) {
+            std::uint32_t slot = 0;
+            if (present[i]) {
+                while (slot < slots && uniforms.slot_leaf[slot] != species_leaf[i]) ++slot;
+                if (slot == slots) {
+                    if (slots == kMaxLeafSlots) throw std::invalid_argument("a frame draws at most " + std::to_string(kMaxLeafSlots) + " leaf kinds");
+                    uniforms.slot_leaf[slots++] = species_leaf[i];
+                }
+            }
+            uniforms.leaf_colour[i].w = static_cast<float>(species_leaf[i] + 256u * slot);
+        }
+        uniforms.slots = std::max(slots, 1u);
+        return uniforms.slots;
     }
 
     RenderedImage render(const model::FrameInstances& frame_in, const FrameParams& p, FrameStats& stats);
@@ -190,8 +221,9 @@ RenderedImage ForestRenderer::Impl::render(const model::FrameInstances& fi, cons
     if (impostors) {
         if (p.impostor_size < kMinImpostorSize || p.impostor_size > kMaxImpostorSize)
             throw std::invalid_argument("impostor size must be 16 to 1024 texels");
-        if (foliage.ensure_impostors(p.impostor_size, view_layers + model::kFoliageYawVariants, pipelines.bake_pass())) bake_valid = false;
     }
+    const std::uint32_t slots = assign_leaf_slots(fi);
+    if (impostors && foliage.ensure_impostors(p.impostor_size, slots * kImpostorBlock, pipelines.bake_pass())) bake_valid = false;
     const BarkTextures::Array& bark_array = bark.ensure(std::size_t(p.bark_config));
     uniforms.bark_params = bark_array.params;
     uniforms.bark_layers_per_set = bark_array.layers_per_set;
@@ -217,7 +249,7 @@ RenderedImage ForestRenderer::Impl::render(const model::FrameInstances& fi, cons
     stats.instances = fi.instances().size();
     stats.mesh_bytes = meshes.bytes;
     stats.foliage_clouds = leaves ? clouds.size() : 0;
-    stats.impostor_layers = bake ? bake_layers : 0;
+    stats.impostor_layers = bake ? bake_layers * slots : 0;
     stats.foliage_triangles = !leaves ? 0 : impostors ? 2 * std::uint64_t(clouds.size()) : std::uint64_t(clouds.size()) * (foliage.index_count / 3);
     // Every record is in exactly one of near / far / coarse / culled (FrameInstances::cull;
     // pose() alone puts all in far). Without tessellation the near ones draw plain.
@@ -258,7 +290,9 @@ RenderedImage ForestRenderer::Impl::render(const model::FrameInstances& fi, cons
         statistics.reset(cmd);
         timestamps.reset(cmd);
         timestamps.write(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, 0);
-        if (bake) ImpostorBakePass::record(cmd, pipelines.bake_pass(), foliage, bake_layers, pipelines.bake(), in.layout, sets, in.set_count);
+        if (bake)
+            ImpostorBakePass::record(cmd, pipelines.bake_pass(), foliage, {uniforms.slot_leaf.data(), slots}, kImpostorBlock, bake_layers,
+                                     pipelines.bake(), in.layout, sets, in.set_count);
         timestamps.write(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, 1);
         const std::uint32_t before_shadow = cmd.draw_calls();
         if (cascades.count)

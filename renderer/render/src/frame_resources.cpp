@@ -102,6 +102,7 @@ BakeKey FrameResources::write_uniforms(const FrameParams& p, const UniformInputs
     std::memset(&key, 0, sizeof key);
     for (std::size_t i = 0; i <= gpu::kMaxImpostorDirections; ++i) key.dirs[i] = u.impostor_dirs[i];
     key.params = glm::uvec4(u.impostor_params.x, u.impostor_params.y, in.impostor_size, in.impostor_layers);
+    for (std::uint32_t s = 0; s < in.slots && s < kMaxLeafSlots; ++s) key.slot_leaf[s] = in.slot_leaf[s];
     std::memcpy(uniforms_.mapped(), &u, sizeof u);
     return key;
 }

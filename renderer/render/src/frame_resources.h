@@ -19,9 +19,12 @@ namespace sylva::render {
 // What a bake depends on (the view's directions, then the sun's; layers): the bake is
 // unlit, so it is redone only when the view direction or the sun's direction changes
 // (method §6), not for every frame nor for the light's colours.
+inline constexpr std::uint32_t kMaxLeafSlots = 12;  // leaf kinds baked in one frame
+
 struct BakeKey {
     glm::vec4 dirs[gpu::kMaxImpostorDirections + 1];
     glm::uvec4 params;
+    std::uint32_t slot_leaf[kMaxLeafSlots];  // leaf texture layer of each baked slot
     bool operator==(const BakeKey& o) const { return std::memcmp(this, &o, sizeof *this) == 0; }
 };
 
@@ -34,6 +37,8 @@ struct UniformInputs {
     float cloud_radius = 1.0f;
     std::uint32_t impostor_size = 0, impostor_layers = 0;
     const ShadowCascades* cascades = nullptr;  // this frame's (count 0: no shadows)
+    std::array<std::uint32_t, kMaxLeafSlots> slot_leaf{};  // leaf texture of each impostor slot
+    std::uint32_t slots = 0;
     std::uint32_t sun_layer = 0;               // first impostor layer baked along the sun
     glm::vec4 ground_ao{0.0f};                 // the ground occlusion map's rectangle (zw 0: none)
 };

@@ -4,6 +4,7 @@
 // forest pass then samples. Writes: one colour layer (sampled before, by the last frame's
 // forest pass, and after, by this frame's) and a depth buffer no one else uses.
 #include <cstdint>
+#include <span>
 
 #include "foliage_resources.h"
 #include "sylva/vk/commands.h"
@@ -15,8 +16,11 @@ struct ImpostorBakePass {
     static vk::RenderPassDesc attachments();
     // Records the bake of `layers` layers with `pipeline` in `pass` (of attachments()),
     // sets 0–2 bound with `sets`.
-    static void record(vk::CommandList& cmd, VkRenderPass pass, const FoliageResources& foliage, std::uint32_t layers, VkPipeline pipeline,
-                       VkPipelineLayout layout, const VkDescriptorSet* sets, std::uint32_t set_count);
+    // Bakes `layers` layers of each slot's block (slot s: layers s·block + [0, layers)), each
+    // slot with its leaf texture.
+    static void record(vk::CommandList& cmd, VkRenderPass pass, const FoliageResources& foliage, std::span<const std::uint32_t> slot_leaf,
+                       std::uint32_t block, std::uint32_t layers, VkPipeline pipeline, VkPipelineLayout layout, const VkDescriptorSet* sets,
+                       std::uint32_t set_count);
 };
 
 }  // namespace sylva::render

@@ -4,6 +4,7 @@
 // leaves lie within a sphere of radius ~1 around the origin; an anchor scales it to metres.
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -22,12 +23,18 @@ struct LeafCloud {
     static LeafCloud load(const std::filesystem::path& file);
 };
 
-// The foliage assets a renderer needs: the cloud and its leaf texture (8-bit sRGB RGBA,
-// straight alpha, square).
+// The foliage assets a renderer needs: the cloud and its leaf textures (8-bit sRGB RGBA,
+// straight alpha, square, all one size): one layer per shoot kind a species may name.
 struct Foliage {
     LeafCloud cloud;
     std::uint32_t texture_size = 0;
-    std::vector<std::uint8_t> texture_rgba8;
+    std::vector<std::string> leaf_names;     // layer i of the textures; "leaf" first
+    std::vector<std::uint8_t> texture_rgba8; // layer after layer
+    int find(const std::string& name) const {
+        for (std::size_t i = 0; i < leaf_names.size(); ++i)
+            if (leaf_names[i] == name) return static_cast<int>(i);
+        return -1;
+    }
 };
 
 }  // namespace sylva::model
