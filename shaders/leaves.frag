@@ -31,6 +31,10 @@ layout(location = 2) out uint out_id;
 
 void main() {
     vec4 t = texture(leaf_texture, vec3(v_uv, float(v_leaf)));
+    // Box-filtered mips average thin needles and twigs away (their alpha falls under the
+    // cut far off); scaling alpha up with the mip level keeps a far shoot's coverage, in
+    // the view and in the bake alike (so impostors cover what the geometry covers).
+    t.a *= 1.0 + 0.8 * max(textureQueryLod(leaf_texture, v_uv).x, 0.0);
     if (t.a < 0.5) discard;
 #ifdef SYLVA_BAKE
     // Leaves facing along the bake direction a little brighter than those seen edge-on.

@@ -63,7 +63,7 @@ TEST_F(RenderTest, PosedTreeMatchesGolden) {
 }
 
 TEST_F(RenderTest, BarkCloseUpOnAForkMatchesGolden) {
-    // The oak's first fork, close: Wang-tile bark across quads, the crotch and the joins.
+    // The oak's bole close: Wang-tile bark across quads and the joins.
     const auto r = test::render_golden_json(R"({"seed": 2, "forest": {"trees": 1, "species": [{"name": "oak", "height": [8, 9]}]},
                                          "camera": {"position": [-1.9, 1.5, -1.9], "target": [0, 1.4, 0], "fov_deg": 40},
                                          "wind": {"strength": 0}, "image": {"width": 320, "height": 240},

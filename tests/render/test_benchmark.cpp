@@ -85,13 +85,19 @@ TEST_F(RenderTest, BenchmarkReportValidatesAndItsCountsAgree) {
     // drawn instance plus the same three. The orbit's frames also bake the impostors, one
     // draw a layer (9 directions and the sun's × the yaw variants); a fixed camera's timed
     // frames never do. The shadow and ground occlusion passes' draws are counted apart.
-    const std::uint64_t bake_draws = (9u + 1u) * model::kFoliageYawVariants;  // and the sun's 4 for the shadow pass
+    // The bake is made for each leaf kind in the forest (at most the five of the default mix).
+    const std::uint64_t per_kind = (9u + 1u) * model::kFoliageYawVariants;  // and the sun's 4 for the shadow pass
+    const std::uint64_t bake_draws = 5 * per_kind;
     for (const auto& row : variant(report, "instanced").rows) EXPECT_LE(row.draw_calls, 3 + 3 * meshes + bake_draws) << row.trees;
     for (const auto& row : variant(report, "fixed_camera").rows) EXPECT_LE(row.draw_calls, 3 + 3 * meshes) << row.trees;
     const auto& a = variant(report, "instanced").rows;
     EXPECT_GT(a[1].elements, 3 * a[0].elements / 2);
-    for (const auto& row : variant(report, "per_element").rows)
-        EXPECT_EQ(row.draw_calls, row.instances - row.culled + 3 + bake_draws) << row.trees;
+    for (const auto& row : variant(report, "per_element").rows) {
+        const std::uint64_t bakes = row.draw_calls - (row.instances - row.culled + 3);
+        EXPECT_EQ(bakes % per_kind, 0u) << row.trees;
+        EXPECT_GE(bakes, per_kind) << row.trees;
+        EXPECT_LE(bakes, bake_draws) << row.trees;
+    }
     // Ablation ratios and the paper's columns are printed.
     const std::string md = bench::to_markdown(report);
     EXPECT_NE(md.find("GTX 980 Ti"), std::string::npos);

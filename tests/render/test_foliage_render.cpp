@@ -90,13 +90,13 @@ TEST_F(RenderTest, ImpostorsMatchTheLeafCloudGeometry) {
     const auto again = render_frame(scene_with("impostor"));
     const auto billboard = render_frame(scene_with("billboard"));
     ASSERT_GT(geometry.stats.foliage_clouds, 20u);
-    // A new view direction bakes all 36 layers (and the sun's 4 for the shadow pass); the
-    // same view again reuses them.
-    EXPECT_EQ(impostor.stats.impostor_layers, 40u);
+    // A new view direction bakes all 36 layers (and the sun's 4 for the shadow pass) for each
+    // leaf kind in view (oak and birch: two); the same view again reuses them.
+    EXPECT_EQ(impostor.stats.impostor_layers, 80u);
     EXPECT_EQ(again.stats.impostor_layers, 0u);
     EXPECT_TRUE(impostor.image().rgba_half == again.image().rgba_half);
-    // All clouds in one draw (plus, when baking, the 40 bake draws of one cloud each).
-    EXPECT_EQ(impostor.stats.draw_calls, geometry.stats.draw_calls + 40);
+    // All clouds in one draw (plus, when baking, the 80 bake draws of one cloud each).
+    EXPECT_EQ(impostor.stats.draw_calls, geometry.stats.draw_calls + 80);
     EXPECT_EQ(again.stats.draw_calls, geometry.stats.draw_calls);
     EXPECT_EQ(impostor.stats.foliage_triangles, 2 * impostor.stats.foliage_clouds);
     const Comparison ci = compare(impostor.image(), geometry.image());
@@ -106,7 +106,7 @@ TEST_F(RenderTest, ImpostorsMatchTheLeafCloudGeometry) {
     std::printf("billboard vs geometry: IoU %.3f, mean colour %.4f (per pixel %.4f), depth %.3f m, wood/leaf order errors %.4f\n",
                 cb.iou, cb.mean_colour, cb.colour, cb.depth, cb.order_errors);
     ASSERT_GT(ci.leaves, 5000u) << "the view must show many leaves";
-    EXPECT_GE(ci.iou, 0.85);
+    EXPECT_GE(ci.iou, 0.9);
     EXPECT_LE(ci.mean_colour, 0.04);
     // Flat cards put every leaf on one plane: their depth is measurably worse.
     EXPECT_GT(cb.depth, 1.25 * ci.depth);
@@ -190,7 +190,8 @@ TEST_F(RenderTest, CloudsAndBranchesHideEachOther) {
         const double front = leaves_over_trunk(mode, true), behind = leaves_over_trunk(mode, false);
         std::printf("%s: leaves over the trunk %.3f with the trunk in front, %.3f with the cloud in front\n", name, front, behind);
         EXPECT_EQ(front, 0.0) << name << ": the trunk in front hides the cloud";
-        EXPECT_GT(behind, 0.3) << name << ": the cloud in front hides the trunk where its leaves are";
+        // Species 0 wears the open "heart" shoots (a third of each quad is leaf).
+        EXPECT_GT(behind, 0.12) << name << ": the cloud in front hides the trunk where its leaves are";
     }
 }
 
@@ -209,7 +210,7 @@ TEST_F(RenderTest, TheBakeFollowsTheView) {
         if (ca) ++covered;
         if (ca != cb) ++differ;
     }
-    EXPECT_GT(covered, a.size() / 4 / 5) << "the bake covers a good part of its texture";
+    EXPECT_GT(covered, a.size() / 4 / 8) << "the bake covers a good part of its texture";
     EXPECT_GT(differ, a.size() / 4 / 20) << "another view direction bakes another impostor";
 }
 

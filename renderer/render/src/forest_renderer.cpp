@@ -224,7 +224,20 @@ RenderedImage ForestRenderer::Impl::render(const model::FrameInstances& fi, cons
     }
     const std::uint32_t slots = assign_leaf_slots(fi);
     if (impostors && foliage.ensure_impostors(p.impostor_size, slots * kImpostorBlock, pipelines.bake_pass())) bake_valid = false;
-    const BarkTextures::Array& bark_array = bark.ensure(std::size_t(p.bark_config));
+    // The bark exemplars this frame shows (a configuration too large for one array is held
+    // per set of exemplars).
+    std::uint64_t exemplars_used = 0;
+    if (p.bark_exemplar >= 0) {
+        exemplars_used = 1ull << std::min(p.bark_exemplar, 63);
+    } else {
+        std::array<bool, gpu::kMaxSpecies> shown{};
+        for (const auto& d : fi.instances()) shown[std::min<std::size_t>(d.species(), gpu::kMaxSpecies - 1)] = true;
+        const auto& ex = bark.species_exemplar();
+        for (std::size_t i = 0; i < ex.size() && i < gpu::kMaxSpecies; ++i)
+            if (shown[i] && ex[i] >= 0 && ex[i] < 64) exemplars_used |= 1ull << ex[i];
+    }
+    const BarkTextures::Array& bark_array = bark.ensure(std::size_t(p.bark_config), exemplars_used);
+    uniforms.exemplar_position = &bark_array.position;
     uniforms.bark_params = bark_array.params;
     uniforms.bark_layers_per_set = bark_array.layers_per_set;
     uniforms.impostor_size = foliage.impostor_size;

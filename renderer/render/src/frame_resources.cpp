@@ -72,7 +72,9 @@ BakeKey FrameResources::write_uniforms(const FrameParams& p, const UniformInputs
     // (or of the scene's exemplar for every species).
     const std::vector<int>& exemplars = *in.species_exemplar;
     for (std::size_t i = 0; i < gpu::kMaxSpecies; ++i) {
-        const int ex = p.bark_exemplar >= 0 ? p.bark_exemplar : (i < exemplars.size() ? exemplars[i] : 0);
+        int ex = p.bark_exemplar >= 0 ? p.bark_exemplar : (i < exemplars.size() ? exemplars[i] : 0);
+        if (in.exemplar_position && ex >= 0 && static_cast<std::size_t>(ex) < in.exemplar_position->size())
+            ex = (*in.exemplar_position)[static_cast<std::size_t>(ex)];
         u.bark[i] = glm::vec4(glm::vec3(in.bark_tint[i]), static_cast<float>(std::uint32_t(std::max(ex, 0)) * in.bark_layers_per_set));
     }
     u.bark_params = in.bark_params;

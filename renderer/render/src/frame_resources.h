@@ -39,6 +39,7 @@ struct UniformInputs {
     const ShadowCascades* cascades = nullptr;  // this frame's (count 0: no shadows)
     std::array<std::uint32_t, kMaxLeafSlots> slot_leaf{};  // leaf texture of each impostor slot
     std::uint32_t slots = 0;
+    const std::vector<int>* exemplar_position = nullptr;  // exemplar → its set in the bound bark array
     std::uint32_t sun_layer = 0;               // first impostor layer baked along the sun
     glm::vec4 ground_ao{0.0f};                 // the ground occlusion map's rectangle (zw 0: none)
 };
