@@ -96,7 +96,11 @@ BarkTextures::Array& BarkTextures::upload(Array& a, std::size_t c, std::uint64_t
 }
 
 void BarkTextures::prepare_all() {
-    for (std::size_t c = 0; c < arrays_.size(); ++c) ensure(c, species_mask_);
+    // Configurations held per set of exemplars go up when a frame asks for them.
+    const std::size_t exemplars = library_ ? library_->names.size() : 1;
+    for (std::size_t c = 0; c < arrays_.size(); ++c)
+        if (!library_ || exemplars * static_cast<std::size_t>(library_->configs[c].layers_per_set) <= ctx_.info().limits.maxImageArrayLayers)
+            ensure(c, species_mask_);
 }
 
 }  // namespace sylva::render
