@@ -292,6 +292,7 @@ void HttpServer::routes() {
             send_error(res, *refused);
             return;
         }
+        const scene::Stand stand = plan.stand;
         auto submitted = service_->submit(std::move(plan), deadline, fault);
         api::RenderOutcome out;
         if (!await_outcome(submitted, res, out)) return;
@@ -339,6 +340,12 @@ void HttpServer::routes() {
                                   {"readback", r.stats.readback_ms}, {"encode", encode_ms}}}}},
                 {"version", version},
                 {"assets", assets}};
+            // The stand as planted, to audit the randomisation.
+            nlohmann::json per_species = nlohmann::json::array();
+            for (const auto& share : stand.species)
+                per_species.push_back({{"name", share.name}, {"trees", share.trees}, {"suppressed", share.suppressed},
+                                       {"height_m", nlohmann::json::array({share.min_height_m, share.max_height_m})}});
+            j["stand"] = {{"area_ha", stand.area_ha}, {"stems_per_ha", stand.stems_per_ha}, {"species", per_species}};
             res.set_content(j.dump(), "application/json");
         } else {
             res.set_content(std::string(reinterpret_cast<const char*>(bytes.data()), bytes.size()), api::content_type(*rep));

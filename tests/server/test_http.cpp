@@ -137,6 +137,20 @@ TEST(Http, JsonRepresentationCarriesMetricsAndTheImage) {
     EXPECT_FALSE(j["metrics"]["device"].get<std::string>().empty());
     auto png = test::post_scene(c, kScene);
     EXPECT_EQ(j["image"]["base64"], api::base64_encode(png->body));
+    // The stand as planted: its density and, per species of the mix, count and heights.
+    const auto& stand = j["stand"];
+    EXPECT_GT(stand["area_ha"].get<double>(), 0.0);
+    EXPECT_NEAR(stand["stems_per_ha"].get<double>(), 15.0 / stand["area_ha"].get<double>(), 1e-3);
+    int trees = 0;
+    for (const auto& s : stand["species"]) {
+        trees += s["trees"].get<int>();
+        if (s["trees"].get<int>() > 0) {
+            EXPECT_LE(s["height_m"][0].get<double>(), s["height_m"][1].get<double>()) << s;
+        }
+        EXPECT_LE(s["suppressed"].get<int>(), s["trees"].get<int>());
+    }
+    EXPECT_EQ(trees, 15);
+    EXPECT_EQ(stand["species"].size(), 5u);  // the default mix
 }
 
 TEST(Http, EtagIsStableAndIfNoneMatchGives304) {

@@ -94,6 +94,7 @@ std::optional<ApiError> RenderService::plan(const scene::SceneSpec& spec, Planne
         // The forest comes from the tree cache when an earlier request grew it.
         out.plan = render::plan_scene(*profile, elements_, species_, spec, render::BarkDiagnostic::None,
                                  options_.admission ? &budget : nullptr, alone ? 0 : 1, &tree_cache_);
+        out.stand = scene::describe_stand(out.plan.spec, *out.plan.forest, species_);
     } catch (const render::OverBudget& e) {
         const auto& i = e.issues().front();
         return ApiError{422, "over_budget", i.message, i.field};

@@ -60,6 +60,7 @@ std::optional<Fault> parse_fault(const std::string& name);  // device_lost, devi
 // draining: a request accepted then is still rendered (draining refuses only new ones).
 struct PlannedScene {
     render::ScenePlan plan;
+    scene::Stand stand;  // the stand as planted (the JSON representation reports it)
     bool before_drain = false;
 };
 
