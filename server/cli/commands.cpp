@@ -166,8 +166,8 @@ int cmd_species(const Assets& assets, const SpeciesOptions& opt, std::ostream& o
                "perpendicular crown diameters), crown base (the height of the lowest live foliage) and the trunk\n"
                "diameter at 1.3 m (from the girth). A scene draws its trees' heights from the middle 90 % of the\n"
                "reference height unless it asks for a `height` or an `age` range (docs/scene.md). The `leaf` column\n"
-               "names the shoot texture of the species in assets/foliage/; the renderer still draws the leaf clouds of\n"
-               "every species with `leaf.png` (per-species impostor layers are not built yet).\n\n"
+               "names the shoot texture its leaf clouds and their impostors wear (assets/foliage/NAME.png); `bark`\n"
+               "names its bark exemplar (assets/bark/NAME.png).\n\n"
                "| name | species | crown | height m | crown width m | crown base m | dbh m | leaf | bark |\n"
                "|---|---|---|---|---|---|---|---|---|\n";
         for (const auto& s : all)
