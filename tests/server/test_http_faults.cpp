@@ -108,7 +108,7 @@ TEST(HttpFaults, AdmissionByCostRefusesWhatWouldMissTheDeadline) {
     int largest = 0;
     bool refused = false;
     for (int frames : {5, 10, 20, 40, 80, 120}) {
-        const std::string body = R"({"seed": 5, "forest": {"trees": 120}, "image": {"width": 640, "height": 360}, "output": {"frames": )" +
+        const std::string body = R"({"seed": 5, "forest": {"trees": 60}, "image": {"width": 640, "height": 360}, "output": {"frames": )" +
                                  std::to_string(frames) + "}}";
         const auto t0 = std::chrono::steady_clock::now();
         auto r = test::post_scene(c, body);
