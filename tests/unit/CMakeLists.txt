@@ -36,12 +36,13 @@ set_tests_properties(elements_are_generated PROPERTIES LABELS fast)
 
 # docs/scene.md is generated from the schema file and must be current.
 add_test(NAME scene_docs_are_current
-  COMMAND ${CMAKE_COMMAND} -DSYLVA=$<TARGET_FILE:sylva> -DDOC=${PROJECT_SOURCE_DIR}/docs/scene.md
-          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/scene.md -P ${CMAKE_CURRENT_SOURCE_DIR}/check_scene_docs.cmake)
+  COMMAND ${CMAKE_COMMAND} -DSYLVA=$<TARGET_FILE:sylva> "-DARGS=schema;--markdown" -DDOC=${PROJECT_SOURCE_DIR}/docs/scene.md
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/scene.md -P ${CMAKE_CURRENT_SOURCE_DIR}/check_generated_doc.cmake)
 set_tests_properties(scene_docs_are_current PROPERTIES LABELS fast)
 add_test(NAME species_docs_are_current
-  COMMAND ${CMAKE_COMMAND} -DSYLVA=$<TARGET_FILE:sylva> -DASSETS=${SYLVA_ASSETS_DIR} -DDOC=${PROJECT_SOURCE_DIR}/docs/species.md
-          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/species.md -P ${CMAKE_CURRENT_SOURCE_DIR}/check_species_docs.cmake)
+  COMMAND ${CMAKE_COMMAND} -DSYLVA=$<TARGET_FILE:sylva> "-DARGS=--assets;${SYLVA_ASSETS_DIR};species;--markdown"
+          -DDOC=${PROJECT_SOURCE_DIR}/docs/species.md -DOUT=${CMAKE_CURRENT_BINARY_DIR}/species.md
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_generated_doc.cmake)
 set_tests_properties(species_docs_are_current PROPERTIES LABELS fast)
 
 add_executable(sylva_pose_alloc_test test_pose_alloc.cpp test_support.cpp)

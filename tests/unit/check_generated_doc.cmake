@@ -1,0 +1,10 @@
+# A generated document is current: `sylva ARGS` (a ;-list) prints exactly DOC.
+execute_process(COMMAND ${SYLVA} ${ARGS} OUTPUT_FILE ${OUT} RESULT_VARIABLE rc)
+string(REPLACE ";" " " shown "${ARGS}")
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "sylva ${shown} failed: ${rc}")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${OUT} ${DOC} RESULT_VARIABLE diff)
+if(NOT diff EQUAL 0)
+  message(FATAL_ERROR "${DOC} is stale: run build/release/server/sylva ${shown} > ${DOC}")
+endif()

@@ -1,8 +1,0 @@
-execute_process(COMMAND ${SYLVA} schema --markdown OUTPUT_FILE ${OUT} RESULT_VARIABLE rc)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "sylva schema --markdown failed: ${rc}")
-endif()
-execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${OUT} ${DOC} RESULT_VARIABLE diff)
-if(NOT diff EQUAL 0)
-  message(FATAL_ERROR "docs/scene.md is stale: run build/release/server/sylva schema --markdown > docs/scene.md")
-endif()
