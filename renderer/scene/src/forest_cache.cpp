@@ -4,10 +4,13 @@
 
 #include <cstring>
 #include <new>
+#include <stdexcept>
 #include <type_traits>
 #include <utility>
 
 #include <xxhash.h>
+
+#include "sylva/model/error.h"
 
 namespace sylva::scene {
 
@@ -105,6 +108,30 @@ const char* to_string(CacheOutcome o) {
     return "off";
 }
 
+namespace {
+
+// Called inside a catch block: a function that throws a new copy of the error being handled,
+// of its own type where it is one of those a growth throws, else a runtime_error saying what.
+std::function<void()> copy_of_current_error() {
+    try {
+        throw;
+    } catch (const SceneError& e) {
+        return [e] { throw SceneError(e); };
+    } catch (const model::AssetError& e) {
+        return [e] { throw model::AssetError(e); };
+    } catch (const model::ModelError& e) {
+        return [e] { throw model::ModelError(e); };
+    } catch (const std::bad_alloc&) {
+        return [] { throw std::bad_alloc(); };
+    } catch (const std::exception& e) {
+        return [what = std::string(e.what())] { throw std::runtime_error(what); };
+    } catch (...) {
+        return [] { throw std::runtime_error("growing the forest failed"); };
+    }
+}
+
+}  // namespace
+
 ForestCache::ForestCache(std::size_t capacity_bytes) : capacity_(capacity_bytes) {
     stats_.capacity_bytes = capacity_bytes;
 }
@@ -135,9 +162,11 @@ ForestCache::Result ForestCache::get_or_build(const ForestKey& key, const std::f
         const auto pending = it->second;
         ++stats_.shared;
         lock.unlock();
-        return {pending.get(), CacheOutcome::Shared};  // rethrows the grower's exception
+        Grown grown = pending.get();
+        if (grown.rethrow) (*grown.rethrow)();  // the grower's error, a copy of its own
+        return {std::move(grown.forest), CacheOutcome::Shared};
     }
-    std::promise<std::shared_ptr<const Forest>> promise;
+    std::promise<Grown> promise;
     growing_.emplace(key, promise.get_future().share());
     ++stats_.misses;
     lock.unlock();
@@ -152,7 +181,7 @@ ForestCache::Result ForestCache::get_or_build(const ForestKey& key, const std::f
         lock.lock();
         growing_.erase(key);
         lock.unlock();
-        promise.set_exception(std::current_exception());
+        promise.set_value({nullptr, std::make_shared<const std::function<void()>>(copy_of_current_error())});
         throw;
     }
     lock.lock();
@@ -163,7 +192,7 @@ ForestCache::Result ForestCache::get_or_build(const ForestKey& key, const std::f
         // No room for the bookkeeping: the forest is answered, not kept.
     }
     lock.unlock();
-    promise.set_value(forest);
+    promise.set_value({forest, nullptr});
     return {std::move(forest), CacheOutcome::Miss};
 }
 

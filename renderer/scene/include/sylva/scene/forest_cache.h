@@ -116,13 +116,21 @@ private:
         std::size_t bytes = 0;
     };
     using Lru = std::list<Entry>;  // front: most recently used
+    // What a grower hands its waiters: the forest, or a function that throws a fresh copy of
+    // the grower's error. Each waiter throws its own copy: one exception object rethrown in
+    // many threads would be read by some while the last owner frees it, and the count that
+    // orders those lives inside the runtime, where a race detector cannot see it.
+    struct Grown {
+        std::shared_ptr<const Forest> forest;
+        std::shared_ptr<const std::function<void()>> rethrow;
+    };
     void insert_locked(const ForestKey& key, std::shared_ptr<const Forest> forest);
 
     const std::size_t capacity_;
     mutable std::mutex mutex_;
     Lru lru_;
     std::unordered_map<ForestKey, Lru::iterator, KeyHash> index_;
-    std::unordered_map<ForestKey, std::shared_future<std::shared_ptr<const Forest>>, KeyHash> growing_;
+    std::unordered_map<ForestKey, std::shared_future<Grown>, KeyHash> growing_;
     ForestCacheStats stats_;
 };
 
