@@ -3,6 +3,9 @@
 // Bark in daylight: Wang-tile bark tinted by the species (a procedural stripe without a
 // bark library), per-tree tint. SYLVA_AUX adds depth and tree-id outputs.
 #include "include/frame.glsl"
+#ifdef SYLVA_AUX
+#include "include/motion.glsl"
+#endif
 #include "include/lighting.glsl"
 #include "include/bark.glsl"
 
@@ -10,20 +13,26 @@ layout(location = 0) in vec3 v_world;
 layout(location = 1) in vec3 v_normal;
 layout(location = 2) in vec2 v_uv;
 layout(location = 3) flat in uvec3 v_meta;
+#ifdef SYLVA_AUX
+layout(location = 4) in vec3 v_prev_world;
+#endif
 
 layout(location = 0) out vec4 out_colour;
 #ifdef SYLVA_AUX
 layout(location = 1) out float out_depth;
 layout(location = 2) out uint out_id;
+layout(location = 3) out vec4 out_normal;  // world normal of the surface seen (ground truth)
+layout(location = 4) out vec2 out_motion;  // pixels moved since the previous frame (ground truth)
 #endif
 
 void main() {
     vec3 n = normalize(v_normal);
-    vec3 base = frame.bark[min(v_meta.z, 15u)].rgb;
+    uint species = v_meta.z & 0xffffu;
+    vec3 base = frame.bark[min(species, 15u)].rgb;
     float tint = 0.85 + 0.3 * hash01(v_meta.x * 7919u + 17u);
     vec3 albedo;
     if (frame.bark_params.z != 0u) {
-        albedo = bark_albedo(v_uv, v_meta.y, v_meta.z, base * tint);
+        albedo = bark_albedo(v_uv, v_meta.y, species, base * tint);
     } else {
         float furrow = 0.72 + 0.28 * smoothstep(-0.4, 0.7, sin(v_uv.x * 12.566 + sin(v_uv.y * 2.7 + v_uv.x) * 1.3));
         albedo = base * tint * furrow;
@@ -41,6 +50,8 @@ void main() {
     if (frame.bark_params.w == 3u || frame.bark_params.w == 4u) out_colour = vec4(albedo, 1.0);
 #ifdef SYLVA_AUX
     out_depth = length(v_world - frame.camera_pos.xyz);
-    out_id = v_meta.x;
+    out_id = v_meta.x | ((v_meta.z & 0x10000u) << 14);  // bit 30: the trunk
+    out_normal = vec4(n, 0.0);
+    out_motion = motion_pixels(v_world, v_prev_world);
 #endif
 }

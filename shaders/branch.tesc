@@ -12,6 +12,12 @@ layout(location = 0) in vec3 c_world[];
 layout(location = 1) in vec3 c_normal[];
 layout(location = 2) in vec2 c_uv[];
 layout(location = 3) flat in uvec3 c_meta[];
+#ifdef SYLVA_AUX
+layout(location = 4) in vec3 c_prev_world[];
+layout(location = 5) in vec3 c_prev_normal[];
+layout(location = 4) out vec3 e_prev_world[];
+layout(location = 5) out vec3 e_prev_normal[];
+#endif
 
 layout(location = 0) out vec3 e_world[];
 layout(location = 1) out vec3 e_normal[];
@@ -31,6 +37,10 @@ void main() {
     e_normal[gl_InvocationID] = c_normal[gl_InvocationID];
     e_uv[gl_InvocationID] = c_uv[gl_InvocationID];
     e_meta[gl_InvocationID] = c_meta[gl_InvocationID];
+#ifdef SYLVA_AUX
+    e_prev_world[gl_InvocationID] = c_prev_world[gl_InvocationID];
+    e_prev_normal[gl_InvocationID] = c_prev_normal[gl_InvocationID];
+#endif
     if (gl_InvocationID == 0) {
         // Quad domain: outer[0] is the edge u = 0 (corners 0–3), outer[1] v = 0 (0–1),
         // outer[2] u = 1 (1–2), outer[3] v = 1 (3–2).

@@ -15,6 +15,9 @@ layout(location = 0) out vec3 v_world;
 layout(location = 1) out vec3 v_normal;
 layout(location = 2) out vec2 v_uv;
 layout(location = 3) flat out uvec3 v_meta;  // tree, seed, species
+#ifdef SYLVA_AUX
+layout(location = 4) out vec3 v_prev_world;   // the previous frame's pose (motion)
+#endif
 #endif
 
 void main() {
@@ -25,6 +28,10 @@ void main() {
     gl_Position = frame.shadow_vp[shadow.cascade] * vec4(world, 1.0);
 #else
     skin(uint(gl_InstanceIndex), v_world, v_normal, v_meta);
+#ifdef SYLVA_AUX
+    vec3 prev_normal;
+    skin_previous(uint(gl_InstanceIndex), v_prev_world, prev_normal);
+#endif
     v_uv = in_uv;
     gl_Position = frame.view_proj * vec4(v_world, 1.0);
 #endif

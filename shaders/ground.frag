@@ -2,6 +2,9 @@
 #extension GL_GOOGLE_include_directive : require
 // Grass and soil: albedo varied by value noise on world xz, lit like the branches.
 #include "include/frame.glsl"
+#ifdef SYLVA_AUX
+#include "include/motion.glsl"
+#endif
 #include "include/lighting.glsl"
 
 layout(set = SYLVA_SET_FRAME, binding = SYLVA_BINDING_GROUND_AO) uniform sampler2D ground_occlusion;
@@ -12,6 +15,8 @@ layout(location = 0) out vec4 out_colour;
 #ifdef SYLVA_AUX
 layout(location = 1) out float out_depth;
 layout(location = 2) out uint out_id;
+layout(location = 3) out vec4 out_normal;  // world normal of the surface seen (ground truth)
+layout(location = 4) out vec2 out_motion;  // pixels moved since the previous frame (ground truth)
 #endif
 
 float value_noise(vec2 p) {
@@ -40,5 +45,7 @@ void main() {
 #ifdef SYLVA_AUX
     out_depth = length(v_world - frame.camera_pos.xyz);
     out_id = 0u;
+    out_normal = vec4(0.0, 1.0, 0.0, 0.0);
+    out_motion = motion_pixels(v_world, v_world);  // the ground holds still
 #endif
 }

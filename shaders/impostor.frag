@@ -8,6 +8,9 @@
 // coverage and baked depth only (pushed two texels away from the sun: a fragment-written
 // depth gets no rasterizer bias), for billboards too.
 #include "include/frame.glsl"
+#ifdef SYLVA_AUX
+#include "include/motion.glsl"
+#endif
 #include "include/lighting.glsl"
 #include "include/foliage.glsl"
 #ifdef SYLVA_SHADOW
@@ -23,6 +26,9 @@ layout(location = 3) flat in float v_tint;
 layout(location = 4) flat in uint v_layer;
 layout(location = 5) flat in vec4 v_dir;
 layout(location = 6) flat in vec3 v_centre;
+#ifdef SYLVA_AUX
+layout(location = 7) flat in vec3 v_prev_shift;
+#endif
 
 #ifndef SYLVA_SHADOW
 layout(location = 0) out vec4 out_colour;
@@ -30,6 +36,8 @@ layout(location = 0) out vec4 out_colour;
 #ifdef SYLVA_AUX
 layout(location = 1) out float out_depth;
 layout(location = 2) out uint out_id;
+layout(location = 3) out vec4 out_normal;  // world normal of the surface seen (ground truth)
+layout(location = 4) out vec2 out_motion;  // pixels moved since the previous frame (ground truth)
 #endif
 
 void main() {
@@ -52,6 +60,8 @@ void main() {
 #ifdef SYLVA_AUX
     out_depth = length(world - frame.camera_pos.xyz);
     out_id = v_meta.x | 0x80000000u;
+    out_normal = vec4(foliage_normal(world, vec3(0.0), v_centre, v_meta.x), 0.0);
+    out_motion = motion_pixels(v_world, v_world + v_prev_shift);  // the cloud moves as a whole (its quad's point)
 #endif
 #endif
 }

@@ -20,6 +20,9 @@ layout(location = 3) flat out float v_tint;
 layout(location = 4) flat out uint v_layer;
 layout(location = 5) flat out vec4 v_dir;    // xyz bake direction, w metres per offset unit
 layout(location = 6) flat out vec3 v_centre; // the cloud's centre
+#if defined(SYLVA_AUX) && !defined(SYLVA_SHADOW)
+layout(location = 7) flat out vec3 v_prev_shift;  // how far the cloud moved since the previous frame (motion)
+#endif
 
 void main() {
 #ifdef SYLVA_SHADOW
@@ -46,13 +49,16 @@ void main() {
     v_world = c.centre_radius.xyz + (k.x * right + k.y * up) * half_size;
     v_uv = k * 0.5 + 0.5;
     v_uv.y = 1.0 - v_uv.y;  // texture row 0 is the top (bake y up → framebuffer row 0)
-    v_meta = uvec3(c.meta.x & 0xffffffu, c.meta.y, c.meta.x >> 24);
+    v_meta = uvec3(c.meta.x & 0x7fffffu, c.meta.y, c.meta.x >> 24);
     v_tint = uintBitsToFloat(c.meta.w);
     // Each leaf kind of the frame has its slot: a block of (directions + sun) × variants layers.
     uint slot = uint(frame.leaf[min(c.meta.x >> 24, 15u)].w) >> 8;
     v_layer = slot * (SYLVA_MAX_IMPOSTOR_DIRECTIONS + 1u) * frame.impostor_params.y + layer_base + c.meta.z;
     v_dir = vec4(d, half_size);
     v_centre = c.centre_radius.xyz;
+#if defined(SYLVA_AUX) && !defined(SYLVA_SHADOW)
+    v_prev_shift = prev_clouds[gl_InstanceIndex].centre_radius.xyz - c.centre_radius.xyz;
+#endif
 #ifdef SYLVA_SHADOW
     gl_Position = frame.shadow_vp[shadow.cascade] * vec4(v_world, 1.0);
 #else

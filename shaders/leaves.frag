@@ -6,6 +6,9 @@
 // direction. SYLVA_SHADOW: coverage only (a shadow caster). Otherwise lit as foliage;
 // SYLVA_AUX adds depth and id.
 #include "include/frame.glsl"
+#ifdef SYLVA_AUX
+#include "include/motion.glsl"
+#endif
 #include "include/lighting.glsl"
 #include "include/foliage.glsl"
 
@@ -20,6 +23,9 @@ layout(location = 5) in float v_offset;
 layout(location = 6) flat in vec3 v_dir;
 layout(location = 7) flat in vec3 v_centre;
 layout(location = 8) flat in uint v_leaf;
+#ifdef SYLVA_AUX
+layout(location = 9) in vec3 v_prev_world;
+#endif
 
 #ifndef SYLVA_SHADOW
 layout(location = 0) out vec4 out_colour;
@@ -27,6 +33,8 @@ layout(location = 0) out vec4 out_colour;
 #ifdef SYLVA_AUX
 layout(location = 1) out float out_depth;
 layout(location = 2) out uint out_id;
+layout(location = 3) out vec4 out_normal;  // world normal of the surface seen (ground truth)
+layout(location = 4) out vec2 out_motion;  // pixels moved since the previous frame (ground truth)
 #endif
 
 void main() {
@@ -50,6 +58,8 @@ void main() {
 #ifdef SYLVA_AUX
     out_depth = length(v_world - frame.camera_pos.xyz);
     out_id = v_meta.x | 0x80000000u;
+    out_normal = vec4(n, 0.0);
+    out_motion = motion_pixels(v_world, v_prev_world);
 #endif
 #endif
 }

@@ -24,6 +24,9 @@ layout(location = 5) out float v_offset;     // bake: depth along the bake direc
 layout(location = 6) flat out vec3 v_dir;    // bake: the bake direction
 layout(location = 7) flat out vec3 v_centre; // the cloud's centre
 layout(location = 8) flat out uint v_leaf;    // layer of the leaf texture array (the species' shoot kind)
+#if defined(SYLVA_AUX) && !defined(SYLVA_BAKE) && !defined(SYLVA_SHADOW)
+layout(location = 9) out vec3 v_prev_world;  // the previous frame's (motion)
+#endif
 
 #ifdef SYLVA_BAKE
 layout(push_constant) uniform Bake { layout(offset = SYLVA_PUSH_BAKE_OFFSET) uint layer; } bake;
@@ -58,12 +61,16 @@ void main() {
     vec3 p = rotate_y(in_pos, float(c.meta.z) * kYawStep);
     v_world = c.centre_radius.xyz + p * c.centre_radius.w;
     v_normal = rotate_y(in_normal, float(c.meta.z) * kYawStep);
-    v_meta = uvec3(c.meta.x & 0xffffffu, c.meta.y, c.meta.x >> 24);
+    v_meta = uvec3(c.meta.x & 0x7fffffu, c.meta.y, c.meta.x >> 24);
     v_leaf = uint(frame.leaf[min(v_meta.z, 15u)].w) & 255u;
     v_tint = uintBitsToFloat(c.meta.w);
     v_offset = 0.0;
     v_dir = vec3(0.0);
     v_centre = c.centre_radius.xyz;
+#if defined(SYLVA_AUX) && !defined(SYLVA_SHADOW)
+    Cloud pc = prev_clouds[gl_InstanceIndex];
+    v_prev_world = pc.centre_radius.xyz + p * pc.centre_radius.w;
+#endif
 #ifdef SYLVA_SHADOW
     gl_Position = frame.shadow_vp[shadow.cascade] * vec4(v_world, 1.0);
 #else

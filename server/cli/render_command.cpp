@@ -7,6 +7,7 @@
 #include <regex>
 #include <sstream>
 
+#include "sylva/image/bundle.h"
 #include "sylva/image/encode.h"
 #include "sylva/frame/scene_plan.h"
 #include "sylva/render/forest_renderer.h"
@@ -65,17 +66,36 @@ int cmd_render(const Assets& assets, const RenderOptions& opt, std::ostream& out
                                         : ext == ".jpg" || ext == ".jpeg"  ? scene::OutputFormat::Jpeg
                                         : ext == ".webp"                   ? scene::OutputFormat::Webp
                                         : ext == ".gif"                    ? scene::OutputFormat::Gif
+                                        : ext == ".tar"                    ? scene::OutputFormat::Tar
                                                                            : scene::OutputFormat::Unset;
     if (by_name == scene::OutputFormat::Unset)
-        throw std::invalid_argument("output file must end in .png, .jpg, .jpeg, .webp, .exr or .gif, got '" + name + "'");
+        throw std::invalid_argument("output file must end in .png, .jpg, .jpeg, .webp, .exr, .gif or .tar, got '" + name + "'");
     if (spec.format != scene::OutputFormat::Unset && spec.format != by_name)
         throw std::invalid_argument("the scene's output.format does not match the output file '" + name + "'");
-    if (by_name == scene::OutputFormat::Exr && spec.image.msaa != 1)
-        throw scene::SceneError("/image/msaa", "must be 1 for exr output");
+    if ((by_name == scene::OutputFormat::Exr || by_name == scene::OutputFormat::Tar) && spec.image.msaa != 1)
+        throw scene::SceneError("/image/msaa", "must be 1 for exr and tar output");
     const bool sequence = has_sequence_pattern(name);
-    if (by_name != scene::OutputFormat::Gif && spec.frames > 1 && !sequence)
-        throw std::invalid_argument("the scene has " + std::to_string(spec.frames) +
-                                    " frames: write a .gif, or a sequence such as -o frame_%04d" + ext);
+    if (by_name == scene::OutputFormat::Tar) {
+        // The training-data bundle: every frame of every camera, with its channels and metadata.
+        spec.format = scene::OutputFormat::Tar;
+        spec.need_aux = spec.need_linear = spec.need_colour8 = true;
+        auto ctx = vk::Context::create({opt.device, opt.validation});
+        render::ForestRenderer renderer(*ctx, assets.elements, assets.species, &assets.bark, &assets.foliage,
+                                        render::pipeline_cache_file(cache_dir(), ctx->info()));
+        const render::SceneResult r = render::render_scene(renderer, assets.elements, assets.species, spec);
+        const auto bytes = image::encode_bundle(r, spec, assets.elements, assets.species, renderer.cloud_radius());
+        write_file(opt.output, bytes);
+        out << "wrote " << name << " (" << r.frames.size() << " view" << (r.frames.size() == 1 ? "" : "s") << " of " << r.views
+            << " camera" << (r.views == 1 ? "" : "s") << ", " << bytes.size() << " bytes)\n"
+            << "device      " << r.stats.device << " (" << r.stats.driver << ")\n"
+            << "trees       " << r.trees << ", elements " << r.elements << "\n"
+            << "frame       " << r.timings.frame_ms << " ms a view (grow " << r.timings.grow_ms << " ms once, pose " << r.timings.pose_ms
+            << " ms in all)\n";
+        return 0;
+    }
+    if (by_name != scene::OutputFormat::Gif && spec.frames * spec.cameras.size() > 1 && !sequence)
+        throw std::invalid_argument("the scene has " + std::to_string(spec.frames * spec.cameras.size()) +
+                                    " frames (frames × cameras): write a .tar or .gif, or a sequence such as -o frame_%04d" + ext);
 
     spec.need_aux = spec.need_linear = by_name == scene::OutputFormat::Exr;
     spec.need_colour8 = !spec.need_linear;
@@ -96,7 +116,7 @@ int cmd_render(const Assets& assets, const RenderOptions& opt, std::ostream& out
         total = bytes.size();
     } else {
         for (std::size_t i = 0; i < r.frames.size(); ++i) {
-            const auto bytes = image::encode(format, {r.frames[i]}, encode);
+            const auto bytes = format == image::Format::Exr ? image::encode_exr_view(r, i, spec) : image::encode(format, {r.frames[i]}, encode);
             write_file(sequence ? sequence_name(name, static_cast<unsigned>(i)) : name, bytes);
             total += bytes.size();
         }

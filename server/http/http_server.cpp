@@ -16,6 +16,7 @@
 #include "sylva/api/negotiate.h"
 #include "sylva/api/openapi.h"
 #include "sylva/api/util.h"
+#include "sylva/image/bundle.h"
 #include "sylva/image/encode.h"
 #include "sylva/model/json_text.h"
 #include "sylva/scene/forest_cache.h"
@@ -76,6 +77,7 @@ image::Format image_format(api::Representation rep, bool animated) {
         case api::Representation::Exr: return image::Format::Exr;
         case api::Representation::Gif: return image::Format::Gif;
         case api::Representation::Png:
+        case api::Representation::Tar:
         case api::Representation::Json: break;
     }
     return animated ? image::Format::Gif : image::Format::Png;
@@ -248,8 +250,9 @@ void HttpServer::routes() {
         }
         res.set_header("Vary", "Accept");
         const bool animated = spec.frames > 1;
-        if (animated && spec.format != scene::OutputFormat::Unset && spec.format != scene::OutputFormat::Gif) {
-            send_error(res, {422, "invalid_scene", "an animation (output.frames > 1) is answered as gif (or JSON); still-image "
+        if (animated && spec.format != scene::OutputFormat::Unset && spec.format != scene::OutputFormat::Gif &&
+            spec.format != scene::OutputFormat::Tar) {
+            send_error(res, {422, "invalid_scene", "an animation (output.frames > 1) is answered as gif, tar (or JSON); still-image "
                                                    "sequences are for the CLI", "/output/format"});
             return;
         }
@@ -259,6 +262,15 @@ void HttpServer::routes() {
                              std::string("Accept allows none of ") +
                                  (animated ? "image/gif, application/json" : "image/png, image/jpeg, image/webp, image/x-exr, image/gif, application/json") +
                                  ": '" + model::printable(req.get_header_value("Accept")) + "'", ""});
+            return;
+        }
+        if (*rep != api::Representation::Tar && (spec.coco || spec.masks)) {
+            send_error(res, {422, "invalid_scene", "masks and COCO annotations come in the tar bundle: set output.format to tar "
+                                                   "(or Accept: application/x-tar)", spec.coco ? "/output/coco" : "/output/masks"});
+            return;
+        }
+        if (*rep == api::Representation::Tar && spec.image.msaa != 1) {
+            send_error(res, {422, "invalid_scene", "must be 1 for tar output (its channels need one sample per pixel)", "/image/msaa"});
             return;
         }
         if (*rep == api::Representation::Exr && spec.image.msaa != 1) {
@@ -274,8 +286,9 @@ void HttpServer::routes() {
         const auto t_parsed = Clock::now();
         // Read back what the representation uses: the 8-bit frame the device tone-mapped, or
         // (EXR) the linear colour with depth and tree id.
-        spec.need_aux = spec.need_linear = *rep == api::Representation::Exr;
-        spec.need_colour8 = !spec.need_linear;
+        spec.need_aux = spec.need_linear = *rep == api::Representation::Exr || *rep == api::Representation::Tar;
+        spec.need_colour8 = !spec.need_linear || *rep == api::Representation::Tar;
+        if (*rep == api::Representation::Tar) spec.format = scene::OutputFormat::Tar;  // the plan keeps the tree boxes
         api::Fault fault = api::Fault::None;
         if (config_.fault_injection && req.has_header("X-Sylva-Fault")) {
             const auto f = api::parse_fault(req.get_header_value("X-Sylva-Fault"));
@@ -301,7 +314,12 @@ void HttpServer::routes() {
         std::vector<unsigned char> bytes;
         const image::Format format = image_format(*rep, animated);
         try {
-            bytes = image::encode(format, r.frames, {spec.image.exposure, spec.quality, spec.exr_compression, spec.fps});
+            if (*rep == api::Representation::Tar)
+                bytes = image::encode_bundle(r, spec, service_->elements(), service_->species(), out.cloud_radius);
+            else if (*rep == api::Representation::Exr)
+                bytes = image::encode_exr_view(r, 0, spec);
+            else
+                bytes = image::encode(format, r.frames, {spec.image.exposure, spec.quality, spec.exr_compression, spec.fps});
         } catch (const std::exception& e) {
             send_error(res, {500, "encode_failed", e.what(), ""});
             return;

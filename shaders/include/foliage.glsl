@@ -5,6 +5,9 @@ struct Cloud {
     uvec4 meta;          // x tree index + 1 | species << 24, y seed, z yaw variant, w tint (float bits)
 };
 layout(std430, set = SYLVA_SET_FRAME, binding = SYLVA_BINDING_CLOUDS) readonly buffer Clouds { Cloud clouds[]; };
+#ifdef SYLVA_AUX
+layout(std430, set = SYLVA_SET_FRAME, binding = SYLVA_BINDING_PREV_CLOUDS) readonly buffer PrevClouds { Cloud prev_clouds[]; };
+#endif
 
 const float kYawStep = 1.5707963;  // a quarter turn a variant
 
@@ -41,14 +44,21 @@ vec3 cloud_hue(uint seed) {
 // diffuse; the sun through the shadow map; the sky occluded deep in the crown; and light
 // through the leaves where the eye looks toward the sun past them (strongest at the rim).
 // `view_dir` from the eye to p; `lift` metres toward the sun for the shadow lookup.
-vec3 shade_foliage(vec3 albedo, vec3 p, vec3 leaf_n, vec3 cloud_centre, uint tree, vec3 view_dir, float lift) {
+// The normal foliage is lit with: mostly the crown's (from its centre), partly the cloud's
+// and the leaf's (what the ground-truth normal channel reports for foliage).
+vec3 foliage_normal(vec3 p, vec3 leaf_n, vec3 cloud_centre, uint tree) {
     vec3 n = normalize(p - cloud_centre + vec3(0.0, 1e-4, 0.0));
+    if (tree == 0u) return n;
+    vec3 nc = p - trees[tree - 1u].crown.xyz;
+    return normalize(normalize(nc + vec3(0.0, 1e-4, 0.0)) * 0.6 + n * 0.3 + leaf_n * 0.1);
+}
+
+vec3 shade_foliage(vec3 albedo, vec3 p, vec3 leaf_n, vec3 cloud_centre, uint tree, vec3 view_dir, float lift) {
+    vec3 n = foliage_normal(p, leaf_n, cloud_centre, tree);
     float ao = 0.85, rim = 1.0;
     if (tree > 0u) {
         TreeData T = trees[tree - 1u];
-        vec3 nc = p - T.crown.xyz;
-        float d = length(nc) / T.crown.w;
-        n = normalize(normalize(nc + vec3(0.0, 1e-4, 0.0)) * 0.6 + n * 0.3 + leaf_n * 0.1);
+        float d = length(p - T.crown.xyz) / T.crown.w;
         if (occlusion_on()) ao = crown_occlusion(p, T.crown, 0.4);
         rim = smoothstep(0.35, 1.0, d);
     }

@@ -13,6 +13,10 @@ struct JointPose {
 };
 layout(std430, set = SYLVA_SET_FRAME, binding = SYLVA_BINDING_INSTANCES) readonly buffer Instances { Instance inst[]; };
 layout(std430, set = SYLVA_SET_FRAME, binding = SYLVA_BINDING_PALETTE) readonly buffer Palette { JointPose joints[]; };
+#ifdef SYLVA_AUX
+layout(std430, set = SYLVA_SET_FRAME, binding = SYLVA_BINDING_PREV_INSTANCES) readonly buffer PrevInstances { Instance prev_inst[]; };
+layout(std430, set = SYLVA_SET_FRAME, binding = SYLVA_BINDING_PREV_PALETTE) readonly buffer PrevPalette { JointPose prev_joints[]; };
+#endif
 
 vec3 quat_rotate(vec4 q, vec3 v) {
     vec3 t = 2.0 * cross(q.xyz, v);

@@ -16,6 +16,11 @@
 #define SYLVA_BINDING_CASTERS 7    // the shadow pass's caster indices (records, clouds)
 #define SYLVA_BINDING_TREES 8      // model::TreeData[]: crowns and trunk bases
 #define SYLVA_BINDING_GROUND_AO 9  // the ground occlusion map (sampler2D, top-down)
+// The previous frame's pose (motion, SYLVA_AUX): records aligned with this frame's, its
+// joint palette and leaf clouds.
+#define SYLVA_BINDING_PREV_INSTANCES 10
+#define SYLVA_BINDING_PREV_PALETTE 11
+#define SYLVA_BINDING_PREV_CLOUDS 12
 // Set 1: the bark tile configuration the scene chose.
 #define SYLVA_SET_BARK 1
 #define SYLVA_BINDING_BARK_TILES 0

@@ -176,7 +176,7 @@ double leaves_over_trunk(scene::FoliageMode mode, bool trunk_in_front) {
     const auto img = probe_frame(mode, trunk_in_front);
     std::size_t trunk = 0, covered = 0;
     for (std::size_t i = 0; i < img.id.size(); ++i) {
-        if (bare.id[i] != 1u) continue;
+        if ((bare.id[i] & 0x7fffffu) != 1u) continue;  // the tree (bit 30 marks its trunk)
         ++trunk;
         if (img.id[i] & kFoliageBit) ++covered;
     }

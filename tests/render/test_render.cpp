@@ -43,8 +43,8 @@ TEST_F(RenderTest, FrameShowsTreesSkyAndGround) {
             const std::size_t i = std::size_t(y) * w + x;
             if (img.id[i] == 0) continue;
             ++tree_px;
-            ids.insert(img.id[i] & 0x7fffffffu);  // bit 31 marks leaves
-            EXPECT_LE(img.id[i] & 0x7fffffffu, 12u);
+            ids.insert(img.id[i] & 0x7fffffu);  // bit 31 marks leaves, bit 30 the trunk
+            EXPECT_LE(img.id[i] & 0x7fffffu, 12u);
             if (x > w / 3 && x < 2 * w / 3 && y > h / 4 && y < 3 * h / 4) ++centre_tree_px;
         }
     EXPECT_GT(tree_px, w * h / 100) << "trees cover under 1 % of the frame";

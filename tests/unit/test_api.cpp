@@ -138,9 +138,11 @@ TEST(Metrics, PrometheusText) {
 TEST(OpenApi, EmbedsTheSceneSchemaAndGivesItBack) {
     const auto doc = api::openapi_document(scene::scene_schema(), "0.1.0");
     const auto& s = doc["components"]["schemas"]["Scene"];
-    EXPECT_EQ(s["properties"]["camera"]["properties"]["position"]["$ref"], "#/components/schemas/Scene/$defs/vec3");
+    EXPECT_EQ(s["properties"]["camera"]["$ref"], "#/components/schemas/Scene/$defs/camera");
+    EXPECT_EQ(s["properties"]["cameras"]["items"]["$ref"], "#/components/schemas/Scene/$defs/camera");
+    EXPECT_EQ(s["$defs"]["camera"]["properties"]["position"]["$ref"], "#/components/schemas/Scene/$defs/vec3");
     const auto back = api::scene_schema_from_openapi(doc);
-    EXPECT_EQ(back["properties"]["camera"]["properties"]["position"]["$ref"], "#/$defs/vec3");
+    EXPECT_EQ(back["$defs"]["camera"]["properties"]["position"]["$ref"], "#/$defs/vec3");
     auto original = scene::scene_schema().raw();
     original.erase("$schema");
     original.erase("$id");

@@ -305,3 +305,52 @@ TEST(Scene, DensitySetsTheAreaAndSizesComeByHeightOrAge) {
     expect_refused(R"({"forest": {"density": 5}})", "/forest/density", "");
     expect_refused(R"({"forest": {"suppressed": 0.9}})", "/forest/suppressed", "");
 }
+
+// Ground truth: cameras, channels, masks, the preset.
+TEST(Scene, CamerasAreViewsOfOneForest) {
+    const auto s = scene::parse_scene(R"({"cameras": [{}, {"position": [10, 5, 10], "target": [0, 4, 0], "fov_deg": 30}]})");
+    ASSERT_EQ(s.cameras.size(), 2u);
+    EXPECT_TRUE(s.cameras[0].automatic);
+    EXPECT_FALSE(s.cameras[1].automatic);
+    EXPECT_EQ(s.cameras[1].fov_deg, 30.0f);
+    EXPECT_TRUE(s.camera.automatic) << "camera is the first view";
+    const auto one = scene::parse_scene(R"({"camera": {"position": [1, 2, 3], "target": [0, 0, 0]}})");
+    ASSERT_EQ(one.cameras.size(), 1u);
+    EXPECT_EQ(one.cameras[0].position, glm::vec3(1, 2, 3));
+    // Two scenes that differ only in their views grow the same forest.
+    EXPECT_NE(s.canonical, one.canonical);
+}
+
+TEST(Scene, BadCamerasAreRefusedNamingTheField) {
+    expect_refused(R"({"cameras": []})", "/cameras", "items");
+    expect_refused(R"({"camera": {}, "cameras": [{}]})", "/cameras", "not both");
+    expect_refused(R"({"cameras": [{}, {"position": [1, 2, 3]}]})", "/cameras/1/target", "go together");
+    expect_refused(R"({"cameras": [{}, {"near": 5, "far": 2}]})", "/cameras/1/far", "greater than near");
+    // Over the cost budget of an animation: cameras × frames × pixels.
+    expect_refused(R"({"cameras": [{}, {}, {}], "output": {"frames": 50}})", "/cameras", "cameras × frames × width × height");
+}
+
+TEST(Scene, ChannelsMasksAndCocoAreChecked) {
+    const auto s = scene::parse_scene(R"({"output": {"format": "tar", "channels": ["colour", "class", "motion"], "masks": ["id"], "coco": true}})");
+    EXPECT_EQ(s.channels, scene::kColour | scene::kClass | scene::kMotion);
+    EXPECT_EQ(s.masks, scene::kId);
+    EXPECT_TRUE(s.coco);
+    EXPECT_EQ(scene::parse_scene("{}").channels, scene::kColour | scene::kZ | scene::kId);
+    expect_refused(R"({"output": {"channels": ["depth"]}})", "/output/channels/0", "must be one of");
+    expect_refused(R"({"output": {"channels": []}})", "/output/channels", "items");
+    expect_refused(R"({"output": {"masks": ["colour"]}})", "/output/masks/0", "must be one of");
+    expect_refused(R"({"output": {"format": "png", "coco": true}})", "/output/coco", "tar");
+    expect_refused(R"({"output": {"format": "tar"}, "image": {"msaa": 4}})", "/image/msaa", "must be 1");
+}
+
+TEST(Scene, TheGroundTruthPresetDrawsEverythingExactly) {
+    const auto s = scene::parse_scene(R"({"quality": {"preset": "ground_truth"}})");
+    EXPECT_TRUE(s.ground_truth);
+    EXPECT_EQ(s.foliage, scene::FoliageMode::Geometry);
+    EXPECT_EQ(s.lod.coarse_px, 0.0f);
+    EXPECT_EQ(s.lod.cull_px, 0.0f);
+    EXPECT_NO_THROW(scene::parse_scene(R"({"quality": {"preset": "ground_truth", "foliage": "geometry", "lod": {"cull_px": 0}}})"));
+    expect_refused(R"({"quality": {"preset": "ground_truth", "foliage": "impostor"}})", "/quality/foliage", "geometry");
+    expect_refused(R"({"quality": {"preset": "ground_truth", "lod": {"coarse_px": 4}}})", "/quality/lod/coarse_px", "0");
+    expect_refused(R"({"quality": {"preset": "exact"}})", "/quality/preset", "must be one of");
+}

@@ -33,10 +33,10 @@ CostEstimate estimate_cost(const model::ElementSet& elements, const model::Frame
     const std::uint64_t px = std::uint64_t(p.width) * p.height;
     const std::uint64_t s = p.msaa;
     // Colour RGBA16F and depth D32 per sample, the resolve, the aux targets (distance and
-    // id, 4 bytes each), the tone map target (RGBA8) and the host-visible readback copies
-    // (8-bit colour; linear colour and aux only when read back).
+    // id, 4 bytes each; the normal and the motion, 8 each), the tone map target (RGBA8) and the host-visible
+    // readback copies (8-bit colour; linear colour and aux only when read back).
     const bool linear = p.readback && p.linear;
-    c.target_bytes = px * (s * (8 + 4) + (s > 1 ? 8 : 0) + (p.aux ? 8 : 0) + 4 + 4 + (linear ? 8 : 0) + (p.aux ? 8 : 0));
+    c.target_bytes = px * (s * (8 + 4) + (s > 1 ? 8 : 0) + (p.aux ? 24 : 0) + 4 + 4 + (linear ? 8 : 0) + (p.aux ? 24 : 0));
     c.frame_bytes = frame.instances().size() * sizeof(model::InstanceData) + frame.palette().size() * sizeof(model::JointPose) +
                     frame.foliage().size() * sizeof(model::FoliageData) + frame.tree_data().size() * sizeof(model::TreeData);
     // Shadows: one D32 layer a cascade, the caster lists (at most every record and cloud in

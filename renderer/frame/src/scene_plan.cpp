@@ -133,10 +133,17 @@ ScenePlan plan_scene(const DeviceProfile& device, const model::ElementSet& eleme
     input.threads = pose_threads;
     plan.first_frame.pose(elements, input);
     plan.first_pose_ms = ms_since(t0);
-    plan.params.camera = scene::resolve_camera(spec, plan.first_frame.bounds_min(), plan.first_frame.bounds_max());
+    for (const auto& cam : spec.cameras) {
+        scene::SceneSpec one = spec;
+        one.camera = cam;
+        plan.cameras.push_back(scene::resolve_camera(one, plan.first_frame.bounds_min(), plan.first_frame.bounds_max()));
+    }
+    plan.params.camera = plan.cameras.front();
     plan.first_frame.cull(elements, lod_view(plan.params));
     const CostBudget rates = budget ? *budget : default_budget(device.caps, 60.0);
-    plan.cost = estimate_cost(elements, plan.first_frame, plan.params, spec.frames, device.leaf_triangles, rates);
+    // Every view costs about what the first does (the pose is shared: counted once a view here).
+    const auto views = static_cast<std::uint32_t>(plan.cameras.size());
+    plan.cost = estimate_cost(elements, plan.first_frame, plan.params, spec.frames * views, device.leaf_triangles, rates);
     if (budget) admit(plan.cost, *budget, device.caps.name);
     return plan;
 }
@@ -149,8 +156,16 @@ SceneResult render_plan(Renderer& renderer, const model::ElementSet& elements, S
     out.cost = plan.cost;
     model::PoseInput input = pose_input(*plan.forest, spec);
     model::FrameInstances& frame = plan.first_frame;
-    out.frames.reserve(spec.frames);
+    // The motion channel: each frame's previous pose, 1 / fps before it.
+    const bool motion = (spec.channels & scene::kMotion) && plan.params.aux;
+    model::FrameInstances previous;
+    const auto views = static_cast<std::uint32_t>(plan.cameras.size());
+    out.views = views;
+    out.cameras = plan.cameras;
+    out.frames.reserve(std::size_t(spec.frames) * views);
     double frame_ms = 0.0;
+    // Posed once a frame, culled and drawn once a view; each view's parameters as a request
+    // with that camera alone would have them.
     for (std::uint32_t i = 0; i < spec.frames; ++i) {
         double pose_ms = plan.first_pose_ms;
         if (i > 0) {
@@ -158,15 +173,30 @@ SceneResult render_plan(Renderer& renderer, const model::ElementSet& elements, S
             const auto t0 = Clock::now();
             frame.pose(elements, input);
             pose_ms = ms_since(t0);
-            frame.cull(elements, lod_view(plan.params));
+        }
+        if (motion) {
+            model::PoseInput before = input;
+            before.time = spec.time + (static_cast<float>(i) - 1.0f) / spec.fps;
+            const auto t0 = Clock::now();
+            previous.pose(elements, before);
+            pose_ms += ms_since(t0);
+            plan.params.previous = &previous;
         }
         out.timings.pose_ms += pose_ms;
-        out.frames.push_back(renderer.render(frame, plan.params, out.stats));
-        frame_ms += pose_ms + out.stats.upload_ms + out.stats.gpu_ms;
+        if (spec.format == scene::OutputFormat::Tar) out.boxes.push_back(tree_boxes(frame, elements, renderer.cloud_radius()));
+        for (std::uint32_t v = 0; v < views; ++v) {
+            plan.params.camera = plan.cameras[v];
+            plan.params.far_m = spec.cameras[v].far_m;
+            if (i > 0 || v > 0) frame.cull(elements, lod_view(plan.params));
+            if (i == 0) out.lod.push_back(lod_view(plan.params));
+            out.frames.push_back(renderer.render(frame, plan.params, out.stats));
+            frame_ms += (v == 0 ? pose_ms : 0.0) + out.stats.upload_ms + out.stats.gpu_ms;
+        }
     }
-    out.timings.frame_ms = frame_ms / spec.frames;
+    out.timings.frame_ms = frame_ms / (double(spec.frames) * views);
     out.trees = frame.trees();
     out.elements = plan.forest->elements;
+    out.forest = plan.forest;
     return out;
 }
 

@@ -17,6 +17,7 @@
 #include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfThreading.h>
 
+#include "sylva/frame/ground_truth.h"
 #include "sylva/image/encode.h"
 
 namespace sylva::image {
@@ -69,27 +70,68 @@ int exr_threads() {
 void init_encoders() { (void)exr_threads(); }
 
 std::vector<unsigned char> encode_exr(const render::RenderedImage& img, const std::string& compression) {
+    return encode_exr(img, compression, scene::kColour | scene::kZ | scene::kId, nullptr);
+}
+
+std::vector<unsigned char> encode_exr(const render::RenderedImage& img, const std::string& compression, std::uint32_t channels,
+                                      const render::DerivedChannels* derived) {
     if (!img.has_aux) throw std::invalid_argument("EXR output needs the depth and id channels (render with 1 sample)");
     const std::size_t px = std::size_t(img.width) * img.height;
     if (img.rgba_half.size() != 4 * px || img.depth.size() != px || img.id.size() != px)
         throw std::invalid_argument("EXR output needs the linear colour, depth and id read back");
+    render::DerivedChannels own;
+    if (!derived && (channels & (scene::kClass | scene::kSpecies | scene::kNormal)))
+        throw std::invalid_argument("EXR class, species and normal channels need the derived channels");
+    if (!derived) {
+        own.id.resize(px);
+        for (std::size_t i = 0; i < px; ++i) own.id[i] = img.id[i] & render::kIdTreeMask;
+        derived = &own;
+    }
+    if ((channels & scene::kNormal) && derived->normal.size() != 3 * px) throw std::invalid_argument("EXR normal channel: no normals read back");
     const Imf::Compression c = compression_of(compression);
     const int w = static_cast<int>(img.width), h = static_cast<int>(img.height);
     // No time stamp or other varying attribute: the bytes are a function of the frame.
     Imf::Header header(w, h);
     header.compression() = c;
-    for (const char* name : {"R", "G", "B", "A"}) header.channels().insert(name, Imf::Channel(Imf::HALF));
-    header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
-    header.channels().insert("id", Imf::Channel(Imf::UINT));
+    Imf::FrameBuffer fb;
+    auto* rgba = reinterpret_cast<char*>(const_cast<std::uint16_t*>(img.rgba_half.data()));
+    auto u32 = [&](const char* name, const std::vector<std::uint32_t>& v) {
+        header.channels().insert(name, Imf::Channel(Imf::UINT));
+        fb.insert(name, Imf::Slice(Imf::UINT, reinterpret_cast<char*>(const_cast<std::uint32_t*>(v.data())), 4, std::size_t(w) * 4));
+    };
+    if (channels & scene::kColour) {
+        const char* names[4] = {"R", "G", "B", "A"};
+        for (int k = 0; k < 4; ++k) {
+            header.channels().insert(names[k], Imf::Channel(Imf::HALF));
+            fb.insert(names[k], Imf::Slice(Imf::HALF, rgba + 2 * k, 8, std::size_t(w) * 8));
+        }
+    }
+    if (channels & scene::kZ) {
+        header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
+        fb.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(const_cast<float*>(img.depth.data())), 4, std::size_t(w) * 4));
+    }
+    if (channels & scene::kId) u32("id", derived->id);
+    if (channels & scene::kClass) u32("class", derived->cls);
+    if (channels & scene::kSpecies) u32("species", derived->species);
+    if (channels & scene::kNormal) {
+        auto* n = reinterpret_cast<char*>(const_cast<std::uint16_t*>(derived->normal.data()));
+        const char* names[3] = {"N.X", "N.Y", "N.Z"};
+        for (int k = 0; k < 3; ++k) {
+            header.channels().insert(names[k], Imf::Channel(Imf::HALF));
+            fb.insert(names[k], Imf::Slice(Imf::HALF, n + 2 * k, 6, std::size_t(w) * 6));
+        }
+    }
+    if (channels & scene::kMotion) {
+        if (img.motion.size() != 2 * px) throw std::invalid_argument("EXR motion channel: no motion read back");
+        auto* m = reinterpret_cast<char*>(const_cast<float*>(img.motion.data()));
+        header.channels().insert("motion.X", Imf::Channel(Imf::FLOAT));
+        header.channels().insert("motion.Y", Imf::Channel(Imf::FLOAT));
+        fb.insert("motion.X", Imf::Slice(Imf::FLOAT, m, 8, std::size_t(w) * 8));
+        fb.insert("motion.Y", Imf::Slice(Imf::FLOAT, m + 4, 8, std::size_t(w) * 8));
+    }
     MemoryStream out(px * 17 / (c == Imf::NO_COMPRESSION ? 1 : 2) + 4096);
     try {
         Imf::OutputFile file(out, header, exr_threads());
-        Imf::FrameBuffer fb;
-        const char* names[4] = {"R", "G", "B", "A"};
-        auto* rgba = reinterpret_cast<char*>(const_cast<std::uint16_t*>(img.rgba_half.data()));
-        for (int k = 0; k < 4; ++k) fb.insert(names[k], Imf::Slice(Imf::HALF, rgba + 2 * k, 8, std::size_t(w) * 8));
-        fb.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(const_cast<float*>(img.depth.data())), 4, std::size_t(w) * 4));
-        fb.insert("id", Imf::Slice(Imf::UINT, reinterpret_cast<char*>(const_cast<std::uint32_t*>(img.id.data())), 4, std::size_t(w) * 4));
         file.setFrameBuffer(fb);
         file.writePixels(h);
     } catch (const std::exception& e) {

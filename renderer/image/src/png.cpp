@@ -59,6 +59,41 @@ void chunk(std::vector<unsigned char>& out, const char type[4], const unsigned c
     end_chunk(out, start);
 }
 
+// The PNG file around filtered scanlines: signature, IHDR, sRGB (for colour samples), one
+// IDAT, IEND.
+std::vector<unsigned char> png_file(const std::vector<unsigned char>& filtered, std::uint32_t width, std::uint32_t height, int bits,
+                                    int colour_type, bool srgb) {
+    libdeflate_compressor* c = compressor();
+    const std::size_t bound = libdeflate_zlib_compress_bound(c, filtered.size());
+    std::vector<unsigned char> out;
+    out.reserve(bound + 128);
+    static const unsigned char signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    put(out, signature, 8);
+    unsigned char ihdr[13] = {};
+    for (int i = 0; i < 4; ++i) {
+        ihdr[i] = static_cast<unsigned char>(width >> (24 - 8 * i));
+        ihdr[4 + i] = static_cast<unsigned char>(height >> (24 - 8 * i));
+    }
+    ihdr[8] = static_cast<unsigned char>(bits);         // bits a sample
+    ihdr[9] = static_cast<unsigned char>(colour_type);  // 0 grey, 2 truecolour, 6 truecolour with alpha
+    chunk(out, "IHDR", ihdr, sizeof ihdr);
+    if (srgb) {
+        const unsigned char intent = 0;  // sRGB, perceptual: the samples are sRGB codes
+        chunk(out, "sRGB", &intent, 1);
+    }
+    const std::size_t idat = out.size();
+    put32(out, 0);  // length, patched below
+    put(out, "IDAT", 4);
+    out.resize(idat + 8 + bound);
+    const std::size_t n = libdeflate_zlib_compress(c, filtered.data(), filtered.size(), out.data() + idat + 8, bound);
+    if (n == 0) throw std::runtime_error("cannot encode PNG: libdeflate's output exceeded its bound");
+    out.resize(idat + 8 + n);
+    for (int i = 0; i < 4; ++i) out[idat + std::size_t(i)] = static_cast<unsigned char>(n >> (24 - 8 * i));
+    end_chunk(out, idat);
+    chunk(out, "IEND", nullptr, 0);
+    return out;
+}
+
 }  // namespace
 
 std::vector<unsigned char> encode_png_rgba8(const std::uint8_t* rgba, std::uint32_t width, std::uint32_t height) {
@@ -89,33 +124,30 @@ std::vector<unsigned char> encode_png_rgba8(const std::uint8_t* rgba, std::uint3
             for (std::size_t i = 4; i < std::size_t(width) * 4; ++i) o[i] = static_cast<unsigned char>(in[i] - in[i - 4]);
         }
     }
-    libdeflate_compressor* c = compressor();
-    const std::size_t bound = libdeflate_zlib_compress_bound(c, filtered.size());
-    std::vector<unsigned char> out;
-    out.reserve(bound + 128);
-    static const unsigned char signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-    put(out, signature, 8);
-    unsigned char ihdr[13] = {};
-    for (int i = 0; i < 4; ++i) {
-        ihdr[i] = static_cast<unsigned char>(width >> (24 - 8 * i));
-        ihdr[4 + i] = static_cast<unsigned char>(height >> (24 - 8 * i));
+    return png_file(filtered, width, height, 8, opaque ? 2 : 6, true);
+}
+
+std::vector<unsigned char> encode_png_samples(const void* samples, std::uint32_t width, std::uint32_t height, int channels, int bits) {
+    if (width == 0 || height == 0) throw std::invalid_argument("cannot encode PNG: the image is empty");
+    if ((channels != 1 && channels != 3) || (bits != 8 && bits != 16)) throw std::invalid_argument("cannot encode PNG: 1 or 3 channels of 8 or 16 bits");
+    const std::size_t bytes = std::size_t(bits / 8), sample_row = std::size_t(width) * std::size_t(channels);
+    const std::size_t row = sample_row * bytes + 1;
+    std::vector<unsigned char> filtered(row * height);
+    for (std::uint32_t y = 0; y < height; ++y) {
+        unsigned char* o = filtered.data() + row * y;
+        o[0] = 0;  // no filter: masks are flat runs that deflate well as they are
+        ++o;
+        if (bits == 8) {
+            std::memcpy(o, static_cast<const std::uint8_t*>(samples) + sample_row * y, sample_row);
+        } else {
+            const std::uint16_t* in = static_cast<const std::uint16_t*>(samples) + sample_row * y;
+            for (std::size_t i = 0; i < sample_row; ++i) {
+                o[2 * i] = static_cast<unsigned char>(in[i] >> 8);  // PNG samples are big-endian
+                o[2 * i + 1] = static_cast<unsigned char>(in[i]);
+            }
+        }
     }
-    ihdr[8] = 8;                  // bits a sample
-    ihdr[9] = opaque ? 2 : 6;     // truecolour, or truecolour with alpha
-    chunk(out, "IHDR", ihdr, sizeof ihdr);
-    const unsigned char intent = 0;  // sRGB, perceptual: the samples are sRGB codes
-    chunk(out, "sRGB", &intent, 1);
-    const std::size_t idat = out.size();
-    put32(out, 0);  // length, patched below
-    put(out, "IDAT", 4);
-    out.resize(idat + 8 + bound);
-    const std::size_t n = libdeflate_zlib_compress(c, filtered.data(), filtered.size(), out.data() + idat + 8, bound);
-    if (n == 0) throw std::runtime_error("cannot encode PNG: libdeflate's output exceeded its bound");
-    out.resize(idat + 8 + n);
-    for (int i = 0; i < 4; ++i) out[idat + std::size_t(i)] = static_cast<unsigned char>(n >> (24 - 8 * i));
-    end_chunk(out, idat);
-    chunk(out, "IEND", nullptr, 0);
-    return out;
+    return png_file(filtered, width, height, bits, channels == 1 ? 0 : 2, false);
 }
 
 std::vector<unsigned char> encode_png(const render::RenderedImage& img, float exposure) {

@@ -110,6 +110,7 @@ void FrameInstances::pose(const ElementSet& elements, const PoseInput& in) {
     far_ = ranges_;
     coarse_.assign(ranges_.size(), ElementRange{});
     culled_ = 0;
+    sorted_ = false;
 }
 
 void FrameInstances::pose_tree(const ElementSet& elements, const PoseInput& in, std::size_t t, PoseScratch& scratch) {
@@ -188,7 +189,8 @@ void FrameInstances::pose_tree(const ElementSet& elements, const PoseInput& in, 
         record_owner_[rec] = tree_base_[t] + static_cast<std::uint32_t>(i);
         InstanceData& d = instances_[rec];
         for (int row = 0; row < 3; ++row) d.rows[row] = glm::vec4(w[0][row], w[1][row], w[2][row], w[3][row]);
-        d.tree_species = static_cast<std::uint32_t>(t + 1) | (static_cast<std::uint32_t>(tree.species) << 24);
+        d.tree_species = static_cast<std::uint32_t>(t + 1) | (static_cast<std::uint32_t>(tree.species) << 24) |
+                         (inst.order == 0 ? kTrunkBit : 0u);
         d.seed = static_cast<std::uint32_t>(inst.seed ^ (inst.seed >> 32));
         d.palette = base;
         d.stretch = inst.stretch;
@@ -259,6 +261,18 @@ void FrameInstances::cull(const ElementSet& elements, const LodView& view) {
     scratch_owner_.resize(instances_.size());
     lod_class_.resize(instances_.size());
     const bool sized = view.focal_px > 0.0f;
+    // Culled again without a pose between (another camera): back to the pose's order first,
+    // so a view's records come out the same whichever views were culled before it. In pose
+    // order each element's records are sorted by owner (tree, then instance).
+    if (sorted_)
+        for (const auto& [first, count] : ranges_)
+            std::sort(record_owner_.begin() + first, record_owner_.begin() + first + count);
+    if (sorted_) {
+        for (std::uint32_t r = 0; r < record_owner_.size(); ++r) scratch_[r] = instances_[record_index_[record_owner_[r]]];
+        instances_.swap(scratch_);
+        for (std::uint32_t r = 0; r < record_owner_.size(); ++r) record_index_[record_owner_[r]] = r;
+    }
+    sorted_ = true;
     for (std::size_t e = 0; e < ranges_.size(); ++e) {
         const Element& el = elements[e];
         const float ring = el.root_face.radius;
@@ -298,6 +312,15 @@ void FrameInstances::cull(const ElementSet& elements, const LodView& view) {
     instances_.swap(scratch_);
     record_owner_.swap(scratch_owner_);
     for (std::uint32_t r = 0; r < record_owner_.size(); ++r) record_index_[record_owner_[r]] = r;
+}
+
+void FrameInstances::align_previous(const FrameInstances& previous, InstanceData* out) const {
+    const std::size_t n = instances_.size();
+    if (previous.instances_.size() != n || previous.palette_.size() != palette_.size()) {
+        std::copy(instances_.begin(), instances_.end(), out);
+        return;
+    }
+    for (std::size_t r = 0; r < n; ++r) out[r] = previous.instances_[previous.record_index_[record_owner_[r]]];
 }
 
 InstanceSphere instance_sphere(const Element& e, const InstanceData& d) {

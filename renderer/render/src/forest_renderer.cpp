@@ -213,8 +213,9 @@ RenderedImage ForestRenderer::Impl::render(const model::FrameInstances& fi, cons
         casters.build(element_set, fi, cascades, p.shadows, foliage.cloud_radius, leaves);
     }
     frame.ensure(fi.instances().size(), fi.palette().size(), clouds.size(), fi.tree_data().size(),
-                 cascades.count ? casters.indices().size() : 0);
+                 cascades.count ? casters.indices().size() : 0, config.aux);
     frame.upload(fi, leaves, cascades.count ? &casters.indices() : nullptr);
+    if (config.aux) frame.upload_previous(fi, p.previous);
     // The view's layers, then (with shadows) four more along the sun for the shadow pass.
     const std::uint32_t view_layers = (p.impostor_directions == 1 ? 1u : gpu::kMaxImpostorDirections) * model::kFoliageYawVariants;
     const std::uint32_t bake_layers = view_layers + (cascades.count ? model::kFoliageYawVariants : 0u);
@@ -432,6 +433,7 @@ void ForestRenderer::take_ownership(std::unique_ptr<vk::Context> ctx) {
 const DeviceCaps& ForestRenderer::caps() const { return impl_->caps; }
 const BarkCatalogue& ForestRenderer::bark() const { return impl_->bark.catalogue(); }
 std::uint32_t ForestRenderer::leaf_triangles() const { return impl_->foliage.index_count / 3; }
+float ForestRenderer::cloud_radius() const { return impl_->foliage.cloud_radius; }
 const StartupStats& ForestRenderer::startup() const { return impl_->startup; }
 
 RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const FrameParams& params, FrameStats& stats) {

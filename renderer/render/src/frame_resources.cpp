@@ -8,7 +8,7 @@ namespace sylva::render {
 FrameResources::FrameResources(const vk::Context& ctx, VkDescriptorSetLayout layout, const vk::Buffer& quads) : ctx_(ctx) {
     pool_ = vk::DescriptorPool(ctx, 1,
                                {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
-                                {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 6},
+                                {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 9},
                                 {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 2}},
                                "frame set");
     set_ = pool_.allocate(layout, "set 0: frame");
@@ -18,7 +18,7 @@ FrameResources::FrameResources(const vk::Context& ctx, VkDescriptorSetLayout lay
 }
 
 void FrameResources::ensure(std::size_t instance_count, std::size_t joint_count, std::size_t cloud_count, std::size_t tree_count,
-                            std::size_t caster_count) {
+                            std::size_t caster_count, bool motion) {
     auto grow = [&](vk::Buffer& buf, std::size_t count, std::size_t stride, std::size_t cap_count, const char* name) {
         const VkDeviceSize need = std::max<std::size_t>(count, 1) * stride;
         if (buf.get() && buf.size() >= need) return false;
@@ -33,14 +33,30 @@ void FrameResources::ensure(std::size_t instance_count, std::size_t joint_count,
     const bool c = grow(clouds_, cloud_count, sizeof(model::FoliageData), kMaxCloudsPerFrame, "leaf clouds");
     const bool d = grow(trees_, tree_count, sizeof(model::TreeData), kMaxCloudsPerFrame, "trees");
     const bool s = grow(casters_, caster_count, sizeof(std::uint32_t), kMaxCastersPerFrame, "shadow casters");
-    if (!a && !b && !c && !d && !s) return;
+    const bool pa = grow(prev_instances_, motion ? instance_count : 1, sizeof(model::InstanceData), kMaxInstancesPerFrame, "previous instances");
+    const bool pb = grow(prev_palette_, motion ? joint_count : 1, sizeof(model::JointPose), kMaxJointsPerFrame, "previous joint palette");
+    const bool pc = grow(prev_clouds_, motion ? cloud_count : 1, sizeof(model::FoliageData), kMaxCloudsPerFrame, "previous leaf clouds");
+    if (!a && !b && !c && !d && !s && !pa && !pb && !pc) return;
     vk::write_buffers(ctx_, set_,
                       {{SYLVA_BINDING_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, uniforms_.get(), sizeof(gpu::FrameUniforms)},
                        {SYLVA_BINDING_INSTANCES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, instances_.get(), VK_WHOLE_SIZE},
                        {SYLVA_BINDING_PALETTE, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, palette_.get(), VK_WHOLE_SIZE},
                        {SYLVA_BINDING_CLOUDS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, clouds_.get(), VK_WHOLE_SIZE},
                        {SYLVA_BINDING_TREES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, trees_.get(), VK_WHOLE_SIZE},
-                       {SYLVA_BINDING_CASTERS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, casters_.get(), VK_WHOLE_SIZE}});
+                       {SYLVA_BINDING_CASTERS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, casters_.get(), VK_WHOLE_SIZE},
+                       {SYLVA_BINDING_PREV_INSTANCES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, prev_instances_.get(), VK_WHOLE_SIZE},
+                       {SYLVA_BINDING_PREV_PALETTE, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, prev_palette_.get(), VK_WHOLE_SIZE},
+                       {SYLVA_BINDING_PREV_CLOUDS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, prev_clouds_.get(), VK_WHOLE_SIZE}});
+}
+
+void FrameResources::upload_previous(const model::FrameInstances& frame, const model::FrameInstances* previous) {
+    const model::FrameInstances& prev =
+        previous && previous->palette().size() == frame.palette().size() && previous->foliage().size() == frame.foliage().size() ? *previous : frame;
+    frame.align_previous(prev, static_cast<model::InstanceData*>(prev_instances_.mapped()));
+    const auto& pal = prev.palette();
+    if (!pal.empty()) std::memcpy(prev_palette_.mapped(), pal.data(), pal.size() * sizeof(model::JointPose));
+    const auto& fol = prev.foliage();
+    if (!fol.empty()) std::memcpy(prev_clouds_.mapped(), fol.data(), fol.size() * sizeof(model::FoliageData));
 }
 
 void FrameResources::bind_maps(VkImageView shadow_map, VkSampler shadow_sampler, VkImageView ground_ao, VkSampler ground_sampler) {
@@ -100,6 +116,9 @@ BakeKey FrameResources::write_uniforms(const FrameParams& p, const UniformInputs
     u.shadow_params = glm::vec4(float(cascades), p.shadows.softness, 1.0f / float(std::max(p.shadows.resolution, 1u)),
                                 p.ambient_occlusion ? 1.0f : 0.0f);
     u.ground_ao = p.ambient_occlusion ? in.ground_ao : glm::vec4(0.0f);
+    const scene::CameraMatrices& pc = p.has_previous_camera ? p.previous_camera : p.camera;
+    u.prev_view_proj = pc.proj * pc.view;
+    u.viewport = glm::vec4(float(p.width), float(p.height), 0.0f, 0.0f);
     BakeKey key;
     std::memset(&key, 0, sizeof key);
     for (std::size_t i = 0; i <= gpu::kMaxImpostorDirections; ++i) key.dirs[i] = u.impostor_dirs[i];

@@ -19,6 +19,8 @@ namespace sylva::render::gpu {
 inline constexpr VkFormat kColourFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 inline constexpr VkFormat kDistanceFormat = VK_FORMAT_R32_SFLOAT;
 inline constexpr VkFormat kIdFormat = VK_FORMAT_R32_UINT;
+inline constexpr VkFormat kNormalFormat = VK_FORMAT_R16G16B16A16_SFLOAT;  // world normal (ground truth)
+inline constexpr VkFormat kMotionFormat = VK_FORMAT_R32G32_SFLOAT;       // pixels moved since the previous frame (ground truth)
 inline constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 // The tone map pass's target: 8-bit sRGB codes, stored as UNORM (the shader encodes).
 inline constexpr VkFormat kToneFormat = VK_FORMAT_R8G8B8A8_UNORM;
@@ -55,9 +57,11 @@ struct FrameUniforms {
     glm::vec4 shadow_cascade[kMaxShadowCascades];  // x metres a texel
     glm::vec4 shadow_params;  // x cascades, y filter radius (texels), z 1 / resolution, w ambient occlusion
     glm::vec4 ground_ao;      // ground occlusion map: xy corner (world x, z), zw size
+    glm::mat4 prev_view_proj;  // the previous frame's camera (motion)
+    glm::vec4 viewport;        // xy the frame's size in pixels
 };
 static_assert(sizeof(FrameUniforms) == 2 * 64 + 6 * 16 + kMaxSpecies * 16 + 16 + kMaxSpecies * 16 + (kMaxImpostorDirections + 1) * 16 + 32 +
-                                           kMaxShadowCascades * 80 + 32,
+                                           kMaxShadowCascades * 80 + 32 + 64 + 16,
               "FrameUniforms must match frame.glsl's std140 layout");
 
 // Per quad of every element mesh (shaders/include/bark.glsl): edge identities S, E, N, W
@@ -109,7 +113,7 @@ struct Config {
     std::uint32_t samples = 1;
     bool aux = true;  // the depth and id outputs (1 sample only)
     bool resolves() const { return samples > 1; }
-    std::uint32_t colour_attachments() const { return aux ? 3u : 1u; }
+    std::uint32_t colour_attachments() const { return aux ? 5u : 1u; }
     bool operator<(const Config& o) const { return samples != o.samples ? samples < o.samples : aux < o.aux; }
     bool operator==(const Config& o) const { return samples == o.samples && aux == o.aux; }
 };

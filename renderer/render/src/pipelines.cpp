@@ -103,15 +103,16 @@ const ForestPipelines& Pipelines::forest(gpu::Config c) {
     ForestPipelines p;
     p.pass = passes_.request(ForestPass::attachments(c), "forest");
     const bool a = c.aux;
-    auto make = [&](const char* name, vk::ShaderCode vs, vk::ShaderCode fs, vk::ShaderCode fs_aux, Vertices kind, bool depth_write,
-                    bool tessellated = false) {
+    // With the aux outputs the vertex stages also carry the previous frame's pose (motion).
+    auto make = [&](const char* name, vk::ShaderCode vs, vk::ShaderCode vs_aux, vk::ShaderCode fs, vk::ShaderCode fs_aux, Vertices kind,
+                    bool depth_write, bool tessellated = false) {
         vk::GraphicsPipelineDesc d;
         d.name = name;
-        d.vertex = vs;
+        d.vertex = a ? vs_aux : vs;
         d.fragment = a ? fs_aux : fs;
         if (tessellated) {
-            d.tess_control = SYLVA_CODE(kBranchTesc);
-            d.tess_evaluation = SYLVA_CODE(kBranchTese);
+            d.tess_control = a ? SYLVA_CODE(kBranchTescAux) : SYLVA_CODE(kBranchTesc);
+            d.tess_evaluation = a ? SYLVA_CODE(kBranchTeseAux) : SYLVA_CODE(kBranchTese);
         }
         vertex_layout(d, kind);
         d.samples = c.samples;
@@ -123,16 +124,19 @@ const ForestPipelines& Pipelines::forest(gpu::Config c) {
         d.pass = p.pass;
         return vk::create_graphics_pipeline(ctx_, cache_, d);
     };
-    p.sky = make("sky", SYLVA_CODE(kSkyVert), SYLVA_CODE(kSkyFrag), SYLVA_CODE(kSkyFragAux), Vertices::None, false);
-    p.ground = make("ground", SYLVA_CODE(kGroundVert), SYLVA_CODE(kGroundFrag), SYLVA_CODE(kGroundFragAux), Vertices::None, true);
-    p.branch = make("branches", SYLVA_CODE(kBranchVert), SYLVA_CODE(kBranchFrag), SYLVA_CODE(kBranchFragAux), Vertices::Element, true);
+    p.sky = make("sky", SYLVA_CODE(kSkyVert), SYLVA_CODE(kSkyVert), SYLVA_CODE(kSkyFrag), SYLVA_CODE(kSkyFragAux), Vertices::None, false);
+    p.ground = make("ground", SYLVA_CODE(kGroundVert), SYLVA_CODE(kGroundVert), SYLVA_CODE(kGroundFrag), SYLVA_CODE(kGroundFragAux),
+                    Vertices::None, true);
+    p.branch = make("branches", SYLVA_CODE(kBranchVert), SYLVA_CODE(kBranchVertAux), SYLVA_CODE(kBranchFrag), SYLVA_CODE(kBranchFragAux),
+                    Vertices::Element, true);
     if (tessellation_)
-        p.branch_tess = make("branches tessellated", SYLVA_CODE(kBranchTessVert), SYLVA_CODE(kBranchFrag), SYLVA_CODE(kBranchFragAux),
-                             Vertices::Element, true, true);
+        p.branch_tess = make("branches tessellated", SYLVA_CODE(kBranchTessVert), SYLVA_CODE(kBranchTessVertAux), SYLVA_CODE(kBranchFrag),
+                             SYLVA_CODE(kBranchFragAux), Vertices::Element, true, true);
     if (foliage_) {
-        p.leaves = make("leaves", SYLVA_CODE(kLeavesVert), SYLVA_CODE(kLeavesFrag), SYLVA_CODE(kLeavesFragAux), Vertices::Leaf, true);
-        p.impostor = make("impostors", SYLVA_CODE(kImpostorVert), SYLVA_CODE(kImpostorFrag), SYLVA_CODE(kImpostorFragAux),
-                          Vertices::None, true);
+        p.leaves = make("leaves", SYLVA_CODE(kLeavesVert), SYLVA_CODE(kLeavesVertAux), SYLVA_CODE(kLeavesFrag), SYLVA_CODE(kLeavesFragAux),
+                        Vertices::Leaf, true);
+        p.impostor = make("impostors", SYLVA_CODE(kImpostorVert), SYLVA_CODE(kImpostorVertAux), SYLVA_CODE(kImpostorFrag),
+                          SYLVA_CODE(kImpostorFragAux), Vertices::None, true);
     }
     return forest_.emplace(c, std::move(p)).first->second;
 }

@@ -16,13 +16,13 @@ namespace sylva::render {
 struct RenderTargets {
     std::uint32_t width = 0, height = 0;
     gpu::Config config;
-    vk::Image colour, distance, id, depth, resolve;
+    vk::Image colour, distance, id, normal, motion, depth, resolve;
     vk::Unique<VkFramebuffer> framebuffer;
     vk::Image tone;
     vk::Unique<VkFramebuffer> tone_framebuffer;
     vk::DescriptorPool tone_pool;
     VkDescriptorSet tone_set = VK_NULL_HANDLE;
-    vk::Buffer colour_read, distance_read, id_read, tone_read;
+    vk::Buffer colour_read, distance_read, id_read, normal_read, motion_read, tone_read;
     // The image the colour is read from: the resolve target with MSAA, else colour.
     VkImage colour_result() const { return config.resolves() ? resolve.get() : colour.get(); }
     bool matches(std::uint32_t w, std::uint32_t h, gpu::Config c) const { return framebuffer && width == w && height == h && config == c; }

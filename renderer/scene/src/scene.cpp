@@ -9,6 +9,12 @@ extern const unsigned char kSceneSchemaText[];
 
 namespace sylva::scene {
 
+std::uint32_t channel_bit(std::string_view name) {
+    for (std::uint32_t i = 0; i < kChannelCount; ++i)
+        if (name == kChannelNames[i]) return 1u << i;
+    return 0;
+}
+
 using nlohmann::json;
 
 namespace {
@@ -113,27 +119,39 @@ SceneSpec parse_scene_json(const json& input) {
         s.forest.species.push_back(share);
     }
 
-    const auto& c = j["camera"];
-    const bool has_pos = c.contains("position"), has_target = c.contains("target");
-    if (has_pos != has_target)
-        issues.push_back({has_pos ? "/camera/target" : "/camera/position",
-                          "camera position and target go together: give both or neither"});
-    s.camera.automatic = !has_pos;
-    if (has_pos) s.camera.position = vec3(c["position"]);
-    if (has_target) s.camera.target = vec3(c["target"]);
-    s.camera.up = vec3(c["up"]);
-    s.camera.fov_deg = c["fov_deg"].get<float>();
-    s.camera.near_m = c["near"].get<float>();
-    s.camera.far_m = c["far"].get<float>();
-    if (!(s.camera.far_m > s.camera.near_m))
-        issues.push_back({"/camera/far", "must be greater than near (" + std::to_string(s.camera.near_m) + ")"});
-    if (glm::length(s.camera.up) < 1e-6f) issues.push_back({"/camera/up", "must not be the zero vector"});
-    if (has_pos && has_target) {
-        const glm::vec3 d = s.camera.target - s.camera.position;
-        if (glm::length(d) < 1e-4f)
-            issues.push_back({"/camera/target", "must differ from the camera position"});
-        else if (glm::length(glm::cross(glm::normalize(d), glm::normalize(s.camera.up))) < 1e-4f)
-            issues.push_back({"/camera/up", "must not be parallel to the view direction"});
+    // One camera object (of `camera` or an entry of `cameras`) at the JSON pointer `at`.
+    auto read_camera = [&](const json& c, const std::string& at) {
+        SceneSpec::Camera cam;
+        const bool has_pos = c.contains("position"), has_target = c.contains("target");
+        if (has_pos != has_target)
+            issues.push_back({at + (has_pos ? "/target" : "/position"), "camera position and target go together: give both or neither"});
+        cam.automatic = !has_pos;
+        if (has_pos) cam.position = vec3(c["position"]);
+        if (has_target) cam.target = vec3(c["target"]);
+        cam.up = vec3(c["up"]);
+        cam.fov_deg = c["fov_deg"].get<float>();
+        cam.near_m = c["near"].get<float>();
+        cam.far_m = c["far"].get<float>();
+        if (!(cam.far_m > cam.near_m)) issues.push_back({at + "/far", "must be greater than near (" + std::to_string(cam.near_m) + ")"});
+        if (glm::length(cam.up) < 1e-6f) issues.push_back({at + "/up", "must not be the zero vector"});
+        if (has_pos && has_target) {
+            const glm::vec3 d = cam.target - cam.position;
+            if (glm::length(d) < 1e-4f)
+                issues.push_back({at + "/target", "must differ from the camera position"});
+            else if (glm::length(glm::cross(glm::normalize(d), glm::normalize(cam.up))) < 1e-4f)
+                issues.push_back({at + "/up", "must not be parallel to the view direction"});
+        }
+        return cam;
+    };
+    const bool camera_given = input.is_object() && input.contains("camera");
+    if (j.contains("cameras")) {
+        if (camera_given) issues.push_back({"/cameras", "give camera or cameras, not both"});
+        for (std::size_t i = 0; i < j["cameras"].size(); ++i)
+            s.cameras.push_back(read_camera(j["cameras"][i], "/cameras/" + std::to_string(i)));
+        s.camera = s.cameras.front();
+    } else {
+        s.camera = read_camera(j["camera"], "/camera");
+        s.cameras = {s.camera};
     }
 
     const auto& l = j["light"];
@@ -158,22 +176,44 @@ SceneSpec parse_scene_json(const json& input) {
     if (o.contains("format")) {
         const std::string fmt = o["format"];
         s.format = fmt == "exr" ? OutputFormat::Exr : fmt == "gif" ? OutputFormat::Gif : fmt == "jpeg" ? OutputFormat::Jpeg
-                 : fmt == "webp" ? OutputFormat::Webp : OutputFormat::Png;
+                 : fmt == "webp" ? OutputFormat::Webp : fmt == "tar" ? OutputFormat::Tar : OutputFormat::Png;
     }
+    s.channels = 0;
+    for (const auto& name : o["channels"]) s.channels |= channel_bit(name.get<std::string>());
+    s.masks = 0;
+    for (const auto& name : o["masks"]) s.masks |= channel_bit(name.get<std::string>());
+    s.coco = o["coco"].get<bool>();
     s.quality = o["quality"].get<int>();
     s.exr_compression = o["exr_compression"].get<std::string>();
     s.frames = o["frames"].get<std::uint32_t>();
     s.fps = o["fps"].get<float>();
-    if (std::uint64_t(s.frames) * s.image.width * s.image.height > kMaxAnimationPixels)
-        issues.push_back({"/output/frames", "frames × width × height must be at most " + std::to_string(kMaxAnimationPixels) +
-                                                " (120 frames of 1280×720), got " + std::to_string(s.frames) + " × " +
-                                                std::to_string(s.image.width) + " × " + std::to_string(s.image.height)});
-    if (s.format == OutputFormat::Exr && s.image.msaa != 1)
-        issues.push_back({"/image/msaa", "must be 1 for exr output (its depth and tree-id channels need one sample per pixel)"});
+    const std::uint64_t views = s.cameras.size();
+    if (views * s.frames * s.image.width * s.image.height > kMaxAnimationPixels) {
+        const bool many = views > 1;
+        issues.push_back({many ? "/cameras" : "/output/frames",
+                          std::string(many ? "cameras × frames" : "frames") + " × width × height must be at most " +
+                              std::to_string(kMaxAnimationPixels) + " (120 frames of 1280×720), got " +
+                              (many ? std::to_string(views) + " × " : std::string()) + std::to_string(s.frames) + " × " +
+                              std::to_string(s.image.width) + " × " + std::to_string(s.image.height)});
+    }
+    if ((s.format == OutputFormat::Exr || s.format == OutputFormat::Tar) && s.image.msaa != 1)
+        issues.push_back({"/image/msaa", "must be 1 for exr and tar output (their depth, id and other channels need one sample per pixel)"});
+    if (s.coco && s.format != OutputFormat::Unset && s.format != OutputFormat::Tar) issues.push_back({"/output/coco", "COCO annotations come in the tar bundle: set output.format to tar"});
 
     const std::string b = j["quality"]["batching"];
     s.batching = b == "per_element" ? Batching::PerElement : Batching::Instanced;
-    const std::string fm = j["quality"]["foliage"];
+    const auto& q = j["quality"];
+    s.ground_truth = q["preset"].get<std::string>() == "ground_truth";
+    if (s.ground_truth) {
+        const json* given = input.is_object() && input.contains("quality") && input["quality"].is_object() ? &input["quality"] : nullptr;
+        if (given && given->contains("foliage") && q["foliage"] != "geometry")
+            issues.push_back({"/quality/foliage", "the ground_truth preset draws foliage as geometry; leave foliage out or set it to geometry"});
+        if (given && given->contains("lod") && (*given)["lod"].is_object())
+            for (const char* k : {"coarse_px", "cull_px"})
+                if ((*given)["lod"].contains(k) && q["lod"][k] != 0)
+                    issues.push_back({std::string("/quality/lod/") + k, "the ground_truth preset sets it to 0; leave it out or set it to 0"});
+    }
+    const std::string fm = s.ground_truth ? std::string("geometry") : q["foliage"].get<std::string>();
     s.foliage = fm == "geometry" ? FoliageMode::Geometry : fm == "billboard" ? FoliageMode::Billboard
               : fm == "none"     ? FoliageMode::None     : FoliageMode::Impostor;
     const auto& t = j["quality"]["tessellation"];
@@ -184,8 +224,8 @@ SceneSpec parse_scene_json(const json& input) {
     s.tessellation.half_distance = opt("half_distance");
     s.tessellation.lod_distance = opt("lod_distance");
     const auto& lod = j["quality"]["lod"];
-    s.lod.coarse_px = lod.contains("coarse_px") ? lod["coarse_px"].get<float>() : -1.0f;
-    s.lod.cull_px = lod.contains("cull_px") ? lod["cull_px"].get<float>() : -1.0f;
+    s.lod.coarse_px = s.ground_truth ? 0.0f : lod.contains("coarse_px") ? lod["coarse_px"].get<float>() : -1.0f;
+    s.lod.cull_px = s.ground_truth ? 0.0f : lod.contains("cull_px") ? lod["cull_px"].get<float>() : -1.0f;
     s.lod.frustum_cull = lod["frustum_cull"].get<bool>();
     const auto& sh = j["quality"]["shadows"];
     s.shadows.enabled = sh["enabled"].get<bool>();

@@ -15,6 +15,7 @@ const char* content_type(Representation r) {
         case Representation::Exr: return "image/x-exr";
         case Representation::Gif: return "image/gif";
         case Representation::Json: return "application/json";
+        case Representation::Tar: return "application/x-tar";
     }
     return "application/octet-stream";
 }
@@ -81,9 +82,10 @@ std::optional<Representation> negotiate(scene::OutputFormat explicit_format, std
     if (explicit_format == scene::OutputFormat::Webp) return Representation::Webp;
     if (explicit_format == scene::OutputFormat::Exr) return Representation::Exr;
     if (explicit_format == scene::OutputFormat::Gif) return Representation::Gif;
+    if (explicit_format == scene::OutputFormat::Tar) return Representation::Tar;
     const Representation still[] = {Representation::Png,  Representation::Jpeg, Representation::Webp,
-                                    Representation::Exr,  Representation::Json, Representation::Gif};
-    const Representation moving[] = {Representation::Gif, Representation::Json};
+                                    Representation::Exr,  Representation::Json, Representation::Gif, Representation::Tar};
+    const Representation moving[] = {Representation::Gif, Representation::Json, Representation::Tar};
     const std::span<const Representation> order = animated ? std::span<const Representation>(moving) : std::span<const Representation>(still);
     if (trim(accept).empty()) return order.front();
     const auto ranges = parse_accept(accept);

@@ -174,6 +174,7 @@ RenderOutcome RenderService::execute(render::Renderer& renderer, Job& job) {
         if (job.fault == Fault::ShaderLoad) shader_fault_pending_ = true;
         if (job.task) job.task(renderer, elements_, species_);
         else out.result = render::render_plan(renderer, elements_, std::move(job.plan));
+        out.cloud_radius = renderer.cloud_radius();
         if (renderer.fault_armed()) {
             // The job made no such call: say so rather than let the fault wait for the
             // next job.

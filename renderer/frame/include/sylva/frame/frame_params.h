@@ -78,6 +78,12 @@ struct FrameParams {
     // The depth and tree-id outputs (EXR, tests; 1 sample only). Without them a frame
     // writes one colour target instead of three.
     bool aux = true;
+    // With aux, the motion channel: the previous frame's pose (posed from the same forest, so
+    // its records are this frame's; null: this frame's, no motion but the camera's) and camera
+    // (unset: this frame's).
+    const model::FrameInstances* previous = nullptr;
+    bool has_previous_camera = false;
+    scene::CameraMatrices previous_camera;
 };
 
 // What FrameInstances::cull needs from the frame: camera, frustum planes, focal length in

@@ -16,7 +16,13 @@ struct RenderedImage {
     std::vector<std::uint16_t> rgba_half;  // linear RGBA, half floats, row 0 at the top
     bool has_aux = false;                  // depth and id (only with 1 sample)
     std::vector<float> depth;              // view distance, metres; +inf where nothing was hit
-    std::vector<std::uint32_t> id;         // tree index + 1; 0 for ground and sky
+    // Tree index + 1 in bits 0–22; bit 31 set on foliage, bit 30 on the trunk; 0 for ground
+    // and sky (see frame/ground_truth.h for the channels made from it).
+    std::vector<std::uint32_t> id;
+    std::vector<std::uint16_t> normal_half;  // world normal xyz (w 0), half floats; 0 on the sky
+    // Screen-space motion, pixels (x right, y down), xy interleaved: this pixel minus where its
+    // surface point was in the previous frame (FrameParams::previous, previous_camera).
+    std::vector<float> motion;
 };
 
 struct FrameStats {

@@ -52,6 +52,8 @@ public:
     virtual const BarkCatalogue& bark() const = 0;
     // Triangles of the leaf-cloud mesh (0 without foliage).
     virtual std::uint32_t leaf_triangles() const = 0;
+    // The leaf cloud's radius in model units (a cloud of radius w metres reaches w · this).
+    virtual float cloud_radius() const { return 1.0f; }
     // Draws one frame (and reads it back unless params.readback is false). Throws
     // DeviceError, or std::invalid_argument for frames over the documented limits.
     virtual RenderedImage render(const model::FrameInstances& frame, const FrameParams& params, FrameStats& stats) = 0;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "sylva/frame/cost.h"
+#include "sylva/frame/ground_truth.h"
 #include "sylva/frame/renderer.h"
 #include "sylva/model/element_set.h"
 #include "sylva/model/rule_set.h"
@@ -35,7 +36,16 @@ struct SceneTimings {
 };
 
 struct SceneResult {
-    std::vector<RenderedImage> frames;  // output.frames of them, at time + i / fps
+    // output.frames × cameras of them, frame-major: frame i of camera c at i · views + c,
+    // at time + i / fps.
+    std::vector<RenderedImage> frames;
+    std::uint32_t views = 1;                      // cameras
+    std::vector<scene::CameraMatrices> cameras;   // each view's, in scene order
+    std::vector<model::LodView> lod;              // each view's level-of-detail settings
+    // For the ground-truth bundle (output.format tar): the forest drawn, and each frame's
+    // tree boxes as posed.
+    std::shared_ptr<const scene::Forest> forest;
+    std::vector<std::vector<Box3>> boxes;
     const RenderedImage& image() const { return frames.front(); }
     FrameStats stats;  // of the last frame (timings: the last frame's)
     SceneTimings timings;
@@ -52,7 +62,8 @@ struct ScenePlan {
     scene::SceneSpec spec;
     std::shared_ptr<const scene::Forest> forest;
     scene::CacheOutcome tree_cache = scene::CacheOutcome::Off;
-    FrameParams params;
+    FrameParams params;  // its camera the first view's
+    std::vector<scene::CameraMatrices> cameras;  // every view (spec.cameras), framed on the first frame's bounds
     model::FrameInstances first_frame;
     CostEstimate cost;
     double grow_ms = 0.0;

@@ -10,6 +10,10 @@
 
 #include "sylva/frame/rendered_image.h"
 
+namespace sylva::render {
+struct DerivedChannels;
+}
+
 namespace sylva::image {
 
 // Linear half RGBA → 8-bit sRGB RGBA: exposure, filmic tone curve, sRGB; row 0 at the top.
@@ -25,6 +29,9 @@ const std::vector<std::uint8_t>& colour8(const render::RenderedImage& img, float
 // Sub filter, deflate level 1, an sRGB chunk. Throws std::invalid_argument for an empty frame.
 std::vector<unsigned char> encode_png_rgba8(const std::uint8_t* rgba, std::uint32_t width, std::uint32_t height);
 std::vector<unsigned char> encode_png(const render::RenderedImage& img, float exposure);
+// PNG of raw samples (masks): grey (1 channel) or RGB (3), 8 or 16 bits (host-order
+// uint16), no filter, no colour space chunk. Throws std::invalid_argument for other shapes.
+std::vector<unsigned char> encode_png_samples(const void* samples, std::uint32_t width, std::uint32_t height, int channels, int bits);
 
 // JPEG (baseline, 4:2:0 chroma below quality 95, 4:4:4 from it) and lossy WebP (method 2)
 // of the 8-bit frame; quality 1–100. Throws std::invalid_argument for a quality outside it,
@@ -44,6 +51,11 @@ inline constexpr const char* kDefaultExrCompression = "rle";
 // nothing was hit) and id (uint32: tree index + 1, 0 = no tree). Needs img.has_aux.
 // `compression`: one of kExrCompressions (else std::invalid_argument).
 std::vector<unsigned char> encode_exr(const render::RenderedImage& img, const std::string& compression = kDefaultExrCompression);
+// The channels of `channels` (scene::Channel bits, output.channels): colour R G B A, Z, id
+// (tree index + 1, its foliage and trunk bits cleared), class, species, N.X N.Y N.Z. class,
+// species and normal come from `derived` (render::derive_channels), id too when given.
+std::vector<unsigned char> encode_exr(const render::RenderedImage& img, const std::string& compression, std::uint32_t channels,
+                                      const render::DerivedChannels* derived);
 
 // Sets up what the encoders share process-wide (OpenEXR's global thread pool, one thread a
 // core). Call it once on the thread that starts the others (the service's constructor):

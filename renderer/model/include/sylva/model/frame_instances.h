@@ -21,14 +21,21 @@
 namespace sylva::model {
 
 // 64 bytes, std430-compatible (shaders/include/instance.glsl).
+// InstanceData::tree_species: trees are numbered within 23 bits (8 388 607 a frame).
+inline constexpr std::uint32_t kTreeIndexMask = 0x7fffffu;
+inline constexpr std::uint32_t kTrunkBit = 0x800000u;
+
 struct InstanceData {
     glm::vec4 rows[3];               // rows of the 3×4 world matrix M·F (a similarity)
-    std::uint32_t tree_species = 0;  // tree index + 1 in the low 24 bits, species in the high 8
+    // Tree index + 1 in the low 23 bits, bit 23 set on the trunk's elements (branch order
+    // 0: the ground-truth class "trunk"), species in the high 8.
+    std::uint32_t tree_species = 0;
     std::uint32_t seed = 0;          // per-instance tile / variety seed
     std::uint32_t palette = 0;       // first joint of this instance in the palette
     float stretch = 1.0f;            // S of the element along its axis
 
-    std::uint32_t tree() const { return tree_species & 0xffffffu; }
+    std::uint32_t tree() const { return tree_species & kTreeIndexMask; }
+    bool trunk() const { return (tree_species & kTrunkBit) != 0; }
     std::uint32_t species() const { return tree_species >> 24; }
 };
 static_assert(sizeof(InstanceData) == 64);
@@ -133,6 +140,11 @@ public:
     glm::vec3 bounds_min() const { return bounds_min_; }
     glm::vec3 bounds_max() const { return bounds_max_; }
 
+    // Writes the records of `previous` (a pose of the same forest, another time) in this
+    // frame's record order to out[0 … instances().size()), for the motion channel; this
+    // frame's own records when the two are not poses of one forest.
+    void align_previous(const FrameInstances& previous, InstanceData* out) const;
+
     // Index of tree t's instance i in instances() (records are grouped by element).
     std::uint32_t record_of(std::size_t tree, std::size_t instance) const {
         return record_index_[tree_base_[tree] + instance];
@@ -158,6 +170,7 @@ private:
     std::vector<ElementRange> near_, far_, coarse_;
     std::vector<std::uint8_t> lod_class_;
     std::uint32_t culled_ = 0;
+    bool sorted_ = false;  // cull() has reordered the records since the last pose()
     std::vector<InstanceData> scratch_;
     std::vector<std::uint32_t> scratch_owner_;
     std::vector<std::uint32_t> tree_base_;

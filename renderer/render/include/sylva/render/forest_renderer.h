@@ -46,6 +46,7 @@ public:
     const DeviceCaps& caps() const override;
     const BarkCatalogue& bark() const override;
     std::uint32_t leaf_triangles() const override;
+    float cloud_radius() const override;
     // Throws DeviceError (device lost included) or std::invalid_argument for frames over
     // the documented limits.
     RenderedImage render(const model::FrameInstances& frame, const FrameParams& params, FrameStats& stats) override;

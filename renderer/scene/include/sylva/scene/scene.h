@@ -18,7 +18,14 @@ inline constexpr std::size_t kMaxJsonDepth = 32;
 // An animation's frames × width × height: 120 frames of 1280×720.
 inline constexpr std::uint64_t kMaxAnimationPixels = 120ull * 1280ull * 720ull;
 
-enum class OutputFormat : std::uint8_t { Unset, Png, Jpeg, Webp, Exr, Gif };
+enum class OutputFormat : std::uint8_t { Unset, Png, Jpeg, Webp, Exr, Gif, Tar };
+
+// The per-pixel channels a frame can come back with (output.channels, output.masks), as
+// bits of SceneSpec::channels by their index here.
+inline constexpr const char* kChannelNames[] = {"colour", "Z", "id", "class", "species", "normal", "motion"};
+inline constexpr std::uint32_t kChannelCount = 7;
+enum Channel : std::uint32_t { kColour = 1, kZ = 2, kId = 4, kClass = 8, kSpecies = 16, kNormal = 32, kMotion = 64 };
+std::uint32_t channel_bit(std::string_view name);  // 0 for a name that is none
 enum class Batching : std::uint8_t { Instanced, PerElement };
 // How leaf clouds are drawn (method §6): depth impostors baked each view, the leaf-cloud mesh
 // itself at every anchor (the reference), flat billboards without depth, or not at all.
@@ -62,7 +69,8 @@ struct SceneSpec {
         float fov_deg = 45.0f;
         float near_m = 0.1f;
         float far_m = 2000.0f;
-    } camera;
+    } camera;                     // the first of `cameras`
+    std::vector<Camera> cameras;  // every view, at least one
     struct Light {
         glm::vec3 sun_direction{0.0f, 1.0f, 0.0f};  // normalised, toward the sun
         glm::vec3 sun_colour{1.0f};
@@ -82,6 +90,9 @@ struct SceneSpec {
     OutputFormat format = OutputFormat::Unset;
     int quality = 90;                        // jpeg, webp
     std::string exr_compression = "rle";     // one of the schema's lossless names
+    std::uint32_t channels = kColour | kZ | kId;  // of exr output
+    std::uint32_t masks = 0;                      // PNG masks in the tar bundle
+    bool coco = false;                            // COCO annotations in the tar bundle
     std::uint32_t frames = 1;
     float fps = 12.0f;
     Batching batching = Batching::Instanced;
@@ -105,6 +116,7 @@ struct SceneSpec {
         float softness = -1.0f;
     } shadows;
     bool ambient_occlusion = true;
+    bool ground_truth = false;  // quality.preset ground_truth (already applied to foliage and lod)
 
     struct Bark {                // empty / 0: each species' own exemplar, the default tiles
         std::string exemplar;    // a loaded exemplar's name (assets/bark/NAME.*) for every species

@@ -11,12 +11,12 @@
 
 namespace sylva::api {
 
-enum class Representation { Png, Jpeg, Webp, Exr, Gif, Json };
+enum class Representation { Png, Jpeg, Webp, Exr, Gif, Json, Tar };  // Tar: the ground-truth bundle (application/x-tar)
 
 const char* content_type(Representation r);
 
 // nullopt: nothing the client accepts can be produced (406). An animation (frames > 1) can
-// only be a GIF or JSON (with the GIF inside).
+// only be a GIF, JSON (with the GIF inside) or the tar bundle.
 std::optional<Representation> negotiate(scene::OutputFormat explicit_format, std::string_view accept, bool animated = false);
 
 }  // namespace sylva::api

@@ -35,6 +35,7 @@ struct RenderOutcome {
     std::optional<ApiError> error;  // set when no frame was made
     render::SceneResult result;
     double queue_ms = 0.0;          // waited before the worker took it
+    float cloud_radius = 1.0f;      // the renderer's (render::Renderer::cloud_radius), for the bundle's tree boxes
 };
 
 // What submit() answers: the outcome to wait for, or why the queue refused the job, as
@@ -92,6 +93,8 @@ public:
     // Waits until the worker is up (or failed); returns ready().
     bool wait_until_started(std::chrono::milliseconds timeout);
     bool ready() const { return started_ && !failed_ && !draining_ && !device_down_; }
+    const model::ElementSet& elements() const { return elements_; }
+    const model::SpeciesLibrary& species() const { return species_; }
     // Times the device was re-created after a fault.
     std::size_t recoveries() const { return recoveries_; }
     // The per-request budget (valid once started).

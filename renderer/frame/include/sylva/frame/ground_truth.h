@@ -1,0 +1,99 @@
+#pragma once
+// Ground truth for training data, from a frame as it was drawn: the per-pixel channels made
+// from the id and normal targets (semantic class, species, camera-space normal), the
+// camera in the OpenCV (K, R, t) and OpenGL (view, projection) conventions, and per tree its
+// measurements, 3D box and, in this view, 2D box and visible pixels; COCO instance
+// annotations. No Vulkan: it reads RenderedImage, the forest and the posed frame.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+#include <nlohmann/json.hpp>
+
+#include "sylva/frame/rendered_image.h"
+#include "sylva/model/element_set.h"
+#include "sylva/model/frame_instances.h"
+#include "sylva/model/rule_set.h"
+#include "sylva/model/tree_measure.h"
+#include "sylva/scene/forest_builder.h"
+#include "sylva/scene/scene.h"
+
+namespace sylva::render {
+
+// The id target's bits (shaders: branch.frag, leaves.frag, impostor.frag).
+inline constexpr std::uint32_t kIdTreeMask = 0x7fffffu;     // tree index + 1 (0: ground, sky)
+inline constexpr std::uint32_t kIdFoliageBit = 0x80000000u;  // leaves, leaf clouds
+inline constexpr std::uint32_t kIdTrunkBit = 0x40000000u;    // the trunk's elements (branch order 0)
+
+enum class SemanticClass : std::uint8_t { Sky = 0, Ground = 1, Trunk = 2, Branch = 3, Foliage = 4 };
+inline constexpr const char* kSemanticNames[] = {"sky", "ground", "trunk", "branch", "foliage"};
+SemanticClass semantic_class(std::uint32_t id, float depth);
+
+// A pinhole camera in both conventions. OpenCV: x right, y down, z forward; pixel (0, 0) is
+// the centre of the top-left pixel; a world point X projects to K (R X + t). OpenGL: the
+// view matrix (camera looks along −z, y up) and the projection to clip space with depth in
+// [−1, 1] and y up; matrices row-major in JSON.
+struct CameraModel {
+    glm::dmat3 K{1.0};
+    glm::dmat3 R{1.0};
+    glm::dvec3 t{0.0};
+    glm::dmat4 view{1.0};
+    glm::dmat4 projection{1.0};
+    std::uint32_t width = 0, height = 0;
+    // Pixel coordinates (OpenCV) of a world point, and its depth along the view axis.
+    glm::dvec2 project(const glm::dvec3& world, double* depth = nullptr) const;
+};
+CameraModel camera_model(const scene::CameraMatrices& camera, const scene::SceneSpec::Camera& spec, std::uint32_t width,
+                         std::uint32_t height);
+
+// Per-pixel channels derived from a frame's aux outputs (img.has_aux), row 0 at the top.
+struct DerivedChannels {
+    std::vector<std::uint32_t> id;       // tree index + 1, bits cleared (0: ground, sky)
+    std::vector<std::uint32_t> cls;      // SemanticClass
+    std::vector<std::uint32_t> species;  // species index + 1 (the asset set's order; 0: no tree)
+    std::vector<std::uint16_t> normal;   // camera-space normal (OpenCV axes), half floats, xyz interleaved
+};
+// `tree_species`: species index of each tree (placement order).
+DerivedChannels derive_channels(const RenderedImage& img, const std::vector<int>& tree_species, const CameraModel& camera);
+
+// One tree in one view, from the id channel.
+struct TreeInView {
+    std::uint64_t pixels = 0;
+    std::array<std::uint32_t, 4> box{0, 0, 0, 0};  // x0, y0, x1, y1: inclusive pixel bounds (pixels > 0)
+};
+std::vector<TreeInView> trees_in_view(const std::vector<std::uint32_t>& id, std::uint32_t width, std::uint32_t height,
+                                      std::size_t trees);
+
+// Each tree's measurements from its grown structure (model::measure_tree: at rest, still
+// air), in parallel; once a forest, whatever the views.
+std::vector<model::TreeDimensions> measure_forest(const scene::Forest& forest, const model::ElementSet& elements,
+                                                  float cloud_radius);
+
+// Each tree's world box as posed in `frame` (element bounds and leaf clouds).
+struct Box3 {
+    glm::vec3 min{0.0f}, max{0.0f};
+};
+std::vector<Box3> tree_boxes(const model::FrameInstances& frame, const model::ElementSet& elements, float cloud_radius);
+
+// Everything the metadata of one view needs.
+struct ViewContext {
+    std::uint32_t frame = 0, view = 0;
+    float time = 0.0f;
+    const scene::SceneSpec* spec = nullptr;
+    const scene::Forest* forest = nullptr;
+    const model::SpeciesLibrary* species = nullptr;
+    const std::vector<model::TreeDimensions>* dimensions = nullptr;
+    const std::vector<Box3>* boxes = nullptr;
+    CameraModel camera;
+    model::LodView lod;  // the view's level-of-detail settings in force
+    std::string foliage;  // how leaves were drawn
+};
+// The view's JSON metadata (docs/training-data.md): camera, light, level of detail, and per tree.
+nlohmann::json view_metadata(const ViewContext& view, const std::vector<TreeInView>& in_view);
+// COCO instance annotations of the view: one image, one annotation per visible tree (its
+// species as category, mask as uncompressed column-major RLE, bbox [x, y, w, h], area).
+nlohmann::json coco_annotations(const ViewContext& view, const DerivedChannels& ch, const std::vector<TreeInView>& in_view);
+
+}  // namespace sylva::render
