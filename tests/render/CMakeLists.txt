@@ -36,3 +36,8 @@ find_program(SYLVA_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED
 add_test(NAME formats_decode_with_independent_readers
   COMMAND ${SYLVA_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_formats.py $<TARGET_FILE:sylva> ${CMAKE_CURRENT_BINARY_DIR}/formats)
 set_tests_properties(formats_decode_with_independent_readers PROPERTIES LABELS render TIMEOUT 300)
+
+# The training-data bundle read by Python's tarfile, Pillow and OpenImageIO (check_bundle.py).
+add_test(NAME bundle_decodes_with_independent_readers
+  COMMAND ${SYLVA_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_bundle.py $<TARGET_FILE:sylva> ${CMAKE_CURRENT_BINARY_DIR}/bundle)
+set_tests_properties(bundle_decodes_with_independent_readers PROPERTIES LABELS render TIMEOUT 300)

@@ -43,13 +43,16 @@ TEST_F(RenderTest, ExrHasColourDepthAndTreeIdChannels) {
     ASSERT_TRUE(in->read_image(0, 0, zc, zc + 1, OIIO::TypeDesc::FLOAT, z.data()));
     ASSERT_TRUE(in->read_image(0, 0, ic, ic + 1, OIIO::TypeDesc::UINT32, id.data()));
     in->close();
-    // The ids are exact integers (a half channel would collapse above 2048).
-    EXPECT_EQ(id, r.image().id);
+    // The ids are exact integers (a half channel would collapse above 2048): the tree index
+    // + 1 of the id target, its foliage (bit 31) and trunk (bit 30) marks cleared.
     std::uint32_t max_id = 0;
     std::size_t leaves = 0;
-    for (auto v : id) {
-        max_id = std::max(max_id, v & 0x7fffffffu);  // tree index + 1; bit 31 marks leaves
-        leaves += (v & 0x80000000u) != 0;
+    ASSERT_EQ(id.size(), r.image().id.size());
+    for (std::size_t i = 0; i < id.size(); ++i) {
+        const std::uint32_t raw = r.image().id[i];
+        EXPECT_EQ(id[i], raw & 0x7fffffu);
+        max_id = std::max(max_id, id[i]);
+        leaves += (raw & 0x80000000u) != 0;
     }
     EXPECT_GT(leaves, 100u);
     EXPECT_GT(max_id, 10u);

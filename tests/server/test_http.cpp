@@ -415,3 +415,40 @@ TEST(Http, BenchmarkRefusesWhatItCannotRun) {
     ASSERT_TRUE(not_acceptable);
     EXPECT_EQ(not_acceptable->status, 406);
 }
+
+// The training-data bundle over HTTP: by output.format or Accept, a tar of the views; bad
+// ground-truth fields are 422s naming the field.
+TEST(Http, TarBundleByFormatOrByAcceptAndBadFieldsNamed) {
+    auto c = test::shared_server().client();
+    const std::string scene = R"({"forest": {"trees": 6}, "image": {"width": 96, "height": 64},
+        "cameras": [{}, {"position": [15, 6, -15], "target": [0, 5, 0]}], "output": {"masks": ["class"], "channels": ["colour", "class"]}})";
+    auto res = test::post_scene(c, scene, {{"Accept", "application/x-tar"}});
+    ASSERT_TRUE(res);
+    ASSERT_EQ(res->status, 200) << res->body;
+    EXPECT_EQ(res->get_header_value("Content-Type"), "application/x-tar");
+    const std::string& tar = res->body;
+    ASSERT_GT(tar.size(), 1024u);
+    // ustar members, the first view's first: 000000.png.
+    EXPECT_EQ(tar.substr(0, 10), "000000.png");
+    EXPECT_EQ(tar.substr(257, 5), "ustar");
+    for (const char* name : {"000000.exr", "000000.json", "000000.class.png", "000001.png", "000001.json"})
+        EXPECT_NE(tar.find(name), std::string::npos) << name;
+    auto by_field = test::post_scene(c, R"({"forest": {"trees": 6}, "image": {"width": 96, "height": 64},
+        "cameras": [{}, {"position": [15, 6, -15], "target": [0, 5, 0]}], "output": {"format": "tar", "masks": ["class"], "channels": ["colour", "class"]}})");
+    ASSERT_EQ(by_field->status, 200);
+    EXPECT_EQ(by_field->body, tar) << "the same scene gives the same bundle";
+
+    const std::pair<const char*, const char*> bad[] = {
+        {R"({"cameras": []})", "/cameras"},
+        {R"({"cameras": [{}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}]})", "/cameras"},
+        {R"({"cameras": [{}, {}], "image": {"width": 4096, "height": 4096}, "output": {"frames": 4}})", "/cameras"},
+        {R"({"output": {"channels": ["depth"]}})", "/output/channels/0"},
+        {R"({"output": {"masks": ["class"]}})", "/output/masks"},
+    };
+    for (const auto& [body, field] : bad) {
+        auto r = test::post_scene(c, body);
+        ASSERT_TRUE(r);
+        EXPECT_EQ(r->status, 422) << body << ": " << r->body;
+        EXPECT_EQ(nlohmann::json::parse(r->body)["error"]["field"], field) << body;
+    }
+}

@@ -97,6 +97,17 @@
     setIf(scene.quality.shadows, 'softness', num('shadow-softness'));
     scene.quality.ambient_occlusion = $('occlusion').checked;
 
+    if ($('ground-truth').checked) {
+      scene.quality.preset = 'ground_truth';
+      delete scene.quality.foliage;  // the preset draws the leaf-cloud mesh
+    }
+    const channel = $('channel').value;
+    if (channel !== 'colour') {
+      // A ground-truth channel: the tar bundle with that channel's mask.
+      scene.output.format = 'tar';
+      scene.output.masks = [channel];
+      return scene;
+    }
     const format = $('format').value;
     scene.output.format = format;
     if (format === 'gif') {
@@ -118,7 +129,9 @@
     $('orbit-angle-out').textContent = $('orbit-angle').value;
     const orbit = $('camera-mode').value === 'orbit';
     for (const id of ['orbit-angle', 'orbit-height', 'orbit-distance']) $(id).disabled = !orbit;
-    const gif = $('format').value === 'gif';
+    const channel = $('channel').value !== 'colour';
+    $('format').disabled = channel;
+    const gif = !channel && $('format').value === 'gif';
     for (const id of ['frames', 'fps']) $(id).disabled = !gif;
     const lossy = $('format').value === 'jpeg' || $('format').value === 'webp';
     $('quality').disabled = !lossy;
@@ -201,7 +214,7 @@
     '/wind/strength': 'wind-strength', '/wind/gustiness': 'wind-gust', '/camera/fov_deg': 'fov',
     '/camera/position': 'orbit-height', '/image/width': 'width', '/image/height': 'height', '/image/msaa': 'msaa',
     '/quality/tessellation/max_level': 'tess', '/quality/foliage': 'foliage',
-    '/quality/shadows/enabled': 'shadows', '/quality/shadows/softness': 'shadow-softness', '/quality/ambient_occlusion': 'occlusion', '/output/format': 'format', '/output/quality': 'quality',
+    '/quality/shadows/enabled': 'shadows', '/quality/shadows/softness': 'shadow-softness', '/quality/ambient_occlusion': 'occlusion', '/output/format': 'format', '/output/quality': 'quality', '/output/masks': 'channel', '/quality/preset': 'ground-truth',
     '/output/frames': 'frames', '/output/fps': 'fps',
   };
 
@@ -309,6 +322,53 @@
     }
   }
 
+  // The first view's mask of `channel` from a tar bundle, as a picture: class by a palette,
+  // tree id and species by hashed colours, Z on a log scale, the normal as it is.
+  async function channelPicture(tarBlob, channel) {
+    const tar = new Uint8Array(await tarBlob.arrayBuffer());
+    const text = (a, b) => String.fromCharCode(...tar.subarray(a, b)).replace(/\0.*$/, '');
+    let png = null;
+    for (let at = 0; at + 512 <= tar.length && tar[at] !== 0;) {
+      const name = text(at, at + 100), size = parseInt(text(at + 124, at + 136), 8);
+      if (name === '000000.' + channel + '.png') png = tar.subarray(at + 512, at + 512 + size);
+      at += 512 + Math.ceil(size / 512) * 512;
+    }
+    if (!png) throw new Error('the bundle has no ' + channel + ' mask');
+    if (channel === 'normal') return new Blob([png], { type: 'image/png' });
+    // The masks are unfiltered grey PNGs (8 or 16 bits): inflate the IDAT chunks, read the samples.
+    const view = new DataView(png.buffer, png.byteOffset, png.byteLength);
+    const w = view.getUint32(16), h = view.getUint32(20), bits = png[24];
+    const idat = [];
+    for (let at = 8; at < png.length;) {
+      const len = view.getUint32(at), type = String.fromCharCode(...png.subarray(at + 4, at + 8));
+      if (type === 'IDAT') idat.push(png.subarray(at + 8, at + 8 + len));
+      at += 12 + len;
+    }
+    const raw = new Uint8Array(await new Response(new Blob(idat).stream().pipeThrough(new DecompressionStream('deflate'))).arrayBuffer());
+    const bytes = bits / 8, row = w * bytes + 1;
+    const canvas = document.createElement('canvas');
+    canvas.width = w;
+    canvas.height = h;
+    const ctx = canvas.getContext('2d');
+    const out = ctx.createImageData(w, h);
+    const palette = [[120, 170, 230], [96, 120, 64], [120, 72, 40], [230, 160, 60], [60, 190, 70]];
+    const hashed = (v) => (v === 0 ? [0, 0, 0] : [(v * 97) % 200 + 55, (v * 57) % 200 + 55, (v * 151) % 200 + 55]);
+    for (let y = 0; y < h; ++y)
+      for (let x = 0; x < w; ++x) {
+        const at = y * row + 1 + x * bytes;
+        const v = bytes === 2 ? (raw[at] << 8) | raw[at + 1] : raw[at];
+        let c;
+        if (channel === 'class') c = palette[v] ?? [255, 0, 255];
+        else if (channel === 'Z') {
+          const g = v === 65535 ? 0 : 255 - Math.min(255, Math.log2(1 + v / 100) * 32);
+          c = [g, g, g];
+        } else c = hashed(v);
+        out.data.set([c[0], c[1], c[2], 255], (y * w + x) * 4);
+      }
+    ctx.putImageData(out, 0, 0);
+    return await new Promise((resolve) => canvas.toBlob(resolve, 'image/png'));
+  }
+
   async function render() {
     clearTimeout(timer);
     if (inflight) inflight.abort();  // a newer request replaces the stale one
@@ -330,7 +390,7 @@
         method: 'POST',
         headers: {
           'Content-Type': 'application/json',
-          Accept: ({ gif: 'image/gif', jpeg: 'image/jpeg', webp: 'image/webp' }[format] ?? 'image/png') + ', application/json;q=0.1',
+          Accept: ({ gif: 'image/gif', jpeg: 'image/jpeg', webp: 'image/webp', tar: 'application/x-tar' }[format] ?? 'image/png') + ', application/json;q=0.1',
           ...authHeaders(),
         },
         body,
@@ -346,7 +406,9 @@
         setStatus('refused: HTTP ' + res.status, 'error');
         return;
       }
-      const blob = await res.blob();
+      let blob = await res.blob();
+      if (controller.signal.aborted) return;
+      if (format === 'tar') blob = await channelPicture(blob, JSON.parse(body)?.output?.masks?.[0] ?? 'class');
       if (controller.signal.aborted) return;
       const url = URL.createObjectURL(blob);
       const img = $('frame');
