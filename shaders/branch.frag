@@ -4,6 +4,7 @@
 // bark library), per-tree tint. SYLVA_AUX adds depth and tree-id outputs.
 #include "include/frame.glsl"
 #ifdef SYLVA_AUX
+#include "include/coverage.glsl"
 #include "include/motion.glsl"
 #endif
 #include "include/lighting.glsl"
@@ -53,5 +54,6 @@ void main() {
     out_id = v_meta.x | ((v_meta.z & 0x10000u) << 14);  // bit 30: the trunk
     out_normal = vec4(n, 0.0);
     out_motion = motion_pixels(v_world, v_prev_world);
+    record_coverage(v_meta.x);
 #endif
 }

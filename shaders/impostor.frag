@@ -9,6 +9,7 @@
 // depth gets no rasterizer bias), for billboards too.
 #include "include/frame.glsl"
 #ifdef SYLVA_AUX
+#include "include/coverage.glsl"
 #include "include/motion.glsl"
 #endif
 #include "include/lighting.glsl"
@@ -62,6 +63,7 @@ void main() {
     out_id = v_meta.x | 0x80000000u;
     out_normal = vec4(foliage_normal(world, vec3(0.0), v_centre, v_meta.x), 0.0);
     out_motion = motion_pixels(v_world, v_world + v_prev_shift);  // the cloud moves as a whole (its quad's point)
+    record_coverage(v_meta.x);
 #endif
 #endif
 }

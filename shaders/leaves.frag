@@ -7,6 +7,7 @@
 // SYLVA_AUX adds depth and id.
 #include "include/frame.glsl"
 #ifdef SYLVA_AUX
+#include "include/coverage.glsl"
 #include "include/motion.glsl"
 #endif
 #include "include/lighting.glsl"
@@ -60,6 +61,7 @@ void main() {
     out_id = v_meta.x | 0x80000000u;
     out_normal = vec4(n, 0.0);
     out_motion = motion_pixels(v_world, v_prev_world);
+    record_coverage(v_meta.x);
 #endif
 #endif
 }

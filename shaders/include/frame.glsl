@@ -20,6 +20,6 @@ layout(set = SYLVA_SET_FRAME, binding = SYLVA_BINDING_FRAME, std140) uniform Fra
     vec4 shadow_params;     // x cascades (0: no shadows), y filter radius in texels, z 1 / resolution, w 1 with ambient occlusion
     vec4 ground_ao;         // the ground occlusion map's rectangle: xy world x, z of its corner, zw size (0: none)
     mat4 prev_view_proj;    // the previous frame's camera (motion)
-    vec4 viewport;          // xy the frame's size in pixels
+    vec4 viewport;          // xy the frame's size in pixels, z 1 when per-tree coverage is recorded
 } frame;
 

@@ -21,6 +21,11 @@
 #define SYLVA_BINDING_PREV_INSTANCES 10
 #define SYLVA_BINDING_PREV_PALETTE 11
 #define SYLVA_BINDING_PREV_CLOUDS 12
+// Per-tree coverage (SYLVA_AUX, the bundle's occluded fraction): per pixel the ids of up to
+// SYLVA_COVERAGE_SLOTS distinct trees drawn there, seen or hidden; then a count of pixels
+// where more trees met.
+#define SYLVA_BINDING_COVERAGE 13
+#define SYLVA_COVERAGE_SLOTS 6
 // Set 1: the bark tile configuration the scene chose.
 #define SYLVA_SET_BARK 1
 #define SYLVA_BINDING_BARK_TILES 0

@@ -321,3 +321,46 @@ TEST_F(RenderTest, ManyCamerasGiveTheSingleCameraImagesByteForByte) {
     }
     EXPECT_NE(many.frames[0].rgba8, many.frames[1].rgba8);
 }
+
+TEST_F(RenderTest, UnoccludedPixelsAreTheTreeDrawnAlone) {
+    // A low camera in a dense stand: trees hide each other.
+    const std::string json = R"({"seed": 5, "forest": {"trees": 20, "density": 800}, "image": {"width": 320, "height": 200},
+        "camera": {"position": [-24, 5, -24], "target": [0, 8, 0]}, "quality": {"preset": "ground_truth"}, "output": {"format": "tar"}})";
+    std::vector<unsigned char> tar;
+    const auto r = render_bundle_scene(json, &tar);
+    const auto meta = nlohmann::json::parse(untar(tar).at("000000.json"));
+    EXPECT_EQ(meta["coverage_overflow_pixels"], 0u);
+    auto& e = test::env();
+    const auto spec = scene::parse_scene(json);
+    auto plan = render::plan_scene(render::profile_of(*e.renderer), e.elements, e.species, spec);
+    render::FrameParams params = plan.params;
+    params.coverage = false;
+    int hidden = 0, checked = 0;
+    for (const auto& tree : meta["trees"]) {
+        if (tree["pixels"].get<int>() < 30 || checked >= 4) continue;
+        const double occluded = tree["occluded_fraction"].get<double>();
+        EXPECT_GE(occluded, 0.0);
+        EXPECT_LT(occluded, 1.0);
+        hidden += occluded > 0.2;
+        // The tree posed alone (same pose: wind and rest pose are the tree's own) from the same camera.
+        const std::size_t t = tree["id"].get<std::size_t>() - 1;
+        const scene::Forest& f = *r.forest;
+        model::PoseInput in{{&f.trees[t], 1}, {&f.placements[t], 1}, {&f.rest[t], 1}, {}, spec.time};
+        in.wind.direction = spec.wind.direction;
+        in.wind.strength = spec.wind.strength;
+        in.wind.gustiness = spec.wind.gustiness;
+        in.wind.turbulence = spec.wind.turbulence;
+        model::FrameInstances alone;
+        alone.pose(e.elements, in);
+        alone.cull(e.elements, render::lod_view(params));
+        render::FrameStats stats;
+        const auto img = e.renderer->render(alone, params, stats);
+        std::uint64_t drawn = 0;
+        for (auto id : img.id) drawn += (id & render::kIdTreeMask) == 1u;
+        EXPECT_NEAR(double(tree["unoccluded_pixels"].get<std::uint64_t>()), double(drawn), 0.005 * double(drawn) + 2.0)
+            << "tree " << t + 1 << ": drawn alone it covers " << drawn << " pixels";
+        ++checked;
+    }
+    EXPECT_EQ(checked, 4);
+    EXPECT_GE(hidden, 1) << "no tree of the dense stand is hidden by another";
+}

@@ -42,6 +42,12 @@ CostEstimate estimate_cost(const model::ElementSet& elements, const model::Frame
     // Shadows: one D32 layer a cascade, the caster lists (at most every record and cloud in
     // every cascade); the ground occlusion map (R16F).
     const std::uint64_t cascades = p.shadows.enabled ? p.shadows.cascades : 0u;
+    // The bundle's per-tree coverage, host-visible: a bit a tree a pixel up to 64 MiB, else 6
+    // tree ids a pixel (render::FrameResources::clear_coverage).
+    if (p.coverage && p.aux) {
+        const std::uint64_t bits = px * ((frame.trees() + 31) / 32) * 4;
+        c.target_bytes += bits <= (64ull << 20) ? bits : px * 6 * 4;
+    }
     c.target_bytes += cascades * std::uint64_t(p.shadows.resolution) * p.shadows.resolution * 4 + 512u * 512u * 2u;
     c.frame_bytes += cascades * (frame.instances().size() + frame.foliage().size()) * sizeof(std::uint32_t);
     const auto& far = frame.far_ranges();

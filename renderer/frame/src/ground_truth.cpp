@@ -204,6 +204,12 @@ json view_metadata(const ViewContext& v, const std::vector<TreeInView>& in_view)
         if (v.boxes && t < v.boxes->size()) tree["box3d"] = {{"min", vec((*v.boxes)[t].min)}, {"max", vec((*v.boxes)[t].max)}};
         const TreeInView& iv = in_view[t];
         tree["pixels"] = iv.pixels;
+        if (v.coverage && t + 1 < v.coverage->size()) {
+            // Drawn here, seen or hidden: what of it the others hide.
+            const std::uint64_t all = std::max<std::uint64_t>((*v.coverage)[t + 1], iv.pixels);
+            tree["unoccluded_pixels"] = all;
+            tree["occluded_fraction"] = all ? json(1.0 - double(iv.pixels) / double(all)) : json(nullptr);
+        }
         tree["box2d"] = iv.pixels ? json{iv.box[0], iv.box[1], iv.box[2], iv.box[3]} : json(nullptr);
         double depth = 0.0;
         const glm::dvec2 base = v.camera.project(glm::dvec3(p.position), &depth);
@@ -211,6 +217,7 @@ json view_metadata(const ViewContext& v, const std::vector<TreeInView>& in_view)
         trees.push_back(std::move(tree));
     }
     j["trees"] = std::move(trees);
+    if (v.coverage) j["coverage_overflow_pixels"] = v.coverage_overflow;
     return j;
 }
 

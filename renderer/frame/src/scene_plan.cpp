@@ -126,6 +126,7 @@ ScenePlan plan_scene(const DeviceProfile& device, const model::ElementSet& eleme
                                                      std::to_string(kMaxJointsPerFrame) + " one frame can draw; plant fewer trees");
     plan.params = frame_params(device, spec);
     plan.params.bark_diagnostic = bark_diagnostic;
+    plan.params.coverage = spec.format == scene::OutputFormat::Tar;  // the bundle's occluded fractions
     // The first frame: posed, the camera framing its forest (it stays put for the later
     // frames), culled, and its cost estimated before anything is drawn.
     t0 = Clock::now();

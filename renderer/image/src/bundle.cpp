@@ -134,6 +134,8 @@ std::vector<unsigned char> encode_bundle(const render::SceneResult& r, const sce
         v.camera = render::camera_model(r.cameras[view], spec.cameras[view], r.frames[k].width, r.frames[k].height);
         if (view < r.lod.size()) v.lod = r.lod[view];
         v.foliage = foliage;
+        if (!r.frames[k].coverage.empty()) v.coverage = &r.frames[k].coverage;
+        v.coverage_overflow = r.frames[k].coverage_overflow;
         for (const auto& m : bundle_view(r.frames[k], v, tree_species)) append_tar_member(out, m.name, m.bytes.data(), m.bytes.size());
     }
     append_tar_end(out);

@@ -216,6 +216,8 @@ RenderedImage ForestRenderer::Impl::render(const model::FrameInstances& fi, cons
                  cascades.count ? casters.indices().size() : 0, config.aux);
     frame.upload(fi, leaves, cascades.count ? &casters.indices() : nullptr);
     if (config.aux) frame.upload_previous(fi, p.previous);
+    const bool coverage = config.aux && p.coverage && p.readback;
+    if (coverage) frame.clear_coverage(p.width, p.height, fi.trees());
     // The view's layers, then (with shadows) four more along the sun for the shadow pass.
     const std::uint32_t view_layers = (p.impostor_directions == 1 ? 1u : gpu::kMaxImpostorDirections) * model::kFoliageYawVariants;
     const std::uint32_t bake_layers = view_layers + (cascades.count ? model::kFoliageYawVariants : 0u);
@@ -354,6 +356,7 @@ RenderedImage ForestRenderer::Impl::render(const model::FrameInstances& fi, cons
     t0 = Clock::now();
     RenderedImage img;
     if (p.readback) ReadbackPass::read(targets, readback, img);
+    if (coverage) frame.coverage_counts(p.width, p.height, fi.trees(), img.coverage, img.coverage_overflow);
     stats.readback_ms = p.readback ? ms_since(t0) : 0.0;
     return img;
 }

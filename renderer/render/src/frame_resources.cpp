@@ -8,11 +8,13 @@ namespace sylva::render {
 FrameResources::FrameResources(const vk::Context& ctx, VkDescriptorSetLayout layout, const vk::Buffer& quads) : ctx_(ctx) {
     pool_ = vk::DescriptorPool(ctx, 1,
                                {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
-                                {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 9},
+                                {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 10},
                                 {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 2}},
                                "frame set");
     set_ = pool_.allocate(layout, "set 0: frame");
     uniforms_ = vk::Buffer(ctx, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true, "frame uniforms");
+    coverage_ = vk::Buffer(ctx, 4 * (SYLVA_COVERAGE_SLOTS + 1), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::HostAccess::Readback, "tree coverage");
+    vk::write_buffers(ctx, set_, {{SYLVA_BINDING_COVERAGE, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, coverage_.get(), VK_WHOLE_SIZE}});
     ensure(1024, 4096, 256, 16, 1024);
     vk::write_buffers(ctx, set_, {{SYLVA_BINDING_QUADS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, quads.get(), VK_WHOLE_SIZE}});
 }
@@ -47,6 +49,40 @@ void FrameResources::ensure(std::size_t instance_count, std::size_t joint_count,
                        {SYLVA_BINDING_PREV_INSTANCES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, prev_instances_.get(), VK_WHOLE_SIZE},
                        {SYLVA_BINDING_PREV_PALETTE, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, prev_palette_.get(), VK_WHOLE_SIZE},
                        {SYLVA_BINDING_PREV_CLOUDS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, prev_clouds_.get(), VK_WHOLE_SIZE}});
+}
+
+// A bit a tree while the bit set takes at most this much; else the slots.
+constexpr VkDeviceSize kCoverageBitSetBytes = 64ull << 20;
+
+std::uint32_t FrameResources::clear_coverage(std::uint32_t w, std::uint32_t h, std::size_t trees) {
+    const VkDeviceSize px = VkDeviceSize(w) * h;
+    const auto words = static_cast<std::uint32_t>((trees + 31) / 32);
+    coverage_words_ = words > 0 && px * words * 4 <= kCoverageBitSetBytes ? words : 0u;
+    const VkDeviceSize need = (px * (coverage_words_ ? coverage_words_ : SYLVA_COVERAGE_SLOTS) + 1) * 4;
+    if (coverage_.size() < need) {
+        coverage_ = vk::Buffer(ctx_, need, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::HostAccess::Readback, "tree coverage");
+        vk::write_buffers(ctx_, set_, {{SYLVA_BINDING_COVERAGE, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, coverage_.get(), VK_WHOLE_SIZE}});
+    }
+    std::memset(coverage_.mapped(), 0, need);
+    return coverage_words_;
+}
+
+void FrameResources::coverage_counts(std::uint32_t w, std::uint32_t h, std::size_t trees, std::vector<std::uint32_t>& counts,
+                                     std::uint64_t& overflow) const {
+    const auto* v = static_cast<const std::uint32_t*>(coverage_.mapped());
+    overflow = v[0];
+    counts.assign(trees + 1, 0);
+    const std::size_t px = std::size_t(w) * h;
+    if (coverage_words_) {
+        for (std::size_t i = 0; i < px * coverage_words_; ++i)
+            for (std::uint32_t bits = v[1 + i]; bits; bits &= bits - 1) {
+                const std::size_t tree = (i % coverage_words_) * 32 + std::size_t(__builtin_ctz(bits)) + 1;
+                if (tree <= trees) ++counts[tree];
+            }
+        return;
+    }
+    for (std::size_t i = 1; i <= px * SYLVA_COVERAGE_SLOTS; ++i)
+        if (v[i] && v[i] <= trees) ++counts[v[i]];
 }
 
 void FrameResources::upload_previous(const model::FrameInstances& frame, const model::FrameInstances* previous) {
@@ -118,7 +154,7 @@ BakeKey FrameResources::write_uniforms(const FrameParams& p, const UniformInputs
     u.ground_ao = p.ambient_occlusion ? in.ground_ao : glm::vec4(0.0f);
     const scene::CameraMatrices& pc = p.has_previous_camera ? p.previous_camera : p.camera;
     u.prev_view_proj = pc.proj * pc.view;
-    u.viewport = glm::vec4(float(p.width), float(p.height), 0.0f, 0.0f);
+    u.viewport = glm::vec4(float(p.width), float(p.height), p.coverage && p.aux ? 1.0f : 0.0f, float(coverage_words_));
     BakeKey key;
     std::memset(&key, 0, sizeof key);
     for (std::size_t i = 0; i <= gpu::kMaxImpostorDirections; ++i) key.dirs[i] = u.impostor_dirs[i];

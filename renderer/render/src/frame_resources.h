@@ -59,6 +59,13 @@ public:
     // Writes the frame uniforms; returns the bake key of this frame.
     BakeKey write_uniforms(const FrameParams& params, const UniformInputs& in);
     VkDescriptorSet set() const { return set_; }
+    // The coverage slots of a w × h frame, cleared (FrameParams::coverage); coverage_counts()
+    // reads them after the frame: per tree id the pixels it was drawn on, and the pixels where
+    // more trees met than a pixel has slots.
+    // Returns the bit-set words a pixel (0: the slots).
+    std::uint32_t clear_coverage(std::uint32_t w, std::uint32_t h, std::size_t trees);
+    void coverage_counts(std::uint32_t w, std::uint32_t h, std::size_t trees, std::vector<std::uint32_t>& counts, std::uint64_t& overflow) const;
+    std::uint32_t coverage_words() const { return coverage_words_; }
 
 private:
     const vk::Context& ctx_;
@@ -66,6 +73,8 @@ private:
     VkDescriptorSet set_ = VK_NULL_HANDLE;
     vk::Buffer uniforms_, instances_, palette_, clouds_, trees_, casters_;
     vk::Buffer prev_instances_, prev_palette_, prev_clouds_;  // the previous pose (motion; aux frames)
+    vk::Buffer coverage_;  // per-tree coverage (FrameParams::coverage), host-visible
+    std::uint32_t coverage_words_ = 0;
 };
 
 }  // namespace sylva::render

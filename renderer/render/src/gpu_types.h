@@ -58,7 +58,7 @@ struct FrameUniforms {
     glm::vec4 shadow_params;  // x cascades, y filter radius (texels), z 1 / resolution, w ambient occlusion
     glm::vec4 ground_ao;      // ground occlusion map: xy corner (world x, z), zw size
     glm::mat4 prev_view_proj;  // the previous frame's camera (motion)
-    glm::vec4 viewport;        // xy the frame's size in pixels
+    glm::vec4 viewport;        // xy the frame's size in pixels, z 1: record per-tree coverage
 };
 static_assert(sizeof(FrameUniforms) == 2 * 64 + 6 * 16 + kMaxSpecies * 16 + 16 + kMaxSpecies * 16 + (kMaxImpostorDirections + 1) * 16 + 32 +
                                            kMaxShadowCascades * 80 + 32 + 64 + 16,

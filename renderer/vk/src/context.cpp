@@ -128,6 +128,8 @@ constexpr FeatureUse kFeatures[] = {
     {&VkPhysicalDeviceFeatures::multiDrawIndirect, &DeviceInfo::multi_draw_indirect},
     {&VkPhysicalDeviceFeatures::fillModeNonSolid, &DeviceInfo::fill_mode_non_solid},
     {&VkPhysicalDeviceFeatures::samplerAnisotropy, &DeviceInfo::anisotropy},
+    // Storage writes from fragment shaders: the ground-truth frames' per-tree coverage.
+    {&VkPhysicalDeviceFeatures::fragmentStoresAndAtomics, &DeviceInfo::fragment_stores},
 };
 
 }  // namespace

@@ -82,6 +82,9 @@ struct FrameParams {
     // its records are this frame's; null: this frame's, no motion but the camera's) and camera
     // (unset: this frame's).
     const model::FrameInstances* previous = nullptr;
+    // With aux, per-tree coverage (RenderedImage::coverage): the pixels each tree is drawn on,
+    // seen or hidden, for the bundle's occluded fraction.
+    bool coverage = false;
     bool has_previous_camera = false;
     scene::CameraMatrices previous_camera;
 };

@@ -89,6 +89,8 @@ struct ViewContext {
     CameraModel camera;
     model::LodView lod;  // the view's level-of-detail settings in force
     std::string foliage;  // how leaves were drawn
+    const std::vector<std::uint32_t>* coverage = nullptr;  // RenderedImage::coverage of the view
+    std::uint64_t coverage_overflow = 0;
 };
 // The view's JSON metadata (docs/training-data.md): camera, light, level of detail, and per tree.
 nlohmann::json view_metadata(const ViewContext& view, const std::vector<TreeInView>& in_view);

@@ -23,6 +23,11 @@ struct RenderedImage {
     // Screen-space motion, pixels (x right, y down), xy interleaved: this pixel minus where its
     // surface point was in the previous frame (FrameParams::previous, previous_camera).
     std::vector<float> motion;
+    // With FrameParams::coverage: per tree id (index + 1) the pixels it is drawn on whether
+    // or not it is in front (its unoccluded area), and the pixels where more trees met than
+    // the count holds (each tree past the sixth at a pixel goes uncounted there).
+    std::vector<std::uint32_t> coverage;
+    std::uint64_t coverage_overflow = 0;
 };
 
 struct FrameStats {

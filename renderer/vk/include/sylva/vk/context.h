@@ -30,6 +30,7 @@ struct DeviceInfo {
     bool multi_draw_indirect = false;
     bool fill_mode_non_solid = false;
     bool anisotropy = false;
+    bool fragment_stores = false;  // fragmentStoresAndAtomics (per-tree coverage)
     VkPhysicalDeviceLimits limits{};
     std::uint64_t heap_bytes = 0;  // largest device-local heap
 };
