@@ -1,9 +1,10 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // Bark in daylight: Wang-tile bark tinted by the species (a procedural stripe without a
-// bark library), per-tree tint. SYLVA_AUX adds depth and tree-id outputs.
+// bark library), per-tree tint. SYLVA_AUX adds depth and tree-id outputs; SYLVA_GT (with it) the normal,
+// motion and per-tree coverage of the ground-truth frames.
 #include "include/frame.glsl"
-#ifdef SYLVA_AUX
+#ifdef SYLVA_GT
 #include "include/coverage.glsl"
 #include "include/motion.glsl"
 #endif
@@ -14,7 +15,7 @@ layout(location = 0) in vec3 v_world;
 layout(location = 1) in vec3 v_normal;
 layout(location = 2) in vec2 v_uv;
 layout(location = 3) flat in uvec3 v_meta;
-#ifdef SYLVA_AUX
+#ifdef SYLVA_GT
 layout(location = 4) in vec3 v_prev_world;
 #endif
 
@@ -22,8 +23,10 @@ layout(location = 0) out vec4 out_colour;
 #ifdef SYLVA_AUX
 layout(location = 1) out float out_depth;
 layout(location = 2) out uint out_id;
+#ifdef SYLVA_GT
 layout(location = 3) out vec4 out_normal;  // world normal of the surface seen (ground truth)
 layout(location = 4) out vec2 out_motion;  // pixels moved since the previous frame (ground truth)
+#endif
 #endif
 
 void main() {
@@ -52,8 +55,10 @@ void main() {
 #ifdef SYLVA_AUX
     out_depth = length(v_world - frame.camera_pos.xyz);
     out_id = v_meta.x | ((v_meta.z & 0x10000u) << 14);  // bit 30: the trunk
+#ifdef SYLVA_GT
     out_normal = vec4(n, 0.0);
     out_motion = motion_pixels(v_world, v_prev_world);
     record_coverage(v_meta.x);
+#endif
 #endif
 }

@@ -12,7 +12,7 @@ layout(location = 0) in vec3 c_world[];
 layout(location = 1) in vec3 c_normal[];
 layout(location = 2) in vec2 c_uv[];
 layout(location = 3) flat in uvec3 c_meta[];
-#ifdef SYLVA_AUX
+#ifdef SYLVA_GT
 layout(location = 4) in vec3 c_prev_world[];
 layout(location = 5) in vec3 c_prev_normal[];
 layout(location = 4) out vec3 e_prev_world[];
@@ -37,7 +37,7 @@ void main() {
     e_normal[gl_InvocationID] = c_normal[gl_InvocationID];
     e_uv[gl_InvocationID] = c_uv[gl_InvocationID];
     e_meta[gl_InvocationID] = c_meta[gl_InvocationID];
-#ifdef SYLVA_AUX
+#ifdef SYLVA_GT
     e_prev_world[gl_InvocationID] = c_prev_world[gl_InvocationID];
     e_prev_normal[gl_InvocationID] = c_prev_normal[gl_InvocationID];
 #endif

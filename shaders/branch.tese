@@ -20,7 +20,7 @@ layout(location = 0) out vec3 v_world;
 layout(location = 1) out vec3 v_normal;
 layout(location = 2) out vec2 v_uv;
 layout(location = 3) flat out uvec3 v_meta;
-#ifdef SYLVA_AUX
+#ifdef SYLVA_GT
 layout(location = 4) in vec3 e_prev_world[];
 layout(location = 5) in vec3 e_prev_normal[];
 layout(location = 4) out vec3 v_prev_world;  // the same Phong point in the previous pose (motion)
@@ -41,7 +41,7 @@ void main() {
     v_uv = mix(mix(e_uv[0], e_uv[1], u), mix(e_uv[3], e_uv[2], u), v);
     v_world = p;
     v_meta = e_meta[0];
-#ifdef SYLVA_AUX
+#ifdef SYLVA_GT
     vec3 pq = mix(mix(e_prev_world[0], e_prev_world[1], u), mix(e_prev_world[3], e_prev_world[2], u), v);
     vec3 ps = vec3(0.0);
     for (int i = 0; i < 4; ++i) ps += w[i] * (pq - dot(pq - e_prev_world[i], e_prev_normal[i]) * e_prev_normal[i]);

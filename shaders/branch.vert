@@ -15,7 +15,7 @@ layout(location = 0) out vec3 v_world;
 layout(location = 1) out vec3 v_normal;
 layout(location = 2) out vec2 v_uv;
 layout(location = 3) flat out uvec3 v_meta;  // tree, seed, species
-#ifdef SYLVA_AUX
+#ifdef SYLVA_GT
 layout(location = 4) out vec3 v_prev_world;   // the previous frame's pose (motion)
 #endif
 #endif
@@ -28,7 +28,7 @@ void main() {
     gl_Position = frame.shadow_vp[shadow.cascade] * vec4(world, 1.0);
 #else
     skin(uint(gl_InstanceIndex), v_world, v_normal, v_meta);
-#ifdef SYLVA_AUX
+#ifdef SYLVA_GT
     vec3 prev_normal;
     skin_previous(uint(gl_InstanceIndex), v_prev_world, prev_normal);
 #endif

@@ -2,7 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 // Grass and soil: albedo varied by value noise on world xz, lit like the branches.
 #include "include/frame.glsl"
-#ifdef SYLVA_AUX
+#ifdef SYLVA_GT
 #include "include/motion.glsl"
 #endif
 #include "include/lighting.glsl"
@@ -15,8 +15,10 @@ layout(location = 0) out vec4 out_colour;
 #ifdef SYLVA_AUX
 layout(location = 1) out float out_depth;
 layout(location = 2) out uint out_id;
+#ifdef SYLVA_GT
 layout(location = 3) out vec4 out_normal;  // world normal of the surface seen (ground truth)
 layout(location = 4) out vec2 out_motion;  // pixels moved since the previous frame (ground truth)
+#endif
 #endif
 
 float value_noise(vec2 p) {
@@ -45,7 +47,9 @@ void main() {
 #ifdef SYLVA_AUX
     out_depth = length(v_world - frame.camera_pos.xyz);
     out_id = 0u;
+#ifdef SYLVA_GT
     out_normal = vec4(0.0, 1.0, 0.0, 0.0);
     out_motion = motion_pixels(v_world, v_world);  // the ground holds still
+#endif
 #endif
 }

@@ -8,7 +8,7 @@
 // coverage and baked depth only (pushed two texels away from the sun: a fragment-written
 // depth gets no rasterizer bias), for billboards too.
 #include "include/frame.glsl"
-#ifdef SYLVA_AUX
+#ifdef SYLVA_GT
 #include "include/coverage.glsl"
 #include "include/motion.glsl"
 #endif
@@ -27,7 +27,7 @@ layout(location = 3) flat in float v_tint;
 layout(location = 4) flat in uint v_layer;
 layout(location = 5) flat in vec4 v_dir;
 layout(location = 6) flat in vec3 v_centre;
-#ifdef SYLVA_AUX
+#ifdef SYLVA_GT
 layout(location = 7) flat in vec3 v_prev_shift;
 #endif
 
@@ -37,8 +37,10 @@ layout(location = 0) out vec4 out_colour;
 #ifdef SYLVA_AUX
 layout(location = 1) out float out_depth;
 layout(location = 2) out uint out_id;
+#ifdef SYLVA_GT
 layout(location = 3) out vec4 out_normal;  // world normal of the surface seen (ground truth)
 layout(location = 4) out vec2 out_motion;  // pixels moved since the previous frame (ground truth)
+#endif
 #endif
 
 void main() {
@@ -61,9 +63,11 @@ void main() {
 #ifdef SYLVA_AUX
     out_depth = length(world - frame.camera_pos.xyz);
     out_id = v_meta.x | 0x80000000u;
+#ifdef SYLVA_GT
     out_normal = vec4(foliage_normal(world, vec3(0.0), v_centre, v_meta.x), 0.0);
     out_motion = motion_pixels(v_world, v_world + v_prev_shift);  // the cloud moves as a whole (its quad's point)
     record_coverage(v_meta.x);
+#endif
 #endif
 #endif
 }

@@ -20,7 +20,7 @@ layout(location = 3) flat out float v_tint;
 layout(location = 4) flat out uint v_layer;
 layout(location = 5) flat out vec4 v_dir;    // xyz bake direction, w metres per offset unit
 layout(location = 6) flat out vec3 v_centre; // the cloud's centre
-#if defined(SYLVA_AUX) && !defined(SYLVA_SHADOW)
+#if defined(SYLVA_GT) && !defined(SYLVA_SHADOW)
 layout(location = 7) flat out vec3 v_prev_shift;  // how far the cloud moved since the previous frame (motion)
 #endif
 
@@ -56,7 +56,7 @@ void main() {
     v_layer = slot * (SYLVA_MAX_IMPOSTOR_DIRECTIONS + 1u) * frame.impostor_params.y + layer_base + c.meta.z;
     v_dir = vec4(d, half_size);
     v_centre = c.centre_radius.xyz;
-#if defined(SYLVA_AUX) && !defined(SYLVA_SHADOW)
+#if defined(SYLVA_GT) && !defined(SYLVA_SHADOW)
     v_prev_shift = prev_clouds[gl_InstanceIndex].centre_radius.xyz - c.centre_radius.xyz;
 #endif
 #ifdef SYLVA_SHADOW

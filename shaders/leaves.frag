@@ -6,7 +6,7 @@
 // direction. SYLVA_SHADOW: coverage only (a shadow caster). Otherwise lit as foliage;
 // SYLVA_AUX adds depth and id.
 #include "include/frame.glsl"
-#ifdef SYLVA_AUX
+#ifdef SYLVA_GT
 #include "include/coverage.glsl"
 #include "include/motion.glsl"
 #endif
@@ -24,7 +24,7 @@ layout(location = 5) in float v_offset;
 layout(location = 6) flat in vec3 v_dir;
 layout(location = 7) flat in vec3 v_centre;
 layout(location = 8) flat in uint v_leaf;
-#ifdef SYLVA_AUX
+#ifdef SYLVA_GT
 layout(location = 9) in vec3 v_prev_world;
 #endif
 
@@ -34,8 +34,10 @@ layout(location = 0) out vec4 out_colour;
 #ifdef SYLVA_AUX
 layout(location = 1) out float out_depth;
 layout(location = 2) out uint out_id;
+#ifdef SYLVA_GT
 layout(location = 3) out vec4 out_normal;  // world normal of the surface seen (ground truth)
 layout(location = 4) out vec2 out_motion;  // pixels moved since the previous frame (ground truth)
+#endif
 #endif
 
 void main() {
@@ -59,9 +61,11 @@ void main() {
 #ifdef SYLVA_AUX
     out_depth = length(v_world - frame.camera_pos.xyz);
     out_id = v_meta.x | 0x80000000u;
+#ifdef SYLVA_GT
     out_normal = vec4(n, 0.0);
     out_motion = motion_pixels(v_world, v_prev_world);
     record_coverage(v_meta.x);
+#endif
 #endif
 #endif
 }

@@ -24,7 +24,7 @@ layout(location = 5) out float v_offset;     // bake: depth along the bake direc
 layout(location = 6) flat out vec3 v_dir;    // bake: the bake direction
 layout(location = 7) flat out vec3 v_centre; // the cloud's centre
 layout(location = 8) flat out uint v_leaf;    // layer of the leaf texture array (the species' shoot kind)
-#if defined(SYLVA_AUX) && !defined(SYLVA_BAKE) && !defined(SYLVA_SHADOW)
+#if defined(SYLVA_GT) && !defined(SYLVA_BAKE) && !defined(SYLVA_SHADOW)
 layout(location = 9) out vec3 v_prev_world;  // the previous frame's (motion)
 #endif
 
@@ -67,7 +67,7 @@ void main() {
     v_offset = 0.0;
     v_dir = vec3(0.0);
     v_centre = c.centre_radius.xyz;
-#if defined(SYLVA_AUX) && !defined(SYLVA_SHADOW)
+#if defined(SYLVA_GT) && !defined(SYLVA_SHADOW)
     Cloud pc = prev_clouds[gl_InstanceIndex];
     v_prev_world = pc.centre_radius.xyz + p * pc.centre_radius.w;
 #endif

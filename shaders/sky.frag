@@ -1,7 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 #include "include/frame.glsl"
-#ifdef SYLVA_AUX
+#ifdef SYLVA_GT
 #include "include/motion.glsl"
 #endif
 #include "include/lighting.glsl"
@@ -12,8 +12,10 @@ layout(location = 0) out vec4 out_colour;
 #ifdef SYLVA_AUX
 layout(location = 1) out float out_depth;
 layout(location = 2) out uint out_id;
+#ifdef SYLVA_GT
 layout(location = 3) out vec4 out_normal;  // world normal of the surface seen (ground truth)
 layout(location = 4) out vec2 out_motion;  // pixels moved since the previous frame (ground truth)
+#endif
 #endif
 
 void main() {
@@ -23,9 +25,11 @@ void main() {
 #ifdef SYLVA_AUX
     out_depth = uintBitsToFloat(0x7f800000u);  // +infinity: nothing there
     out_id = 0u;
+#ifdef SYLVA_GT
     out_normal = vec4(0.0);
     // A direction: only the camera's turning moves it.
     vec4 c = frame.prev_view_proj * vec4(dir, 0.0), n = frame.view_proj * vec4(dir, 0.0);
     out_motion = (n.xy / n.w - c.xy / c.w) * 0.5 * frame.viewport.xy;
+#endif
 #endif
 }

@@ -1,5 +1,5 @@
 #include "shared.h"
-// Fragment stages with SYLVA_AUX: per-tree coverage — which trees are drawn at a pixel,
+// Fragment stages with SYLVA_GT: per-tree coverage — which trees are drawn at a pixel,
 // whether the depth test keeps them or not (the shader runs before the test: it writes
 // memory, so no early test is allowed to skip it). Enabled by frame.viewport.z. Exact as a
 // bit set of frame.viewport.w words a pixel (a bit a tree) when the frame's trees fit;

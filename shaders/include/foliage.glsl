@@ -5,7 +5,7 @@ struct Cloud {
     uvec4 meta;          // x tree index + 1 | species << 24, y seed, z yaw variant, w tint (float bits)
 };
 layout(std430, set = SYLVA_SET_FRAME, binding = SYLVA_BINDING_CLOUDS) readonly buffer Clouds { Cloud clouds[]; };
-#ifdef SYLVA_AUX
+#ifdef SYLVA_GT
 layout(std430, set = SYLVA_SET_FRAME, binding = SYLVA_BINDING_PREV_CLOUDS) readonly buffer PrevClouds { Cloud prev_clouds[]; };
 #endif
 

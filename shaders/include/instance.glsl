@@ -13,7 +13,7 @@ struct JointPose {
 };
 layout(std430, set = SYLVA_SET_FRAME, binding = SYLVA_BINDING_INSTANCES) readonly buffer Instances { Instance inst[]; };
 layout(std430, set = SYLVA_SET_FRAME, binding = SYLVA_BINDING_PALETTE) readonly buffer Palette { JointPose joints[]; };
-#ifdef SYLVA_AUX
+#ifdef SYLVA_GT
 layout(std430, set = SYLVA_SET_FRAME, binding = SYLVA_BINDING_PREV_INSTANCES) readonly buffer PrevInstances { Instance prev_inst[]; };
 layout(std430, set = SYLVA_SET_FRAME, binding = SYLVA_BINDING_PREV_PALETTE) readonly buffer PrevPalette { JointPose prev_joints[]; };
 #endif

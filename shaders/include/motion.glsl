@@ -1,5 +1,5 @@
 #include "shared.h"
-// Fragment stages with SYLVA_AUX: the motion channel.
+// Fragment stages with SYLVA_GT: the motion channel.
 // Screen-space motion of a surface point from the previous frame to this one, in pixels
 // (x right, y down): where it is (`world`, through this frame's camera) minus where it was
 // (`prev_world`, through the previous frame's).

@@ -28,7 +28,7 @@ void skin(uint index, out vec3 world, out vec3 normal, out uvec3 meta) {
     meta = uvec3(I.meta.x & 0x7fffffu, I.meta.y, (I.meta.x >> 24) | ((I.meta.x & 0x800000u) >> 7));
 }
 
-#ifdef SYLVA_AUX
+#ifdef SYLVA_GT
 // The same vertex in the previous frame's pose (motion).
 void skin_previous(uint index, out vec3 world, out vec3 normal) {
     Instance I = prev_inst[index];

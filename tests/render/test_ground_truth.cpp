@@ -334,7 +334,7 @@ TEST_F(RenderTest, UnoccludedPixelsAreTheTreeDrawnAlone) {
     const auto spec = scene::parse_scene(json);
     auto plan = render::plan_scene(render::profile_of(*e.renderer), e.elements, e.species, spec);
     render::FrameParams params = plan.params;
-    params.coverage = false;
+    params.ground_truth = false;
     int hidden = 0, checked = 0;
     for (const auto& tree : meta["trees"]) {
         if (tree["pixels"].get<int>() < 30 || checked >= 4) continue;

@@ -354,3 +354,28 @@ TEST(Scene, TheGroundTruthPresetDrawsEverythingExactly) {
     expect_refused(R"({"quality": {"preset": "ground_truth", "lod": {"coarse_px": 4}}})", "/quality/lod/coarse_px", "0");
     expect_refused(R"({"quality": {"preset": "exact"}})", "/quality/preset", "must be one of");
 }
+
+TEST(Scene, CameraPathsMakeTheirViews) {
+    const auto orbit = scene::parse_scene(R"({"camera_path": {"kind": "orbit", "views": 4, "radius": 50, "height": 12, "target": [1, 8, 2]}})");
+    ASSERT_EQ(orbit.cameras.size(), 4u);
+    for (const auto& c : orbit.cameras) {
+        EXPECT_FALSE(c.automatic);
+        EXPECT_NEAR(glm::length(glm::vec2(c.position.x - 1, c.position.z - 2)), 50.0f, 1e-3f);
+        EXPECT_EQ(c.position.y, 12.0f);
+        EXPECT_EQ(c.target, glm::vec3(1, 8, 2));
+    }
+    EXPECT_LT(orbit.cameras[0].position.x, 0.0f) << "the orbit starts from the south-west";
+    EXPECT_LT(orbit.cameras[0].position.z, 0.0f);
+    const auto line = scene::parse_scene(R"({"camera_path": {"kind": "line", "views": 3, "from": [0, 5, -40], "to": [20, 5, -40]}})");
+    ASSERT_EQ(line.cameras.size(), 3u);
+    EXPECT_EQ(line.cameras[1].position, glm::vec3(10, 5, -40));
+    const auto stereo = scene::parse_scene(R"({"camera_path": {"kind": "stereo", "position": [0, 2, -30], "target": [0, 2, 0], "baseline": 0.1}})");
+    ASSERT_EQ(stereo.cameras.size(), 2u);
+    EXPECT_NEAR(glm::length(stereo.cameras[1].position - stereo.cameras[0].position), 0.1f, 1e-5f);
+    EXPECT_EQ(stereo.cameras[1].target - stereo.cameras[0].target, stereo.cameras[1].position - stereo.cameras[0].position) << "parallel axes";
+    expect_refused(R"({"camera_path": {"kind": "line", "from": [0, 5, 0]}})", "/camera_path/to", "from and to");
+    expect_refused(R"({"camera_path": {"kind": "stereo"}})", "/camera_path/position", "position");
+    expect_refused(R"({"camera_path": {"views": 3}})", "/camera_path/kind", "is required");
+    expect_refused(R"({"camera": {}, "camera_path": {"kind": "orbit"}})", "/camera_path", "one of");
+    expect_refused(R"({"camera_path": {"kind": "orbit", "views": 65}})", "/camera_path/views", "in [1, 64]");
+}

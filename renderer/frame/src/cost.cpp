@@ -36,7 +36,8 @@ CostEstimate estimate_cost(const model::ElementSet& elements, const model::Frame
     // id, 4 bytes each; the normal and the motion, 8 each), the tone map target (RGBA8) and the host-visible
     // readback copies (8-bit colour; linear colour and aux only when read back).
     const bool linear = p.readback && p.linear;
-    c.target_bytes = px * (s * (8 + 4) + (s > 1 ? 8 : 0) + (p.aux ? 24 : 0) + 4 + 4 + (linear ? 8 : 0) + (p.aux ? 24 : 0));
+    c.target_bytes = px * (s * (8 + 4) + (s > 1 ? 8 : 0) + (p.aux ? (p.ground_truth ? 24 : 8) : 0) + 4 + 4 + (linear ? 8 : 0) +
+                           (p.aux ? (p.ground_truth ? 24 : 8) : 0));
     c.frame_bytes = frame.instances().size() * sizeof(model::InstanceData) + frame.palette().size() * sizeof(model::JointPose) +
                     frame.foliage().size() * sizeof(model::FoliageData) + frame.tree_data().size() * sizeof(model::TreeData);
     // Shadows: one D32 layer a cascade, the caster lists (at most every record and cloud in
@@ -44,7 +45,7 @@ CostEstimate estimate_cost(const model::ElementSet& elements, const model::Frame
     const std::uint64_t cascades = p.shadows.enabled ? p.shadows.cascades : 0u;
     // The bundle's per-tree coverage, host-visible: a bit a tree a pixel up to 64 MiB, else 6
     // tree ids a pixel (render::FrameResources::clear_coverage).
-    if (p.coverage && p.aux) {
+    if (p.ground_truth && p.aux) {
         const std::uint64_t bits = px * ((frame.trees() + 31) / 32) * 4;
         c.target_bytes += bits <= (64ull << 20) ? bits : px * 6 * 4;
     }

@@ -126,7 +126,9 @@ ScenePlan plan_scene(const DeviceProfile& device, const model::ElementSet& eleme
                                                      std::to_string(kMaxJointsPerFrame) + " one frame can draw; plant fewer trees");
     plan.params = frame_params(device, spec);
     plan.params.bark_diagnostic = bark_diagnostic;
-    plan.params.coverage = spec.format == scene::OutputFormat::Tar;  // the bundle's occluded fractions
+    // The ground-truth outputs: for the bundle (its occluded fractions, masks, channels) and
+    // for EXR channels made from them.
+    plan.params.ground_truth = spec.format == scene::OutputFormat::Tar || (spec.channels & (scene::kNormal | scene::kMotion));
     // The first frame: posed, the camera framing its forest (it stays put for the later
     // frames), culled, and its cost estimated before anything is drawn.
     t0 = Clock::now();
@@ -158,7 +160,7 @@ SceneResult render_plan(Renderer& renderer, const model::ElementSet& elements, S
     model::PoseInput input = pose_input(*plan.forest, spec);
     model::FrameInstances& frame = plan.first_frame;
     // The motion channel: each frame's previous pose, 1 / fps before it.
-    const bool motion = (spec.channels & scene::kMotion) && plan.params.aux;
+    const bool motion = (spec.channels & scene::kMotion) && plan.params.aux && plan.params.ground_truth;
     model::FrameInstances previous;
     const auto views = static_cast<std::uint32_t>(plan.cameras.size());
     out.views = views;

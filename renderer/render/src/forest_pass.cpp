@@ -15,8 +15,10 @@ vk::RenderPassDesc ForestPass::attachments(gpu::Config c) {
     if (c.aux) {
         d.attachments.push_back({AttachmentRole::Colour, gpu::kDistanceFormat, c.samples, Use::TransferSrc, Use::TransferSrc});
         d.attachments.push_back({AttachmentRole::Colour, gpu::kIdFormat, c.samples, Use::TransferSrc, Use::TransferSrc});
-        d.attachments.push_back({AttachmentRole::Colour, gpu::kNormalFormat, c.samples, Use::TransferSrc, Use::TransferSrc});
-        d.attachments.push_back({AttachmentRole::Colour, gpu::kMotionFormat, c.samples, Use::TransferSrc, Use::TransferSrc});
+        if (c.gt) {
+            d.attachments.push_back({AttachmentRole::Colour, gpu::kNormalFormat, c.samples, Use::TransferSrc, Use::TransferSrc});
+            d.attachments.push_back({AttachmentRole::Colour, gpu::kMotionFormat, c.samples, Use::TransferSrc, Use::TransferSrc});
+        }
     }
     d.attachments.push_back({AttachmentRole::Depth, gpu::kDepthFormat, c.samples, Use::None, Use::None});
     if (c.resolves()) d.attachments.push_back({AttachmentRole::Resolve, gpu::kColourFormat, 1, Use::Sampled, Use::Sampled});
@@ -32,8 +34,10 @@ void ForestPass::record(vk::CommandList& cmd, const ForestPipelines& pipes, cons
     if (config.aux) {
         clears[n++].color.float32[0] = std::numeric_limits<float>::infinity();
         clears[n++].color.uint32[0] = 0;
-        clears[n++].color = {{0.0f, 0.0f, 0.0f, 0.0f}};
-        clears[n++].color = {{0.0f, 0.0f, 0.0f, 0.0f}};
+        if (config.gt) {
+            clears[n++].color = {{0.0f, 0.0f, 0.0f, 0.0f}};
+            clears[n++].color = {{0.0f, 0.0f, 0.0f, 0.0f}};
+        }
     }
     clears[n++].depthStencil = {1.0f, 0};
     if (config.resolves()) clears[n++].color = {{0.0f, 0.0f, 0.0f, 1.0f}};

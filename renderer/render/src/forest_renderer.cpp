@@ -191,7 +191,8 @@ struct ForestRenderer::Impl {
 
 RenderedImage ForestRenderer::Impl::render(const model::FrameInstances& fi, const FrameParams& p, FrameStats& stats) {
     check_frame_limits(fi, p, bark.configs());
-    const gpu::Config config{p.msaa, p.aux && p.msaa == 1};
+    const bool aux = p.aux && p.msaa == 1;
+    const gpu::Config config{p.msaa, aux, aux && p.ground_truth};
     const ForestPipelines& pipes = pipelines.forest(config);
     ensure_targets(ctx, targets, p.width, p.height, config, pipes.pass, {pipelines.tone_pass(), layouts.tone.get(), tone_sampler});
     const ReadbackSet readback{p.colour8, p.linear};
@@ -213,10 +214,10 @@ RenderedImage ForestRenderer::Impl::render(const model::FrameInstances& fi, cons
         casters.build(element_set, fi, cascades, p.shadows, foliage.cloud_radius, leaves);
     }
     frame.ensure(fi.instances().size(), fi.palette().size(), clouds.size(), fi.tree_data().size(),
-                 cascades.count ? casters.indices().size() : 0, config.aux);
+                 cascades.count ? casters.indices().size() : 0, config.gt);
     frame.upload(fi, leaves, cascades.count ? &casters.indices() : nullptr);
-    if (config.aux) frame.upload_previous(fi, p.previous);
-    const bool coverage = config.aux && p.coverage && p.readback;
+    if (config.gt) frame.upload_previous(fi, p.previous);
+    const bool coverage = config.gt && p.readback;
     if (coverage) frame.clear_coverage(p.width, p.height, fi.trees());
     // The view's layers, then (with shadows) four more along the sun for the shadow pass.
     const std::uint32_t view_layers = (p.impostor_directions == 1 ? 1u : gpu::kMaxImpostorDirections) * model::kFoliageYawVariants;
@@ -389,9 +390,10 @@ void ForestRenderer::Impl::warm_up(const model::ElementSet& elements) {
     p.camera.proj = glm::perspective(1.0f, 1.0f, 0.05f, 100.0f);
     p.light.sun_direction = glm::vec3(0, 1, 0);
     FrameStats s;
-    for (const gpu::Config c : {gpu::Config{4, false}, gpu::Config{1, true}, gpu::Config{1, false}}) {
+    for (const gpu::Config c : {gpu::Config{4, false}, gpu::Config{1, true}, gpu::Config{1, false}, gpu::Config{1, true, true}}) {
         p.msaa = c.samples;
         p.aux = c.aux;
+        p.ground_truth = c.gt;
         p.tessellate = false;
         p.foliage = scene::FoliageMode::Geometry;
         render(warm, p, s);

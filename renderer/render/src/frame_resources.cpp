@@ -154,7 +154,7 @@ BakeKey FrameResources::write_uniforms(const FrameParams& p, const UniformInputs
     u.ground_ao = p.ambient_occlusion ? in.ground_ao : glm::vec4(0.0f);
     const scene::CameraMatrices& pc = p.has_previous_camera ? p.previous_camera : p.camera;
     u.prev_view_proj = pc.proj * pc.view;
-    u.viewport = glm::vec4(float(p.width), float(p.height), p.coverage && p.aux ? 1.0f : 0.0f, float(coverage_words_));
+    u.viewport = glm::vec4(float(p.width), float(p.height), p.ground_truth && p.aux ? 1.0f : 0.0f, float(coverage_words_));
     BakeKey key;
     std::memset(&key, 0, sizeof key);
     for (std::size_t i = 0; i <= gpu::kMaxImpostorDirections; ++i) key.dirs[i] = u.impostor_dirs[i];

@@ -112,10 +112,13 @@ static_assert(sizeof(ToneConstants) == SYLVA_PUSH_TONE_SIZE);
 struct Config {
     std::uint32_t samples = 1;
     bool aux = true;  // the depth and id outputs (1 sample only)
+    bool gt = false;  // with aux: the normal and motion outputs and the per-tree coverage (ground truth)
     bool resolves() const { return samples > 1; }
-    std::uint32_t colour_attachments() const { return aux ? 5u : 1u; }
-    bool operator<(const Config& o) const { return samples != o.samples ? samples < o.samples : aux < o.aux; }
-    bool operator==(const Config& o) const { return samples == o.samples && aux == o.aux; }
+    std::uint32_t colour_attachments() const { return gt ? 5u : aux ? 3u : 1u; }
+    bool operator<(const Config& o) const {
+        return samples != o.samples ? samples < o.samples : aux != o.aux ? aux < o.aux : gt < o.gt;
+    }
+    bool operator==(const Config& o) const { return samples == o.samples && aux == o.aux && gt == o.gt; }
 };
 
 }  // namespace sylva::render::gpu

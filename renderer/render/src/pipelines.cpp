@@ -102,19 +102,23 @@ const ForestPipelines& Pipelines::forest(gpu::Config c) {
     if (it != forest_.end()) return it->second;
     ForestPipelines p;
     p.pass = passes_.request(ForestPass::attachments(c), "forest");
-    const bool a = c.aux;
-    // With the aux outputs the vertex stages also carry the previous frame's pose (motion).
-    auto make = [&](const char* name, vk::ShaderCode vs, vk::ShaderCode vs_aux, vk::ShaderCode fs, vk::ShaderCode fs_aux, Vertices kind,
-                    bool depth_write, bool tessellated = false) {
+    // Three kinds of frame: colour only; with the aux outputs (distance, tree id); and the
+    // ground-truth frames, which add the normal, the motion (the vertex stages carry the
+    // previous pose) and the per-tree coverage.
+    const int kind = c.gt ? 2 : c.aux ? 1 : 0;
+    struct Stages {
+        vk::ShaderCode vs[3], fs[3];
+    };
+    auto make = [&](const char* name, const Stages& st, Vertices vertices, bool depth_write, bool tessellated = false) {
         vk::GraphicsPipelineDesc d;
         d.name = name;
-        d.vertex = a ? vs_aux : vs;
-        d.fragment = a ? fs_aux : fs;
+        d.vertex = st.vs[kind];
+        d.fragment = st.fs[kind];
         if (tessellated) {
-            d.tess_control = a ? SYLVA_CODE(kBranchTescAux) : SYLVA_CODE(kBranchTesc);
-            d.tess_evaluation = a ? SYLVA_CODE(kBranchTeseAux) : SYLVA_CODE(kBranchTese);
+            d.tess_control = c.gt ? SYLVA_CODE(kBranchTescGt) : SYLVA_CODE(kBranchTesc);
+            d.tess_evaluation = c.gt ? SYLVA_CODE(kBranchTeseGt) : SYLVA_CODE(kBranchTese);
         }
-        vertex_layout(d, kind);
+        vertex_layout(d, vertices);
         d.samples = c.samples;
         // Without depth writes: the background (the sky, at the far plane), drawn last and
         // shaded only where nothing else is.
@@ -124,19 +128,24 @@ const ForestPipelines& Pipelines::forest(gpu::Config c) {
         d.pass = p.pass;
         return vk::create_graphics_pipeline(ctx_, cache_, d);
     };
-    p.sky = make("sky", SYLVA_CODE(kSkyVert), SYLVA_CODE(kSkyVert), SYLVA_CODE(kSkyFrag), SYLVA_CODE(kSkyFragAux), Vertices::None, false);
-    p.ground = make("ground", SYLVA_CODE(kGroundVert), SYLVA_CODE(kGroundVert), SYLVA_CODE(kGroundFrag), SYLVA_CODE(kGroundFragAux),
+    const auto sky_vs = SYLVA_CODE(kSkyVert), ground_vs = SYLVA_CODE(kGroundVert);
+    p.sky = make("sky", {{sky_vs, sky_vs, sky_vs}, {SYLVA_CODE(kSkyFrag), SYLVA_CODE(kSkyFragAux), SYLVA_CODE(kSkyFragGt)}}, Vertices::None, false);
+    p.ground = make("ground", {{ground_vs, ground_vs, ground_vs}, {SYLVA_CODE(kGroundFrag), SYLVA_CODE(kGroundFragAux), SYLVA_CODE(kGroundFragGt)}},
                     Vertices::None, true);
-    p.branch = make("branches", SYLVA_CODE(kBranchVert), SYLVA_CODE(kBranchVertAux), SYLVA_CODE(kBranchFrag), SYLVA_CODE(kBranchFragAux),
-                    Vertices::Element, true);
-    if (tessellation_)
-        p.branch_tess = make("branches tessellated", SYLVA_CODE(kBranchTessVert), SYLVA_CODE(kBranchTessVertAux), SYLVA_CODE(kBranchFrag),
-                             SYLVA_CODE(kBranchFragAux), Vertices::Element, true, true);
+    const Stages branch{{SYLVA_CODE(kBranchVert), SYLVA_CODE(kBranchVert), SYLVA_CODE(kBranchVertGt)},
+                        {SYLVA_CODE(kBranchFrag), SYLVA_CODE(kBranchFragAux), SYLVA_CODE(kBranchFragGt)}};
+    p.branch = make("branches", branch, Vertices::Element, true);
+    if (tessellation_) {
+        const Stages tess{{SYLVA_CODE(kBranchTessVert), SYLVA_CODE(kBranchTessVert), SYLVA_CODE(kBranchTessVertGt)}, {branch.fs[0], branch.fs[1], branch.fs[2]}};
+        p.branch_tess = make("branches tessellated", tess, Vertices::Element, true, true);
+    }
     if (foliage_) {
-        p.leaves = make("leaves", SYLVA_CODE(kLeavesVert), SYLVA_CODE(kLeavesVertAux), SYLVA_CODE(kLeavesFrag), SYLVA_CODE(kLeavesFragAux),
+        p.leaves = make("leaves", {{SYLVA_CODE(kLeavesVert), SYLVA_CODE(kLeavesVert), SYLVA_CODE(kLeavesVertGt)},
+                                   {SYLVA_CODE(kLeavesFrag), SYLVA_CODE(kLeavesFragAux), SYLVA_CODE(kLeavesFragGt)}},
                         Vertices::Leaf, true);
-        p.impostor = make("impostors", SYLVA_CODE(kImpostorVert), SYLVA_CODE(kImpostorVertAux), SYLVA_CODE(kImpostorFrag),
-                          SYLVA_CODE(kImpostorFragAux), Vertices::None, true);
+        p.impostor = make("impostors", {{SYLVA_CODE(kImpostorVert), SYLVA_CODE(kImpostorVert), SYLVA_CODE(kImpostorVertGt)},
+                                        {SYLVA_CODE(kImpostorFrag), SYLVA_CODE(kImpostorFragAux), SYLVA_CODE(kImpostorFragGt)}},
+                          Vertices::None, true);
     }
     return forest_.emplace(c, std::move(p)).first->second;
 }

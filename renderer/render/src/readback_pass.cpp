@@ -21,8 +21,10 @@ void ReadbackPass::record(vk::CommandList& cmd, const RenderTargets& t, Readback
         if (t.config.aux) {
             cmd.copy_image_to_buffer(t.distance.get(), t.distance_read.get(), t.width, t.height);
             cmd.copy_image_to_buffer(t.id.get(), t.id_read.get(), t.width, t.height);
-            cmd.copy_image_to_buffer(t.normal.get(), t.normal_read.get(), t.width, t.height);
-            cmd.copy_image_to_buffer(t.motion.get(), t.motion_read.get(), t.width, t.height);
+            if (t.config.gt) {
+                cmd.copy_image_to_buffer(t.normal.get(), t.normal_read.get(), t.width, t.height);
+                cmd.copy_image_to_buffer(t.motion.get(), t.motion_read.get(), t.width, t.height);
+            }
         }
     }
     cmd.transfer_to_host_barrier();
@@ -45,10 +47,12 @@ void ReadbackPass::read(const RenderTargets& t, ReadbackSet what, RenderedImage&
         img.id.resize(px);
         std::memcpy(img.depth.data(), t.distance_read.mapped(), px * 4);
         std::memcpy(img.id.data(), t.id_read.mapped(), px * 4);
-        img.normal_half.resize(px * 4);
-        std::memcpy(img.normal_half.data(), t.normal_read.mapped(), px * 8);
-        img.motion.resize(px * 2);
-        std::memcpy(img.motion.data(), t.motion_read.mapped(), px * 8);
+        if (t.config.gt) {
+            img.normal_half.resize(px * 4);
+            std::memcpy(img.normal_half.data(), t.normal_read.mapped(), px * 8);
+            img.motion.resize(px * 2);
+            std::memcpy(img.motion.data(), t.motion_read.mapped(), px * 8);
+        }
     }
 }
 

@@ -27,11 +27,13 @@ void ensure_targets(const vk::Context& ctx, RenderTargets& t, std::uint32_t w, s
         t.distance = vk::Image(ctx, {gpu::kDistanceFormat, w, h, attach | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, s, colour, 1, 1, false, "distance target"});
         t.id = vk::Image(ctx, {gpu::kIdFormat, w, h, attach | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, s, colour, 1, 1, false, "tree id target"});
         views.push_back(t.distance.view());
-        t.normal = vk::Image(ctx, {gpu::kNormalFormat, w, h, attach | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, s, colour, 1, 1, false, "normal target"});
         views.push_back(t.id.view());
-        views.push_back(t.normal.view());
-        t.motion = vk::Image(ctx, {gpu::kMotionFormat, w, h, attach | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, s, colour, 1, 1, false, "motion target"});
-        views.push_back(t.motion.view());
+        if (c.gt) {
+            t.normal = vk::Image(ctx, {gpu::kNormalFormat, w, h, attach | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, s, colour, 1, 1, false, "normal target"});
+            t.motion = vk::Image(ctx, {gpu::kMotionFormat, w, h, attach | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, s, colour, 1, 1, false, "motion target"});
+            views.push_back(t.normal.view());
+            views.push_back(t.motion.view());
+        }
     }
     t.depth = vk::Image(ctx, {gpu::kDepthFormat, w, h, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, s, VK_IMAGE_ASPECT_DEPTH_BIT, 1, 1, false,
                               "depth target"});
@@ -56,8 +58,10 @@ void ensure_targets(const vk::Context& ctx, RenderTargets& t, std::uint32_t w, s
     if (c.aux) {
         t.distance_read = vk::Buffer(ctx, px * 4, dst, vk::HostAccess::Readback, "distance readback");
         t.id_read = vk::Buffer(ctx, px * 4, dst, vk::HostAccess::Readback, "tree id readback");
-        t.normal_read = vk::Buffer(ctx, px * 8, dst, vk::HostAccess::Readback, "normal readback");
-        t.motion_read = vk::Buffer(ctx, px * 8, dst, vk::HostAccess::Readback, "motion readback");
+        if (c.gt) {
+            t.normal_read = vk::Buffer(ctx, px * 8, dst, vk::HostAccess::Readback, "normal readback");
+            t.motion_read = vk::Buffer(ctx, px * 8, dst, vk::HostAccess::Readback, "motion readback");
+        }
     }
 }
 

@@ -9,6 +9,70 @@ extern const unsigned char kSceneSchemaText[];
 
 namespace sylva::scene {
 
+namespace {
+
+// The views of a camera_path (see the schema): an orbit, a line or a stereo pair.
+std::vector<SceneSpec::Camera> camera_path(const nlohmann::json& c, std::vector<SchemaIssue>& issues) {
+    auto vec3 = [](const nlohmann::json& a) { return glm::vec3(a[0].get<float>(), a[1].get<float>(), a[2].get<float>()); };
+    std::vector<SceneSpec::Camera> out;
+    const std::string kind = c["kind"];
+    const glm::vec3 target = vec3(c["target"]);
+    SceneSpec::Camera base;
+    base.automatic = false;
+    base.fov_deg = c["fov_deg"].get<float>();
+    base.target = target;
+    const int views = c["views"].get<int>();
+    if (kind == "orbit") {
+        const float r = c["radius"].get<float>(), h = c["height"].get<float>();
+        for (int k = 0; k < views; ++k) {
+            const float a = -2.3561945f + 6.2831853f * static_cast<float>(k) / static_cast<float>(views);  // from the south-west
+            SceneSpec::Camera v = base;
+            v.position = glm::vec3(target.x + r * std::cos(a), h, target.z + r * std::sin(a));
+            out.push_back(v);
+        }
+    } else if (kind == "line") {
+        if (!c.contains("from") || !c.contains("to")) {
+            issues.push_back({c.contains("from") ? "/camera_path/to" : "/camera_path/from", "a line needs from and to"});
+            return out;
+        }
+        const glm::vec3 a = vec3(c["from"]), b = vec3(c["to"]);
+        for (int k = 0; k < views; ++k) {
+            SceneSpec::Camera v = base;
+            v.position = views == 1 ? a : a + (b - a) * (static_cast<float>(k) / static_cast<float>(views - 1));
+            out.push_back(v);
+        }
+    } else {  // stereo
+        if (!c.contains("position")) {
+            issues.push_back({"/camera_path/position", "a stereo pair needs the rig's position"});
+            return out;
+        }
+        const glm::vec3 p = vec3(c["position"]);
+        const glm::vec3 d = target - p;
+        const glm::vec3 right = glm::cross(d, glm::vec3(0.0f, 1.0f, 0.0f));
+        if (glm::length(right) < 1e-4f) {
+            issues.push_back({"/camera_path/target", "must not be straight above or below the rig"});
+            return out;
+        }
+        const glm::vec3 half = glm::normalize(right) * (0.5f * c["baseline"].get<float>());
+        for (float side : {-1.0f, 1.0f}) {
+            SceneSpec::Camera v = base;
+            v.position = p + side * half;
+            v.target = target + side * half;  // parallel axes
+            out.push_back(v);
+        }
+    }
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        const glm::vec3 d = out[i].target - out[i].position;
+        if (glm::length(d) < 1e-4f || glm::length(glm::cross(glm::normalize(d), out[i].up)) < 1e-4f) {
+            issues.push_back({"/camera_path/target", "view " + std::to_string(i) + " would look straight up or down, or stand on the target"});
+            break;
+        }
+    }
+    return out;
+}
+
+}  // namespace
+
 std::uint32_t channel_bit(std::string_view name) {
     for (std::uint32_t i = 0; i < kChannelCount; ++i)
         if (name == kChannelNames[i]) return 1u << i;
@@ -144,7 +208,12 @@ SceneSpec parse_scene_json(const json& input) {
         return cam;
     };
     const bool camera_given = input.is_object() && input.contains("camera");
-    if (j.contains("cameras")) {
+    if (j.contains("camera_path")) {
+        if (camera_given || j.contains("cameras")) issues.push_back({"/camera_path", "give one of camera, cameras and camera_path"});
+        s.cameras = camera_path(j["camera_path"], issues);
+        if (s.cameras.empty()) s.cameras.push_back(SceneSpec::Camera{});
+        s.camera = s.cameras.front();
+    } else if (j.contains("cameras")) {
         if (camera_given) issues.push_back({"/cameras", "give camera or cameras, not both"});
         for (std::size_t i = 0; i < j["cameras"].size(); ++i)
             s.cameras.push_back(read_camera(j["cameras"][i], "/cameras/" + std::to_string(i)));

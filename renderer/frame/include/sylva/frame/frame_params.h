@@ -78,13 +78,13 @@ struct FrameParams {
     // The depth and tree-id outputs (EXR, tests; 1 sample only). Without them a frame
     // writes one colour target instead of three.
     bool aux = true;
-    // With aux, the motion channel: the previous frame's pose (posed from the same forest, so
-    // its records are this frame's; null: this frame's, no motion but the camera's) and camera
-    // (unset: this frame's).
+    // With aux, the ground-truth outputs: the normal and motion targets and the per-tree
+    // coverage (RenderedImage::normal_half, motion, coverage). Their frames write five colour
+    // targets and pose their vertices twice, so only callers that read them ask.
+    bool ground_truth = false;
+    // Motion: the previous frame's pose (posed from the same forest, so its records are this
+    // frame's; null: this frame's, no motion but the camera's) and camera (unset: this frame's).
     const model::FrameInstances* previous = nullptr;
-    // With aux, per-tree coverage (RenderedImage::coverage): the pixels each tree is drawn on,
-    // seen or hidden, for the bundle's occluded fraction.
-    bool coverage = false;
     bool has_previous_camera = false;
     scene::CameraMatrices previous_camera;
 };
