@@ -1,8 +1,25 @@
-# A generated document is current: `sylva ARGS` (a ;-list) prints exactly DOC.
-execute_process(COMMAND ${SYLVA} ${ARGS} OUTPUT_FILE ${OUT} RESULT_VARIABLE rc)
+# A generated document is current: `sylva ARGS` (a ;-list) exits 0, prints a document (not
+# nothing, not only whitespace) and prints exactly DOC. The emptiness check stands on its own:
+# a generator that writes nothing, redirected over the doc as the stale message below says,
+# leaves an empty DOC that an empty output would match byte for byte.
 string(REPLACE ";" " " shown "${ARGS}")
+foreach(var SYLVA DOC OUT)
+  if("${${var}}" STREQUAL "")
+    message(FATAL_ERROR "check_generated_doc.cmake: -D${var}= is not set")
+  endif()
+endforeach()
+file(REMOVE ${OUT})
+execute_process(COMMAND ${SYLVA} ${ARGS} OUTPUT_FILE ${OUT} RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "sylva ${shown} failed: ${rc}")
+endif()
+if(NOT EXISTS ${OUT})
+  message(FATAL_ERROR "sylva ${shown} left no output file ${OUT}")
+endif()
+file(READ ${OUT} generated)
+string(STRIP "${generated}" generated)
+if("${generated}" STREQUAL "")
+  message(FATAL_ERROR "sylva ${shown} exited 0 but wrote nothing to stdout: no document to compare with ${DOC}")
 endif()
 execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${OUT} ${DOC} RESULT_VARIABLE diff)
 if(NOT diff EQUAL 0)
