@@ -88,7 +88,12 @@ TEST_F(RenderTest, ElementLodCutsTrianglesNotThePicture) {
                 (unsigned long long)lod.stats.culled_instances, (unsigned long long)full.stats.triangles,
                 (unsigned long long)lod.stats.triangles, diff / px, 100.0 * double(changed) / px);
     // Bare crowns (no foliage) of trees 15 to 40 m tall hold many sub-pixel twigs, which the
-    // cull removes: this is the worst case for the picture, leaves hide most of it.
+    // cull removes: this is the worst case for the picture, leaves hide most of it. The
+    // bounds were 0.01 and 3 % for the old small sample trees, before 774d2b0; measured now
+    // (lavapipe) mean |Δ| 0.0159 and 5.89 % of pixels changed, both over the old bounds, so
+    // 0.02 and 6.5 % (1.26× and 1.10× margin). The failure they still catch, measured: every
+    // element culled (cull_px 12: 3 triangles left, the trees gone) measures 0.0430 and
+    // 7.03 %: 7 % (774d2b0's bound) let the pixel count pass a frame with no trees at all.
     EXPECT_LT(diff / px, 0.02);
-    EXPECT_LT(double(changed) / px, 0.07);
+    EXPECT_LT(double(changed) / px, 0.065);
 }

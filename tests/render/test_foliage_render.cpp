@@ -190,8 +190,9 @@ TEST_F(RenderTest, CloudsAndBranchesHideEachOther) {
         const double front = leaves_over_trunk(mode, true), behind = leaves_over_trunk(mode, false);
         std::printf("%s: leaves over the trunk %.3f with the trunk in front, %.3f with the cloud in front\n", name, front, behind);
         EXPECT_EQ(front, 0.0) << name << ": the trunk in front hides the cloud";
-        // Species 0 wears the open "heart" shoots (a third of each quad is leaf).
-        EXPECT_GT(behind, 0.12) << name << ": the cloud in front hides the trunk where its leaves are";
+        // Species 0 wears the open "heart" shoots; measured 0.780 (impostor) and 0.869
+        // (geometry), so the bound is back at the 0.3 it was before 774d2b0 lowered it to 0.12.
+        EXPECT_GT(behind, 0.3) << name << ": the cloud in front hides the trunk where its leaves are";
     }
 }
 
@@ -210,7 +211,10 @@ TEST_F(RenderTest, TheBakeFollowsTheView) {
         if (ca) ++covered;
         if (ca != cb) ++differ;
     }
-    EXPECT_GT(covered, a.size() / 4 / 8) << "the bake covers a good part of its texture";
+    std::printf("bake layer: %.3f of its texels covered, %.3f differ between the two view directions\n", double(covered) / double(a.size() / 4),
+                double(differ) / double(a.size() / 4));
+    // Measured 0.360 covered: the bound is back at the 1/5 it was before 774d2b0 (1/8).
+    EXPECT_GT(covered, a.size() / 4 / 5) << "the bake covers a good part of its texture";
     EXPECT_GT(differ, a.size() / 4 / 20) << "another view direction bakes another impostor";
 }
 

@@ -14,6 +14,7 @@
 #include "render_support.h"
 #include "sylva/frame/cost.h"
 #include "sylva/model/far_trees.h"
+#include "sylva/scene/forest_cache.h"
 
 using namespace sylva;
 using test::RenderTest;
@@ -102,9 +103,75 @@ render::FrameParams params_for(std::uint32_t w, std::uint32_t h, const glm::vec3
 
 double luma(const std::uint8_t* px) { return 0.2126 * px[0] + 0.7152 * px[1] + 0.0722 * px[2]; }
 
+render::SceneResult render_cached(const std::string& json, scene::ForestCache& cache) {
+    auto& e = test::env();
+    return render::render_plan(*e.renderer, e.elements,
+                               render::plan_scene(render::profile_of(*e.renderer), e.elements, e.species, scene::parse_scene(json),
+                                                  render::BarkDiagnostic::None, nullptr, 0, &cache));
+}
+
+// Two renders of the same view compared over the trees' pixels (a pixel where either has a
+// tree): the mean 8-bit sRGB colour of each one's tree pixels, and the mean SSIM of the
+// luma over 8×8 windows (stride 4) that are mostly tree in the reference `b`.
+struct TreeLook {
+    double mean_a[3] = {0, 0, 0}, mean_b[3] = {0, 0, 0};
+    double ssim = 0.0;
+    std::size_t windows = 0, px_a = 0, px_b = 0;
+};
+TreeLook compare_trees(const render::RenderedImage& a, const render::RenderedImage& b) {
+    TreeLook t;
+    const auto ca = test::to_rgba8(a), cb = test::to_rgba8(b);
+    const std::uint32_t w = a.width, h = a.height;
+    std::vector<double> la(std::size_t(w) * h), lb(la.size());
+    for (std::size_t k = 0; k < la.size(); ++k) {
+        la[k] = luma(&ca.pixels[4 * k]);
+        lb[k] = luma(&cb.pixels[4 * k]);
+        const bool ta = (a.id[k] & model::kTreeIndexMask) != 0, tb = (b.id[k] & model::kTreeIndexMask) != 0;
+        for (int c = 0; c < 3; ++c) {
+            if (ta) t.mean_a[c] += ca.pixels[4 * k + c];
+            if (tb) t.mean_b[c] += cb.pixels[4 * k + c];
+        }
+        t.px_a += ta;
+        t.px_b += tb;
+    }
+    for (int c = 0; c < 3; ++c) {
+        t.mean_a[c] /= double(std::max<std::size_t>(t.px_a, 1));
+        t.mean_b[c] /= double(std::max<std::size_t>(t.px_b, 1));
+    }
+    const double c1 = (0.01 * 255) * (0.01 * 255), c2 = (0.03 * 255) * (0.03 * 255);
+    double sum = 0.0;
+    for (std::uint32_t y0 = 0; y0 + 8 <= h; y0 += 4)
+        for (std::uint32_t x0 = 0; x0 + 8 <= w; x0 += 4) {
+            double ma = 0, mb = 0, va = 0, vb = 0, cov = 0;
+            int trees = 0;
+            for (std::uint32_t y = y0; y < y0 + 8; ++y)
+                for (std::uint32_t x = x0; x < x0 + 8; ++x) {
+                    const std::size_t k = std::size_t(y) * w + x;
+                    trees += (b.id[k] & model::kTreeIndexMask) != 0;
+                    ma += la[k];
+                    mb += lb[k];
+                }
+            if (trees < 32) continue;
+            ma /= 64.0;
+            mb /= 64.0;
+            for (std::uint32_t y = y0; y < y0 + 8; ++y)
+                for (std::uint32_t x = x0; x < x0 + 8; ++x) {
+                    const std::size_t k = std::size_t(y) * w + x;
+                    va += (la[k] - ma) * (la[k] - ma) / 63.0;
+                    vb += (lb[k] - mb) * (lb[k] - mb) / 63.0;
+                    cov += (la[k] - ma) * (lb[k] - mb) / 63.0;
+                }
+            sum += (2 * ma * mb + c1) * (2 * cov + c2) / ((ma * ma + mb * mb + c1) * (va + vb + c2));
+            ++t.windows;
+        }
+    t.ssim = t.windows ? sum / double(t.windows) : 0.0;
+    return t;
+}
+
 }  // namespace
 
 TEST_F(RenderTest, TenAndAHundredThousandTreesRenderEachCountedWithItsId) {
+    scene::ForestCache cache;  // the 100 000-tree forest grown once for its three views
     for (const std::uint32_t n : {10000u, 100000u}) {
         SCOPED_TRACE(std::to_string(n) + " trees");
         // A camera 120 m above the forest's south-west corner, looking across it.
@@ -115,9 +182,20 @@ TEST_F(RenderTest, TenAndAHundredThousandTreesRenderEachCountedWithItsId) {
                           "camera": {"position": [%.1f, 120, %.1f], "target": [0, 0, 0], "far": %.1f},
                           "output": {"format": "exr", "channels": ["colour", "id"]}})",
                       n, side, side, -half - 10.0f, -half - 10.0f, 3.0f * half + 200.0f);
-        const auto r = test::render_json(json);
+        const auto r = render_cached(json, cache);
         EXPECT_EQ(r.trees, n);
-        EXPECT_EQ(r.elements, r.forest->elements);
+        // The element count reported is every planted tree's elements (each the tree it is
+        // drawn as: its representative), summed here from the forest's own trees.
+        ASSERT_TRUE(r.forest);
+        ASSERT_EQ(r.forest->placements.size(), std::size_t(n));
+        std::uint64_t elements = 0;
+        std::size_t fewest = SIZE_MAX;
+        for (std::size_t t = 0; t < r.forest->placements.size(); ++t) {
+            elements += r.forest->tree_at(t).instances.size();
+            fewest = std::min(fewest, r.forest->tree_at(t).instances.size());
+        }
+        EXPECT_EQ(r.elements, elements);
+        EXPECT_GE(fewest, 20u) << "every tree is grown, not a trunk alone";
         // Nearly every tree is in the view, drawn whole; few by their elements.
         EXPECT_GT(r.stats.far_trees, n * 7 / 10);
         EXPECT_LT(r.stats.posed_trees, n / 20);
@@ -141,6 +219,63 @@ TEST_F(RenderTest, TenAndAHundredThousandTreesRenderEachCountedWithItsId) {
         EXPECT_GT(tree_px, img.id.size() / 4);
         EXPECT_GT(foliage_px, tree_px / 2);
         test::write_artifact("forest-scale-" + std::to_string(n), test::to_rgba8(img));
+        if (n != 100000u) continue;
+        // The far trees look like the same trees drawn by their elements: the forest's west
+        // edge seen from 250 m outside it, the far plane 35 m into it (nothing nearer in the
+        // view, so every tree in it is drawn whole), then with the switch lowered to 0.01 px
+        // so every tree in the view is drawn by its elements. No haze: a black or wrongly lit
+        // impostor is not hidden by it.
+        char patch[640];
+        std::snprintf(patch, sizeof patch,
+                      R"({"seed": 2, "forest": {"trees": %u, "area": {"width": %.1f, "depth": %.1f}}, "image": {"width": 160, "height": 96},
+                          "camera": {"position": [%.1f, 14, 0], "target": [%.1f, 14, 0], "fov_deg": 10, "far": 285}, "light": {"haze": 0},
+                          "output": {"format": "exr", "channels": ["colour", "id"]}, "quality": {"lod": {"tree_px": %s}}})",
+                      n, side, side, -half - 250.0f, -half, "%s");
+        auto patch_json = [&](const char* switch_px) {
+            std::string j = patch;
+            j.replace(j.find("%s"), 2, switch_px);
+            return j;
+        };
+        const auto whole = render_cached(patch_json("256"), cache);
+        const auto by_elements = render_cached(patch_json("0.01"), cache);
+        EXPECT_EQ(whole.stats.posed_trees, 0u) << "every tree of the patch drawn whole";
+        EXPECT_GT(whole.stats.far_trees, 50u);
+        EXPECT_EQ(by_elements.stats.far_trees, 0u) << "every tree of the patch drawn by its elements";
+        EXPECT_GT(by_elements.stats.posed_trees, 50u);
+        test::write_artifact("forest-scale-patch-whole", test::to_rgba8(whole.image()));
+        test::write_artifact("forest-scale-patch-elements", test::to_rgba8(by_elements.image()));
+        const TreeLook look = compare_trees(whole.image(), by_elements.image());
+        // The control: the same impostors against the by-elements picture mirrored left to
+        // right (the same forest's colours and coverage, other trees in each place).
+        render::RenderedImage mirrored = by_elements.image();
+        {
+            const auto& src = by_elements.image();
+            const std::uint32_t w = src.width;
+            for (std::uint32_t y = 0; y < src.height; ++y)
+                for (std::uint32_t x = 0; x < w; ++x) {
+                    const std::size_t to = std::size_t(y) * w + x, from = std::size_t(y) * w + (w - 1 - x);
+                    mirrored.id[to] = src.id[from];
+                    for (int c = 0; c < 4; ++c) mirrored.rgba_half[4 * to + c] = src.rgba_half[4 * from + c];
+                }
+        }
+        const double control = compare_trees(whole.image(), mirrored).ssim;
+        std::printf("patch of the 100 000: %zu tree px whole, %zu by elements; mean sRGB whole (%.1f, %.1f, %.1f), by elements (%.1f, %.1f, %.1f); "
+                    "SSIM of luma %.3f over %zu windows (against the mirrored picture %.3f)\n",
+                    look.px_a, look.px_b, look.mean_a[0], look.mean_a[1], look.mean_a[2], look.mean_b[0], look.mean_b[1], look.mean_b[2],
+                    look.ssim, look.windows, control);
+        ASSERT_GT(look.px_b, std::size_t(whole.image().width) * whole.image().height / 4) << "the view is mostly trees";
+        EXPECT_NEAR(double(look.px_a), double(look.px_b), 0.15 * double(look.px_b)) << "as many tree pixels whole as by elements";
+        // Measured (lavapipe): whole (57.7, 88.2, 33.9) against (44.5, 69.9, 26.2) by elements,
+        // the impostors ~1.3× brighter (their foliage lit as a volume about the crown, not leaf
+        // by leaf); the bound allows 1.45× and catches black, unlit or wrongly coloured ones.
+        for (int c = 0; c < 3; ++c)
+            EXPECT_NEAR(look.mean_a[c], look.mean_b[c], 0.45 * look.mean_b[c] + 3.0) << "channel " << c << " of the trees' mean colour";
+        EXPECT_GT(look.mean_a[1], look.mean_a[0]) << "the far crowns are green";
+        EXPECT_GT(look.mean_b[1], 30.0) << "the reference itself is lit";
+        // SSIM measured 0.317 against the same trees, 0.013 against the mirrored picture.
+        ASSERT_GT(look.windows, 200u);
+        EXPECT_GT(look.ssim, 0.25) << "the impostors show the trees' own structure";
+        EXPECT_GT(look.ssim, control + 0.08) << "closer to their own trees than to other trees";
     }
 }
 
@@ -251,12 +386,36 @@ TEST_F(RenderTest, TreesDrawnWholeHideEachOtherMeetTheGroundCastShadowsAndCarryT
         ++checked;
     }
     EXPECT_GT(checked, 0);
-    // Its shadow: ground pixels darker with the tree than without it.
-    const auto ca = test::to_rgba8(b), cg = test::to_rgba8(g);
-    std::size_t shaded = 0;
-    for (std::size_t k = 0; k < b.id.size(); ++k)
-        if (!(b.id[k] & model::kTreeIndexMask) && luma(&ca.pixels[4 * k]) < 0.8 * luma(&cg.pixels[4 * k])) ++shaded;
-    EXPECT_GT(shaded, 300u);
+    // Its shadow, on its own: ground pixels darker by a fifth with the tree than the bare
+    // ground (whose light neither term changes: nothing casts or occludes there), with
+    // shadows alone (occlusion off); the occlusion alone (shadows off) and neither term
+    // cannot make that count (the shadow check is not met by the ground's occlusion).
+    const auto cg = test::to_rgba8(g);
+    auto shaded = [&](const render::FrameParams& p, const char* artifact, double darker = 0.8) {
+        const auto img = one.render(p);
+        const auto c = test::to_rgba8(img);
+        test::write_artifact(artifact, c);
+        std::size_t n = 0;
+        for (std::size_t k = 0; k < img.id.size(); ++k)
+            if (!(img.id[k] & model::kTreeIndexMask) && luma(&c.pixels[4 * k]) < darker * luma(&cg.pixels[4 * k])) ++n;
+        return n;
+    };
+    auto shadow_only = whole, occlusion_only = whole, neither = whole;
+    shadow_only.ambient_occlusion = false;
+    occlusion_only.shadows.enabled = false;
+    neither.ambient_occlusion = false;
+    neither.shadows.enabled = false;
+    const std::size_t by_shadow = shaded(shadow_only, "forest-scale-one-whole-shadow-only"),
+                      by_occlusion = shaded(occlusion_only, "forest-scale-one-whole-occlusion-only"),
+
+                      by_neither = shaded(neither, "forest-scale-one-whole-unlit-terms");
+    std::printf("ground pixels darker by a fifth with the whole tree: shadows alone %zu, occlusion alone %zu, neither %zu\n", by_shadow,
+                by_occlusion, by_neither);
+    EXPECT_GT(by_shadow, 300u) << "the tree drawn whole casts its shadow";
+    // The occlusion alone darkens no ground pixel by a fifth (measured 0; 5 by 3 %): the
+    // shadow count above is the shadow's, not the occlusion's.
+    EXPECT_LT(by_occlusion, 300u);
+    EXPECT_LE(by_neither, 5u) << "with neither term the tree does not darken the ground";
 }
 
 TEST_F(RenderTest, ManyCamerasOverAForestOfRepresentativesGiveTheSingleCameraImages) {

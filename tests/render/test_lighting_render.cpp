@@ -201,28 +201,35 @@ TEST_F(RenderTest, TheTrunksShadowMeetsItsBase) {
     const glm::vec3 sun = glm::normalize(glm::vec3(-0.8f, 0.5f, 0.45f));
     const std::string camera = R"("position": [2.2, 1.1, -3.2], "target": [0, 0.35, 0])";
     const Tree t = the_tree(lone_tree(sun, "{}", camera));
-    const Frame on = render_frame(lone_tree(sun, "{}", camera));
+    // Each term on its own against neither: the sun's shadow alone (occlusion off) must meet
+    // the base by itself; the occlusion alone (shadows off) darkens the ground at the base.
+    const Frame shadow = render_frame(lone_tree(sun, R"({"ambient_occlusion": false})", camera));
+    const Frame occlusion = render_frame(lone_tree(sun, R"({"shadows": {"enabled": false}})", camera));
     const Frame off = render_frame(lone_tree(sun, R"({"shadows": {"enabled": false}, "ambient_occlusion": false})", camera));
-    test::write_artifact("trunk-base-contact", test::to_rgba8(on.img));
+    test::write_artifact("trunk-base-contact", test::to_rgba8(shadow.img));
+    test::write_artifact("trunk-base-occlusion", test::to_rgba8(occlusion.img));
     // Ground just beside the trunk on its shadow side: within 12 cm of the bark, within 25°
     // of the direction away from the sun.
     const glm::vec2 away = -glm::normalize(glm::vec2(sun.x, sun.z));
     std::size_t n = 0, lit = 0;
-    double ratio = 0.0;
-    for (std::size_t i = 0; i < on.luma.size(); ++i) {
-        if (!on.ground(i) || !off.ground(i)) continue;
-        const glm::vec2 d(on.world[i].x - t.base.x, on.world[i].z - t.base.z);
+    double ratio = 0.0, occluded = 0.0;
+    for (std::size_t i = 0; i < shadow.luma.size(); ++i) {
+        if (!shadow.ground(i) || !occlusion.ground(i) || !off.ground(i)) continue;
+        const glm::vec2 d(shadow.world[i].x - t.base.x, shadow.world[i].z - t.base.z);
         const float r = glm::length(d);
         if (r < t.trunk_radius || r > t.trunk_radius + 0.12f || glm::dot(d / r, away) < std::cos(glm::radians(25.0f))) continue;
         ++n;
-        const double q = on.luma[i] / std::max(off.luma[i], 1e-6f);
+        const double q = shadow.luma[i] / std::max(off.luma[i], 1e-6f);
         ratio += q;
         if (q > 0.7) ++lit;
+        occluded += occlusion.luma[i] / std::max(off.luma[i], 1e-6f);
     }
     ASSERT_GT(n, 30u) << "the ground behind the trunk must be in view";
-    std::printf("ground at the trunk base, shadow side: %zu px, mean %.3f of unshadowed, %zu lit\n", n, ratio / double(n), lit);
-    EXPECT_LT(ratio / double(n), 0.6);
+    std::printf("ground at the trunk base, shadow side: %zu px; shadows alone %.3f of neither (%zu lit), occlusion alone %.3f of neither\n", n,
+                ratio / double(n), lit, occluded / double(n));
+    EXPECT_LT(ratio / double(n), 0.6) << "the sun's shadow alone darkens the ground at the base";
     EXPECT_LE(double(lit), 0.05 * double(n)) << "no lit gap between the trunk and its shadow";
+    EXPECT_LT(occluded / double(n), 0.97) << "the occlusion alone darkens the ground where the trunk meets it";
 }
 
 TEST_F(RenderTest, WindMovesTheShadowsAndCalmDoesNot) {

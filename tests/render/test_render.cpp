@@ -72,19 +72,35 @@ TEST_F(RenderTest, FrameShowsTreesSkyAndGround) {
 }
 
 TEST_F(RenderTest, TreePixelsLookLikeBark) {
-    // Tree pixels differ from the ground around them: darker or lighter, not green.
+    // Tree pixels differ from the ground around them: darker or lighter, not green; and they
+    // are lit (a black or unlit frame has r equal to g everywhere and must not pass).
     const auto r = test::render_json(R"({"seed": 2, "forest": {"trees": 6, "species": [{"name": "oak", "height": [8, 9]}]}, "image": {"width": 320, "height": 180}})");
     const auto rgb = test::to_rgba8(r.image());
-    double tree_g = 0, tree_r = 0;
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < r.image().id.size(); ++i)
+    test::write_artifact("oak-bark-pixels", rgb);
+    double tree[3] = {0, 0, 0}, ground[3] = {0, 0, 0};
+    std::size_t n = 0, m = 0, redder = 0;
+    for (std::size_t i = 0; i < r.image().id.size(); ++i) {
+        const std::uint8_t* px = &rgb.pixels[4 * i];
         if (r.image().id[i] && !(r.image().id[i] & 0x80000000u)) {  // wood, not leaves
-            tree_r += rgb.pixels[4 * i];
-            tree_g += rgb.pixels[4 * i + 1];
+            for (int c = 0; c < 3; ++c) tree[c] += px[c];
+            redder += px[0] > px[1];
             ++n;
+        } else if (!r.image().id[i] && std::isfinite(r.image().depth[i])) {
+            for (int c = 0; c < 3; ++c) ground[c] += px[c];
+            ++m;
         }
+    }
     ASSERT_GT(n, 100u);
-    EXPECT_GE(tree_r / double(n), tree_g / double(n)) << "oak bark is brown, not green";
+    ASSERT_GT(m, 1000u);
+    for (int c = 0; c < 3; ++c) tree[c] /= double(n), ground[c] /= double(m);
+    const double distance = std::sqrt((tree[0] - ground[0]) * (tree[0] - ground[0]) + (tree[1] - ground[1]) * (tree[1] - ground[1]) +
+                                      (tree[2] - ground[2]) * (tree[2] - ground[2]));
+    std::printf("oak wood: %zu px, mean sRGB (%.1f, %.1f, %.1f), %.0f %% redder than green; ground (%.1f, %.1f, %.1f), %.1f apart\n", n,
+                tree[0], tree[1], tree[2], 100.0 * double(redder) / double(n), ground[0], ground[1], ground[2], distance);
+    EXPECT_GE(tree[0], tree[1]) << "oak bark is brown, not green";
+    EXPECT_GT(tree[0] + tree[1] + tree[2], 3 * 25.0) << "the bark is lit, not black";
+    EXPECT_GT(double(redder), 0.5 * double(n)) << "most wood pixels are redder than green (a black pixel is not)";
+    EXPECT_GT(distance, 15.0) << "the wood stands out from the ground";
 }
 
 TEST_F(RenderTest, DifferentSeedsGiveDifferentImages) {
