@@ -10,6 +10,7 @@
 
 #include "sylva/model/leaf_cloud.h"
 #include "sylva/model/tree_measure.h"
+#include "sylva/scene/forest_builder.h"
 #include "sylva/scene/species_survey.h"
 #include "test_support.h"
 
@@ -95,6 +96,22 @@ TEST(Species, DimensionsFallInTheirReferenceRanges) {
             const float median = 0.5f * (v[kSeeds / 2 - 1] + v[kSeeds / 2]);
             std::printf("%-9s %-11s %6.2f–%6.2f (median %6.2f), reference %6.2f–%6.2f, %2d/%d within\n", name.c_str(), what[q],
                         v.front(), v.back(), median, ranges[q].min, ranges[q].max, within, kSeeds);
+            // Height is printed, not checked against its range: every tree is scaled to a
+            // height drawn inside the range (size_tree; the API plants no tree without a drawn
+            // height), so that claim is true by construction. What is checked instead: the
+            // height measured from the grown geometry is the height it was sized to.
+            if (q == 0) {
+                const model::Range hr = scene::default_height_range(rules(name));
+                float worst = 0.0f;
+                for (std::size_t k = 0; k < trees.size(); ++k) {
+                    const float drawn = hr.min + (hr.max - hr.min) * (float(k) + 0.5f) / float(trees.size());
+                    worst = std::max(worst, std::abs(trees[k].dimensions.height_m - drawn) / drawn);
+                    // Measured worst 6.3 % (oak; the rest pose and droop move the top from where growth put it).
+                    EXPECT_NEAR(trees[k].dimensions.height_m, drawn, 0.08f * drawn) << name << " tree " << k << ": measured against sized height";
+                }
+                std::printf("%-9s height measured within %.1f %% of the height each tree was sized to\n", name.c_str(), 100.0 * worst);
+                continue;
+            }
             EXPECT_GE(within, kMinWithin) << name << " " << what[q];
             EXPECT_GE(median, ranges[q].min) << name << " " << what[q];
             EXPECT_LE(median, ranges[q].max) << name << " " << what[q];
