@@ -11,6 +11,22 @@ function(sylva_tool_test)
   endforeach()
 endfunction()
 
+# sylva_gtest(<target> <label>): a GoogleTest binary's tests in ctest. Release and debug
+# trees register each test (a process a test, run in parallel, named in a failure); with
+# SYLVA_TEST_PER_SUITE (the sanitizer trees) the binary is one ctest test, label "suite"
+# too: under ASan or TSan a process's start-up (the sanitizer runtime, OpenImageIO's and the
+# Vulkan loader's libraries) costs more than most unit tests, and one process runs them all.
+include(GoogleTest)
+option(SYLVA_TEST_PER_SUITE "One ctest test a GoogleTest binary (sanitizer trees)" OFF)
+function(sylva_gtest target label)
+  if(SYLVA_TEST_PER_SUITE)
+    add_test(NAME ${target} COMMAND ${target} --gtest_brief=1)
+    set_tests_properties(${target} PROPERTIES LABELS "${label};suite")
+  else()
+    gtest_discover_tests(${target} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+  endif()
+endfunction()
+
 # The module graph of CONTRIBUTING.md: what each target's sources include and its CMake files
 # link (tools/check/module_graph.py), and the checker itself on fake trees.
 find_program(SYLVA_CHECK_PYTHON python3 REQUIRED)

@@ -22,6 +22,7 @@
 #include "batch_command.h"
 #include "http_server.h"
 #include "serve_command.h"
+#include "sylva/bench/benchmark.h"
 #include "sylva/render/forest_renderer.h"
 #include "sylva/vk/context.h"
 
@@ -193,7 +194,7 @@ int cmd_bench_batch(const Assets& assets, const BatchBenchOptions& c, std::ostre
         rows.push_back(r);
     }
     const json report = {{"device", ctx->info().name}, {"cores", cores}, {"lavapipe_threads", std::getenv("LP_NUM_THREADS") ? std::getenv("LP_NUM_THREADS") : "a core each"},
-                         {"rows", rows}};
+                         {"source_trees", bench::source_trees()}, {"rows", rows}};
     if (!c.json.empty()) std::ofstream(c.json) << report.dump(2) << "\n";
     char line[512];
     std::string md = "Batch throughput on " + ctx->info().name + " (" + std::to_string(cores) + " cores), " + std::to_string(c.width) + "×" +

@@ -7,5 +7,17 @@ target_compile_definitions(sylva_server_tests PRIVATE SYLVA_TEST_ASSETS="${SYLVA
   SYLVA_BINARY="$<TARGET_FILE:sylva>")
 add_dependencies(sylva_server_tests sylva)
 sylva_target_defaults(sylva_server_tests)
-include(GoogleTest)
-gtest_discover_tests(sylva_server_tests PROPERTIES LABELS server DISCOVERY_TIMEOUT 60)
+# The ThreadSanitizer tree registers only the tests that exercise the server's threads
+# (threaded-tests.txt); server_threaded_tests_exist fails when one of them is renamed away.
+option(SYLVA_THREADED_SERVER_TESTS_ONLY "Register only the server tests of threaded-tests.txt (the tsan tree)" OFF)
+if(SYLVA_THREADED_SERVER_TESTS_ONLY)
+  file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/threaded-tests.txt threaded REGEX "^[A-Za-z]")
+  list(JOIN threaded ":" threaded_filter)
+  gtest_discover_tests(sylva_server_tests TEST_FILTER ${threaded_filter} PROPERTIES LABELS server DISCOVERY_TIMEOUT 60)
+else()
+  gtest_discover_tests(sylva_server_tests PROPERTIES LABELS server DISCOVERY_TIMEOUT 60)
+endif()
+add_test(NAME server_threaded_tests_exist
+  COMMAND ${CMAKE_COMMAND} -DBINARY=$<TARGET_FILE:sylva_server_tests> -DLIST=${CMAKE_CURRENT_SOURCE_DIR}/threaded-tests.txt
+          -P ${PROJECT_SOURCE_DIR}/tests/listed_tests_exist.cmake)
+set_tests_properties(server_threaded_tests_exist PROPERTIES LABELS "fast;server")

@@ -4,20 +4,28 @@ writes (docs/benchmark/lavapipe.json and lavapipe-ablations.json), and checked a
 
   benchmark_docs.py --write    rewrite the README's section between the benchmark markers
   benchmark_docs.py --check    fail when the README's section is not what the reports give,
-                               when a report was measured at a modified tree ("-modified"),
-                               when the two reports name different revisions, or when the
-                               code the numbers describe (renderer/, shaders/, assets/)
-                               changed since the revision they were measured at
+                               or when any report's source_trees (the git tree hashes of
+                               renderer/, shaders/ and assets/ it was built from) differ
+                               from this checkout's, uncommitted changes included, or name
+                               a modified tree
+  benchmark_docs.py --self-test  the check on copies of the reports that name other trees
+
+What the numbers describe is named by tree hashes, not by a commit: commits are rewritten when
+work lands, a tree hash is the same wherever the same files are.
 """
 import json
 import os
+import shutil
 import subprocess
 import sys
+import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 MAIN = os.path.join(ROOT, "docs", "benchmark", "lavapipe.json")
 ABLATIONS = os.path.join(ROOT, "docs", "benchmark", "lavapipe-ablations.json")
 STILL = os.path.join(ROOT, "docs", "benchmark", "lavapipe-still.json")
+BATCH = os.path.join(ROOT, "docs", "benchmark", "lavapipe-batch.json")
+REPORTS = (MAIN, ABLATIONS, STILL, BATCH)
 README = os.path.join(ROOT, "README.md")
 BEGIN = "<!-- benchmark numbers: made by tools/bench/publish.sh from docs/benchmark/*.json; do not edit -->"
 END = "<!-- end of benchmark numbers -->"
@@ -43,7 +51,8 @@ def section(main, abl):
     fixed_rows = {r["trees"]: r for r in fixed["rows"]} if fixed else {}
     elements = variant(main, "elements_only")
     elements_rows = {r["trees"]: r for r in elements["rows"]} if elements else {}
-    out = [f"Measured by `tools/bench/publish.sh` at revision `{main['revision']}` on {main['device']} "
+    trees = ", ".join(f"{k}/ `{v[:12]}`" for k, v in sorted(main.get("source_trees", {}).items()))
+    out = [f"Measured by `tools/bench/publish.sh` on the code of {trees} (git tree hashes: `git rev-parse HEAD:renderer`, …) on {main['device']} "
            f"({main['driver']}), CPU {main['cpu']}, LP_NUM_THREADS {main['lp_num_threads'] or 'unset'}, "
            f"{main['width']}×{main['height']}, {main['frames']} timed frames a row, {main['build_type']} build. "
            "**FPS (orbit)** is the default: the camera orbits the forest, every frame a new view "
@@ -124,12 +133,78 @@ def split_readme(text):
     return text[: a + len(BEGIN)] + "\n", text[a + len(BEGIN) + 1 : b], text[b:]
 
 
-def git(*args):
-    return subprocess.run(["git", "-C", ROOT, *args], capture_output=True, text=True)
+def git(*args, env=None):
+    return subprocess.run(["git", "-C", ROOT, *args], capture_output=True, text=True, env=env)
+
+
+def checkout_trees():
+    """The git tree hash of each described folder as it is in the working tree now, uncommitted
+    changes included: the index copied, the folders added to the copy, each folder's tree written."""
+    top = git("rev-parse", "--show-toplevel")
+    if top.returncode != 0:
+        sys.exit("benchmark_docs: not a git checkout: the reports' source trees cannot be checked")
+    index = git("rev-parse", "--git-path", "index").stdout.strip()
+    with tempfile.TemporaryDirectory() as tmp:
+        env = dict(os.environ, GIT_INDEX_FILE=os.path.join(tmp, "index"))
+        src = index if os.path.isabs(index) else os.path.join(ROOT, index)
+        if os.path.exists(src):
+            shutil.copyfile(src, env["GIT_INDEX_FILE"])
+        else:
+            git("read-tree", "HEAD", env=env)
+        added = git("add", "-A", "--", *DESCRIBED, env=env)
+        if added.returncode != 0:
+            sys.exit(f"benchmark_docs: git add failed: {added.stderr.strip()}")
+        out = {}
+        for d in DESCRIBED:
+            w = git("write-tree", f"--prefix={d}/", env=env)
+            if w.returncode != 0:
+                sys.exit(f"benchmark_docs: git write-tree --prefix={d}/ failed: {w.stderr.strip()}")
+            out[d] = w.stdout.strip()
+        return out
+
+
+def stale(here, reports):
+    """Why the reports do not describe the checkout whose trees are `here` (empty: they do)."""
+    failed = []
+    for path, r in reports.items():
+        name = os.path.relpath(path, ROOT)
+        theirs = r.get("source_trees")
+        if not isinstance(theirs, dict):
+            failed.append(f"{name} names no source_trees: re-run tools/bench/publish.sh")
+            continue
+        for d in DESCRIBED:
+            if theirs.get(d) != here[d]:
+                why = "a tree with uncommitted changes" if str(theirs.get(d, "")).endswith("-modified") else theirs.get(d)
+                failed.append(f"{name} was measured on {d}/ {why}, the checkout's {d}/ is {here[d]}: "
+                              "the code the numbers describe changed; re-run tools/bench/publish.sh")
+    return failed
+
+
+def self_test():
+    """The freshness check fails on reports that name another tree, a modified tree or none,
+    and passes on reports that name the checkout's own."""
+    here = checkout_trees()
+    good = {"renderer": here["renderer"], "shaders": here["shaders"], "assets": here["assets"]}
+    cases = [("the checkout's trees", dict(good), False),
+             ("another renderer tree", dict(good, renderer="0" * 40), True),
+             ("a modified shaders tree", dict(good, shaders=here["shaders"] + "-modified"), True),
+             ("no assets tree", {k: v for k, v in good.items() if k != "assets"}, True),
+             ("no source_trees at all", None, True)]
+    bad = 0
+    for what, trees, should_fail in cases:
+        report = {} if trees is None else {"source_trees": trees}
+        got = bool(stale(here, {MAIN: report}))
+        if got != should_fail:
+            print(f"FAIL: self-test: reports naming {what}: {'stale' if got else 'current'}, expected the other")
+            bad += 1
+    print(f"benchmark_docs: self-test {'passed' if not bad else 'FAILED'} ({len(cases)} cases)")
+    return 1 if bad else 0
 
 
 def main():
     mode = sys.argv[1] if len(sys.argv) > 1 else "--check"
+    if mode == "--self-test":
+        return self_test()
     main_r, abl, still = load(MAIN), load(ABLATIONS), load(STILL)
     with open(README, encoding="utf-8") as f:
         text = f.read()
@@ -140,26 +215,13 @@ def main():
             f.write(head + wanted + tail)
         print("benchmark_docs: README.md's benchmark section rewritten")
         return 0
-    failed = []
-    for path, r in ((MAIN, main_r), (ABLATIONS, abl), (STILL, still)):
-        if r["revision"].endswith("-modified") or r["revision"] == "unknown":
-            failed.append(f"{os.path.relpath(path, ROOT)} was measured at revision {r['revision']}, not a clean one")
-    if not (main_r["revision"] == abl["revision"] == still["revision"]):
-        failed.append(f"the reports name different revisions ({main_r['revision']}, {abl['revision']}, {still['revision']}): "
-                      "one publish.sh run makes them all")
-    if current != wanted:
-        failed.append("README.md's benchmark section is not what docs/benchmark/*.json give (tools/bench/benchmark_docs.py --write)")
-    rev = main_r["revision"].removesuffix("-modified")
-    if git("cat-file", "-e", rev + "^{commit}").returncode == 0:
-        changed = git("diff", "--name-only", rev, "--", *DESCRIBED).stdout.split()
-        if changed:
-            failed.append(f"the code the numbers describe changed since {rev} ({', '.join(changed[:6])}"
-                          f"{' …' if len(changed) > 6 else ''}): re-run tools/bench/publish.sh")
-    else:
-        print(f"benchmark_docs: revision {rev} is not in this clone's history; its freshness is not checked")
+    failed = [] if current == wanted else [
+        "README.md's benchmark section is not what docs/benchmark/*.json give (tools/bench/benchmark_docs.py --write)"]
+    here = checkout_trees()
+    failed += stale(here, {path: load(path) for path in REPORTS})
     for f in failed:
         print("FAIL:", f)
-    print(f"benchmark_docs: {'ok' if not failed else 'stale'} (measured at {main_r['revision']})")
+    print(f"benchmark_docs: {'ok' if not failed else 'stale'} (the reports name {main_r.get('source_trees')}, the checkout has {here})")
     return 1 if failed else 0
 
 

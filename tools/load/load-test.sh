@@ -28,8 +28,10 @@ queue=${QUEUE:-4}
 # connection, and a client beyond the threads waits for an idle one to time out (5 s).
 # WORKERS below 2·(Q+1) reproduces that stall (the load's p99 check must then fail).
 http_threads=${WORKERS:-$((4 * (queue + 1)))}
-export LOAD_REQUESTS=${LOAD_REQUESTS:-400} SOAK_REQUESTS=${SOAK_REQUESTS:-1500}
-export SOAK_WARMUP=${SOAK_WARMUP:-150} RSS_GROWTH_LIMIT_MB=${RSS_GROWTH_LIMIT_MB:-8}
+# The soak's length is what its leak arithmetic needs (see the soak section): 720 requests,
+# 120 a variant, and a 4 MiB bound catch a leak of the smallest image a request.
+export LOAD_REQUESTS=${LOAD_REQUESTS:-400} SOAK_REQUESTS=${SOAK_REQUESTS:-720}
+export SOAK_WARMUP=${SOAK_WARMUP:-120} RSS_GROWTH_LIMIT_MB=${RSS_GROWTH_LIMIT_MB:-4}
 export P99_MARGIN=${P99_MARGIN:-2} P99_SLACK_S=${P99_SLACK_S:-0.5} P99_LIMIT_S=${P99_LIMIT_S:-}
 export STALL_CHECK=${STALL_CHECK:-1}
 
@@ -304,21 +306,24 @@ if env.get("STALL_CHECK") == "1":
 # render, not load. So every one of the SOAK_REQUESTS answers must be 200 with its image
 # (the minimum of 200s is all of them).
 #
-# RSS bound: the smallest image the soak renders is 160x90: 57.6 KB as RGBA8 (the sRGB
-# buffer that the PNG encoder reads); the exr variants carry 16 bytes a pixel (RGBA half,
-# Z float, id uint32): 230 KB at 160x90, 1.05 MB at 256x256. 1500 requests, 250 of each
-# variant. A leak of one image buffer per request in a single variant's path grows RSS by
-# at least 250 x 57.6 KB = 13.7 MiB (the smallest case: the 160x90 png's sRGB buffer; in
-# the 160x90 exr path 250 x 230 KB = 55 MiB); in every request, at least 82 MiB. The bound,
-# 8 MiB, is under the smallest of those.
+# RSS bound, and so the soak's length: the smallest image the soak renders is 160x90:
+# 57.6 KB as RGBA8 (the sRGB buffer that the PNG encoder reads); the exr variants carry 16
+# bytes a pixel (RGBA half, Z float, id uint32): 230 KB at 160x90, 1.05 MB at 256x256. 720
+# requests, 120 of each variant. A leak of one image buffer per request in a single
+# variant's path grows RSS by at least 120 x 57.6 KB = 6.6 MiB (the smallest case: the
+# 160x90 png's sRGB buffer; in the 160x90 exr path 120 x 230 KB = 26 MiB); in every
+# request, at least 40 MiB. The floors compared below show at least 80 % of an even leak:
+# 5.3 MiB of the smallest. The bound, 4 MiB, is under that and over the ~1 MiB by which the
+# floors agree without a leak. (A soak of 1500 requests with an 8 MiB bound catches the
+# same leaks; the length went where the arithmetic needs it, not further.)
 # What is compared is the floor of resident memory, not two single readings: requests in
 # flight (up to Q+1 of them, with their images, forests and per-thread malloc arenas) lift
 # a reading by up to ~25 MiB for a moment and let it fall back (measured: readings every
 # 5 s alternate between 910 and 935 MiB with no trend). A leak lifts the floor. The floor
 # at the start is the lowest reading of the first tenth of the soak (the reading after the
 # warm-up included), at the end the lowest of the last tenth (the final reading included):
-# a leak spread evenly over the soak shows at least 80 % of itself there (11 MiB of the
-# smallest 13.7), over the bound; without a leak the floors agree within ~1 MiB.
+# a leak spread evenly over the soak shows at least 80 % of itself there (5.3 MiB of the
+# smallest 6.6), over the bound; without a leak the floors agree within ~1 MiB.
 warm, soak = int(env["SOAK_WARMUP"]), int(env["SOAK_REQUESTS"])
 answers, wall = run(warm, capacity)
 t = tally(answers)

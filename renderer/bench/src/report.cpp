@@ -43,6 +43,24 @@ std::string_view request_schema_text() { return reinterpret_cast<const char*>(kB
 std::string_view report_schema_text() { return reinterpret_cast<const char*>(kBenchmarkReportSchemaText); }
 std::string_view still_report_schema_text() { return reinterpret_cast<const char*>(kStillReportSchemaText); }
 
+const char* source_trees_text();  // generated at build time (cmake/SylvaRevision.cmake)
+
+nlohmann::json source_trees() {
+    nlohmann::json out = nlohmann::json::object();
+    const std::string text = source_trees_text();
+    if (text == "unknown") return {{"unknown", "no git"}};
+    std::size_t at = 0;
+    while (at < text.size()) {
+        std::size_t end = text.find(' ', at);
+        if (end == std::string::npos) end = text.size();
+        const std::string item = text.substr(at, end - at);
+        const std::size_t eq = item.find('=');
+        if (eq != std::string::npos) out[item.substr(0, eq)] = item.substr(eq + 1);
+        at = end + 1;
+    }
+    return out;
+}
+
 nlohmann::json to_json(const Report& r) {
     using nlohmann::json;
     json j;
@@ -54,6 +72,7 @@ nlohmann::json to_json(const Report& r) {
     j["lp_num_threads"] = r.lp_num_threads;
     j["build_type"] = r.build_type;
     j["revision"] = r.revision;
+    j["source_trees"] = source_trees();
     j["width"] = r.width;
     j["height"] = r.height;
     j["frames"] = r.frames;

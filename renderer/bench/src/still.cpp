@@ -1,6 +1,8 @@
 // The still benchmark: a request's phases per tree count (see still.h).
 #include "sylva/bench/still.h"
 
+#include "sylva/bench/benchmark.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -170,7 +172,7 @@ StillReport run_still(render::Renderer& renderer, const model::ElementSet& eleme
 
 nlohmann::json to_json(const StillReport& r) {
     nlohmann::json j = {{"format", "sylva-still-benchmark/1"}, {"device", r.device}, {"driver", r.driver}, {"cpu", r.cpu},
-                        {"revision", r.revision}, {"width", r.width}, {"height", r.height}, {"repeats", r.repeats},
+                        {"revision", r.revision}, {"source_trees", source_trees()}, {"width", r.width}, {"height", r.height}, {"repeats", r.repeats},
                         {"tree_cache", r.tree_cache}, {"rows", nlohmann::json::array()}, {"throughput", nlohmann::json::array()}};
     for (const auto& row : r.rows) {
         nlohmann::json e = nlohmann::json::object();

@@ -118,6 +118,13 @@ Report run(render::Renderer& renderer, const model::ElementSet& elements, const 
 // count, log scales, with the paper's two machines for reference.
 nlohmann::json to_json(const Report& report);
 std::string to_markdown(const Report& report);
+
+// What every report's numbers describe, by something a rewritten history keeps: the git
+// tree hashes of renderer/, shaders/ and assets/ at build time ({"renderer": HASH, …}; a
+// hash ends "-modified" where that folder had uncommitted changes, and the object is
+// {"unknown": "no git"} without git). tools/bench/benchmark_docs.py --check compares them
+// with the checkout's.
+nlohmann::json source_trees();
 std::string to_svg(const Report& report);
 
 // Options from a POST /v1/benchmark body (validated against the request schema embedded
