@@ -20,6 +20,7 @@ add_executable(sylva_unit_tests
   test_shadow.cpp
   test_species.cpp
   test_batch_job.cpp
+  test_job_store.cpp
 )
 target_link_libraries(sylva_unit_tests PRIVATE sylva::model sylva::scene sylva::frame sylva::api sylva::batch sylva::image sylva::texture sylva_elementgen
   assimp::assimp nlohmann_json::nlohmann_json GTest::gtest_main)

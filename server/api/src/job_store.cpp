@@ -9,7 +9,6 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <random>
 
 #include "sylva/batch/shards.h"
@@ -221,21 +220,34 @@ void JobStore::write_state_locked(const Entry& e, const char* state_on_disk) con
 
 std::shared_ptr<JobStore::Entry> JobStore::restore_one(const std::string& id, std::string& why, Fate& fate) {
     const fs::path dir = folder(id), file = dir / kJobStateFile;
-    json s;
-    try {
-        std::ifstream in(file, std::ios::binary);
-        if (!in) {
-            std::error_code ec;
-            if (fs::exists(file, ec) || ec) {
-                // There, but not readable now (permissions, I/O): left for the operator.
-                fate = Fate::Left;
-                why = "cannot read " + std::string(kJobStateFile) + " (" + std::strerror(errno) + "); left in place";
-            } else {
-                why = "no " + std::string(kJobStateFile);
-            }
+    // Read whole first: a file that cannot be opened or read now (permissions, I/O, a folder
+    // in its place) is left for the operator; only text that was read and does not parse is
+    // damaged.
+    std::string text;
+    {
+        const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+        int err = fd < 0 ? errno : 0;
+        if (fd < 0 && err == ENOENT) {
+            why = "no " + std::string(kJobStateFile);
             return nullptr;
         }
-        s = json::parse(in);
+        char buf[65536];
+        for (ssize_t n = 0; fd >= 0 && !err;) {
+            n = ::read(fd, buf, sizeof buf);
+            if (n < 0 && errno != EINTR) err = errno;
+            if (n == 0) break;
+            if (n > 0) text.append(buf, static_cast<std::size_t>(n));
+        }
+        if (fd >= 0) ::close(fd);
+        if (err) {
+            fate = Fate::Left;
+            why = "cannot read " + std::string(kJobStateFile) + " (" + std::strerror(err) + "); left in place";
+            return nullptr;
+        }
+    }
+    json s;
+    try {
+        s = json::parse(text);
     } catch (const json::exception& x) {
         why = std::string(kJobStateFile) + " is damaged (" + x.what() + ")";
         return nullptr;
@@ -610,6 +622,17 @@ void JobStore::run() {
         if (end == State::Cancelled && stop_) {
             e->state = State::Queued;  // stopped by the shutdown: on disk it stays queued, resumed at the next start
             continue;
+        }
+        if (end == State::Failed) {
+            // What the failed shard left (its .part, a record's temporary file) is never
+            // served: removed, so that a job failed by a full disk does not keep it full.
+            std::error_code ec;
+            std::vector<fs::path> partial;
+            for (auto it = fs::directory_iterator(folder(e->id), ec); !ec && it != fs::directory_iterator(); it.increment(ec)) {
+                const std::string n = it->path().filename().string();
+                if ((n.size() > 5 && n.compare(n.size() - 5, 5, ".part") == 0) || n.find(".tmp-") != std::string::npos) partial.push_back(it->path());
+            }
+            for (const fs::path& p : partial) fs::remove_all(p, ec);
         }
         e->state = end;
         e->error = error;

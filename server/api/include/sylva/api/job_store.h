@@ -11,7 +11,8 @@
 //   * a job's frames (max_frames) and estimated work (max_work_s): larger jobs are refused
 //     with 422 job_too_large pointing to `sylva batch` and the Kubernetes Indexed Job;
 //   * a finished job (done, failed or cancelled) and its shards are deleted ttl_s after it
-//     finished.
+//     finished; a job that fails removes what its failed shard left (the .part), so a job
+//     failed by a full disk does not keep it full.
 // An Idempotency-Key makes a retried submission the same job (the same key with another
 // job is refused); keys are forgotten with their job.
 //
@@ -24,7 +25,8 @@
 // are queued again in submission order and resume from their verified shards. A job folder
 // whose state is damaged or missing, whose job does not parse on this build, that was
 // deleted while running, or whose job expired is removed; one whose state exists but cannot
-// be read now is left; other files in the folder are left alone. One store a folder:
+// be opened or read now (permissions, I/O, a folder in its place) is left; other files in
+// the folder are left alone. One store a folder:
 // it holds an flock on .sylva-jobs.lock while open, and a second store on the folder throws.
 #include <atomic>
 #include <chrono>
