@@ -364,3 +364,123 @@ TEST_F(RenderTest, UnoccludedPixelsAreTheTreeDrawnAlone) {
     EXPECT_EQ(checked, 4);
     EXPECT_GE(hidden, 1) << "no tree of the dense stand is hidden by another";
 }
+
+namespace {
+
+// The coverage record's two modes (shaders/include/coverage.glsl, FrameResources::
+// clear_coverage): a bit a tree a pixel while w × h × ⌈trees / 32⌉ × 4 bytes ≤ 64 MiB, else six
+// tree ids a pixel, a fragment that finds all six taken by other trees counted in
+// coverage_overflow. The mode follows the frame's tree count, so a small frame reaches slot
+// mode with many trees: at 320×200, 262 words (8 384 trees) is the most the bit set holds.
+constexpr std::uint32_t kCovW = 320, kCovH = 200;
+constexpr std::size_t kBitModeMaxTrees = (64u << 20) / (std::size_t(kCovW) * kCovH * 4) * 32;
+static_assert(kBitModeMaxTrees == 8384);
+
+constexpr std::size_t kCutElements = 80;
+
+struct Stand {
+    std::uint32_t prototype;  // the plan's tree it is
+    glm::vec3 position;
+};
+
+// The trees of `stands` (ids 1 … stands.size()) drawn in a frame of `total` trees: the others
+// are not posed (no element records: nothing of them is drawn; their crowns, for the ground's
+// occlusion, stand 5 km behind the camera). They only make the frame's tree count.
+render::RenderedImage render_stands(const render::ScenePlan& plan, const std::vector<Stand>& stands, std::size_t total) {
+    auto& e = test::env();
+    const scene::Forest& f = *plan.forest;
+    std::vector<model::TreePlacement> placements(total);
+    std::vector<std::uint32_t> prototype(total, 0), posed;
+    std::vector<model::TreeData> rest(total);
+    for (std::size_t t = 0; t < total; ++t) {
+        const Stand s = t < stands.size() ? stands[t] : Stand{0, glm::vec3(0.0f, 0.0f, -5000.0f)};
+        prototype[t] = s.prototype;
+        placements[t] = f.placements[s.prototype];
+        placements[t].position = s.position;
+        rest[t].crown = glm::vec4(s.position + glm::vec3(0.0f, 8.0f, 0.0f), 4.0f);
+        rest[t].base = glm::vec4(s.position, 0.3f);
+        if (t < stands.size()) posed.push_back(std::uint32_t(t));
+    }
+    // Each tree cut to its first elements (parents come before children: a tree still) and
+    // their leaf clouds: thirteen whole beeches cost 1.1 s to draw, these a tenth of it.
+    std::vector<model::Tree> trees(f.trees.begin(), f.trees.end());
+    for (auto& tree : trees) {
+        tree.instances.resize(std::min<std::size_t>(tree.instances.size(), kCutElements));
+        std::erase_if(tree.foliage, [](const model::FoliageInstance& c) { return c.instance >= kCutElements; });
+    }
+    model::PoseInput in{trees, placements, f.rest, {}, plan.spec.time};
+    in.prototype = prototype;
+    in.partial = true;
+    in.posed = posed;
+    in.rest_trees = rest;
+    model::FrameInstances fi;
+    fi.pose(e.elements, in);
+    EXPECT_EQ(fi.trees(), total);
+    EXPECT_EQ(fi.posed_trees(), stands.size());
+    // What is drawn is all the record sees: no shadows (their pass records nothing), no
+    // tessellation (the plain meshes cover what the tessellated ones do, at less cost).
+    render::FrameParams params = plan.params;
+    params.shadows.enabled = false;
+    params.tessellate = false;
+    fi.cull(e.elements, render::lod_view(params));
+    render::FrameStats stats;
+    auto img = e.renderer->render(fi, params, stats);
+    EXPECT_EQ(img.coverage.size(), total + 1);
+    return img;
+}
+
+}  // namespace
+
+TEST_F(RenderTest, CoverageSlotsAgreeWithTheBitSetAndCountTheSeventhTreeAsOverflow) {
+    auto& e = test::env();
+    // Two grown trees, no wind; the camera at 320×200 looks at where the stands are put.
+    const auto spec = scene::parse_scene(R"({"seed": 3, "forest": {"trees": 2, "species": [{"name": "beech", "height": [9, 10]}]},
+        "wind": {"strength": 0}, "image": {"width": 320, "height": 200}, "camera": {"position": [0, 3, -7], "target": [0, 3, 0]},
+        "quality": {"preset": "ground_truth"}, "output": {"format": "tar"}})");
+    const auto plan = render::plan_scene(render::profile_of(*e.renderer), e.elements, e.species, spec);
+    ASSERT_EQ(plan.params.width, kCovW);
+    ASSERT_EQ(plan.params.height, kCovH);
+    ASSERT_TRUE(plan.params.ground_truth);
+    ASSERT_EQ(plan.forest->trees.size(), 2u);
+    ASSERT_TRUE(plan.forest->prototype.empty() || plan.forest->prototype == std::vector<std::uint32_t>({0, 1}));
+    // Seven copies of tree 0 in one place on the left (ids 1–7: every pixel one of them is
+    // drawn on, all seven are) and six of tree 1 on the right (ids 8–13: six a pixel, exactly
+    // the slots), apart on the screen.
+    std::vector<Stand> stands;
+    for (int k = 0; k < 7; ++k) stands.push_back({0, glm::vec3(-2.0f, 0.0f, 0.0f)});
+    for (int k = 0; k < 6; ++k) stands.push_back({1, glm::vec3(2.0f, 0.0f, 0.0f)});
+    const auto bits = render_stands(plan, stands, stands.size());
+    const auto bits_full = render_stands(plan, stands, kBitModeMaxTrees);
+    const auto slots = render_stands(plan, stands, kBitModeMaxTrees + 1);
+    test::write_artifact("coverage_slots", test::to_rgba8(slots));
+    const std::uint64_t a = bits.coverage[1], b = bits.coverage[8];
+    std::cout << "coverage: tree 0 ×7 on " << a << " px, tree 1 ×6 on " << b << " px; slot mode lost "
+              << slots.coverage_overflow << " fragments\n";
+    ASSERT_GT(a, 500u);
+    ASSERT_GT(b, 500u);
+    for (std::size_t t = 1; t <= 13; ++t) {
+        // The bit set: every copy on the same pixels, and the same at the bit set's limit.
+        EXPECT_EQ(bits.coverage[t], t <= 7 ? a : b) << "tree " << t;
+        EXPECT_EQ(bits_full.coverage[t], bits.coverage[t]) << "tree " << t << " with " << kBitModeMaxTrees << " trees in the frame";
+    }
+    EXPECT_EQ(bits.coverage_overflow, 0u);
+    EXPECT_EQ(bits_full.coverage_overflow, 0u);
+    for (std::size_t t = 14; t <= kBitModeMaxTrees; ++t) ASSERT_EQ(bits_full.coverage[t], 0u) << "a tree not drawn counted: " << t;
+    // Slots: six trees a pixel are counted exactly; of seven, one a pixel goes uncounted and
+    // each of its fragments there is counted as overflow instead.
+    std::uint64_t left = 0;
+    for (std::size_t t = 1; t <= 13; ++t) {
+        if (t <= 7) {
+            EXPECT_LE(slots.coverage[t], a) << "tree " << t;
+            left += slots.coverage[t];
+        } else {
+            EXPECT_EQ(slots.coverage[t], b) << "tree " << t << ": six trees a pixel fit the slots";
+        }
+    }
+    EXPECT_EQ(left, 6 * a) << "seven trees on " << a << " pixels: six counted at each";
+    // The overflow counts fragments, not pixels: measured 6 398 for the 2 080 pixels lost (a
+    // pixel of a tree is drawn by about three of its fragments), so the metadata's
+    // coverage_overflow_pixels bounds the uncounted pixels from above.
+    EXPECT_GE(slots.coverage_overflow, a) << "each pixel of the seven has a fragment that found the slots full";
+    for (std::size_t t = 14; t <= kBitModeMaxTrees + 1; ++t) ASSERT_EQ(slots.coverage[t], 0u) << "a tree not drawn counted: " << t;
+}
