@@ -8,6 +8,10 @@ of two cameras × two frames must be
 - every member decodes: PNG (colour, masks) with Pillow at the frame's size, EXR with
   OpenImageIO's Python module with the channels asked for, JSON with json; the EXR's id
   channel equals the id mask; the metadata names the view;
+- COCO: images[0].file_name is the view's colour member (KEY.png); every annotation's mask,
+  its uncompressed RLE decoded here column-major (COCO's order, the first run of zeros), is
+  exactly the pixels of its tree in the id channel, with its area, bbox and species; every
+  tree seen in the id channel has one;
 - the same bytes when rendered again.
 
 Usage: check_bundle.py SYLVA OUT_DIR"""
@@ -22,6 +26,16 @@ import tarfile
 from PIL import Image
 import OpenImageIO as oiio
 import numpy as np
+
+
+def coco_mask(rle):
+    """COCO's uncompressed RLE: run lengths down the columns (column-major), the first a run of zeros."""
+    h, w = rle["size"]
+    counts = np.asarray(rle["counts"], dtype=np.int64)
+    if counts.sum() != h * w or (counts < 0).any():
+        return None
+    return np.repeat(np.arange(len(counts)) % 2, counts).astype(bool).reshape(w, h).T
+
 
 sylva, out = sys.argv[1], sys.argv[2]
 os.makedirs(out, exist_ok=True)
@@ -92,6 +106,24 @@ with tarfile.open(tar_path) as tar:
         mask = np.array(Image.open(io.BytesIO(data["id.png"]))).astype(np.uint32)
         check(np.array_equal(ids, mask), "%s.exr id equals %s.id.png" % (key, key))
         check(ids.max() >= 1, "%s shows trees" % key)
+        file_name = coco["images"][0]["file_name"]
+        check(file_name == key + ".png" and file_name in names and coco["images"][0]["width"] == 160 and coco["images"][0]["height"] == 100,
+              "%s.coco.json: images[0].file_name %s is the view's colour member" % (key, file_name))
+        seen = sorted(int(i) for i in np.unique(ids[ids > 0]))
+        annotated = sorted(a["tree_id"] for a in coco["annotations"])
+        check(annotated == seen, "%s.coco.json annotates the trees of the id channel %s (%s)" % (key, seen, annotated))
+        species = {t["id"]: t["species_index"] for t in meta["trees"]}
+        for a in coco["annotations"]:
+            m = coco_mask(a["segmentation"])
+            truth = ids == a["tree_id"]
+            ok = m is not None and a["segmentation"]["size"] == [100, 160] and np.array_equal(m, truth)
+            ys, xs = np.nonzero(truth)
+            box = [int(xs.min()), int(ys.min()), int(xs.max() - xs.min() + 1), int(ys.max() - ys.min() + 1)] if len(xs) else None
+            wrong = "" if ok else " (decoded: %s pixels, %d of them the tree's of %d)" % (
+                "no mask" if m is None else int(m.sum()), 0 if m is None else int((m & truth).sum()), int(truth.sum()))
+            check(ok and a["area"] == int(truth.sum()) and a["bbox"] == box and a["category_id"] == species[a["tree_id"]],
+                  "%s.coco.json tree %d: the column-major RLE is its id pixels, area %d, bbox %s, category %d%s"
+                  % (key, a["tree_id"], a["area"], a["bbox"], a["category_id"], wrong))
 
 subprocess.run([sylva, "render", scene_path, "-o", tar_path], check=True, stdout=subprocess.DEVNULL)
 with open(tar_path, "rb") as f:

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -233,7 +234,11 @@ json view_metadata(const ViewContext& v, const std::vector<TreeInView>& in_view)
 
 json coco_annotations(const ViewContext& v, const DerivedChannels& ch, const std::vector<TreeInView>& in_view) {
     const std::uint32_t w = v.camera.width, h = v.camera.height;
-    json images = json::array({{{"id", 1}, {"width", w}, {"height", h}, {"file_name", "colour.png"}}});
+    // The view's colour member as the bundle names it (image::bundle_view): KEY.png, KEY the
+    // six-digit frame · views + view. A batch shard prefixes it with the frame's key.
+    char file_name[32];
+    std::snprintf(file_name, sizeof file_name, "%06u.png", v.frame * static_cast<std::uint32_t>(v.spec->cameras.size()) + v.view);
+    json images = json::array({{{"id", 1}, {"width", w}, {"height", h}, {"file_name", file_name}}});
     json categories = json::array();
     for (std::size_t s = 0; s < v.species->species().size(); ++s)
         categories.push_back({{"id", s + 1}, {"name", v.species->species()[s].name}, {"supercategory", "tree"}});

@@ -135,14 +135,32 @@ private:
     std::uint64_t size_ = 0;
 };
 
-// Frame k's bundle as shard members (every name prefixed with the frame's key), and what
-// its record says of it.
+// A view's COCO annotations with its images' file_name renamed as the shard renames the
+// members (prefix + name), so that the name is the colour member of the shard. Written as
+// image::bundle_view writes JSON (dump(1)).
+std::string coco_renamed(const unsigned char* data, std::size_t size, const std::string& prefix, const std::string& member) {
+    json coco = json::parse(data, data + size, nullptr, false);
+    if (coco.is_discarded() || !coco.contains("images") || !coco["images"].is_array())
+        throw std::runtime_error("the bundle's " + member + " is not COCO JSON");
+    for (auto& im : coco["images"])
+        if (im.contains("file_name") && im["file_name"].is_string()) im["file_name"] = prefix + im["file_name"].get<std::string>();
+    return coco.dump(1);
+}
+
+// Frame k's bundle as shard members (every name prefixed with the frame's key, and the COCO
+// file_name with it), and what its record says of it.
 json append_frame(const Job& job, std::uint64_t frame, const std::vector<unsigned char>& bundle, ShardWriter& w) {
     std::vector<unsigned char> out;
     std::set<std::string> keys;
+    const std::string prefix = frame_key(frame) + "_";
     for (const TarMember& m : tar_members(bundle)) {
-        const std::string name = frame_key(frame) + "_" + m.name;
-        image::append_tar_member(out, name, bundle.data() + m.offset, m.size);
+        const std::string name = prefix + m.name;
+        if (m.name.ends_with(".coco.json")) {
+            const std::string coco = coco_renamed(bundle.data() + m.offset, m.size, prefix, m.name);
+            image::append_tar_member(out, name, reinterpret_cast<const unsigned char*>(coco.data()), coco.size());
+        } else {
+            image::append_tar_member(out, name, bundle.data() + m.offset, m.size);
+        }
         keys.insert(name.substr(0, name.find('.')));
     }
     const std::uint64_t offset = w.size();
