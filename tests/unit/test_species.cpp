@@ -8,6 +8,8 @@
 #include <map>
 #include <vector>
 
+#include "sylva/model/frame_instances.h"
+#include "sylva/model/growth.h"
 #include "sylva/model/leaf_cloud.h"
 #include "sylva/model/tree_measure.h"
 #include "sylva/scene/forest_builder.h"
@@ -25,6 +27,11 @@ constexpr int kSeeds = 20;
 // and the median always does. Growth is random: a few trees of a stand fall outside a
 // published range, as real ones do; the median of a species that misses its range does not.
 constexpr int kMinWithin = 14;
+// Form distinctness (SpeciesDifferInFormMoreThanSeeds): the first 10 surveyed trees of each
+// species grown again; a pair must differ in some form feature by more than kFormApart × the
+// larger of the two species' seed standard deviations.
+constexpr int kFormSeeds = 10;
+constexpr double kFormApart = 2.0;
 
 float cloud_radius() {
     static const float r = model::LeafCloud::load(sylva::test::assets_dir() / "foliage" / "leafcloud.gltf").radius;
@@ -142,15 +149,17 @@ TEST(Species, ConicalAndBroadProfilesAreTold) {
     EXPECT_FALSE(model::profile_is_conical(column));
 }
 
-// The statistic: a tree's features are its form (crown width, crown base and trunk diameter
-// over height, the profile over its widest band) and its species' look (bark and leaf
-// colour, linear RGB, and which leaf texture and bark exemplar it wears, one-hot). A
+// Form and look together: a tree's features are its form (crown width, crown base and trunk
+// diameter over height, the profile over its widest band) and its species' look (bark and
+// leaf colour, linear RGB, and which leaf texture and bark exemplar it wears, one-hot). A
 // species' spread is the RMS distance of its 20 trees from their mean; two species differ by
 // the distance between their means. Every pair must differ by more than the larger spread.
-// Form alone is printed too: species grown from similar rules (aspen and birch) share it.
-TEST(Species, SpeciesDifferMoreThanSeeds) {
-    std::map<std::string, std::vector<double>> mean, form_mean;
-    std::map<std::string, double> spread, form_spread;
+// The look is a constant of each species (no spread over seeds): this passes for two species
+// that grow identical trees in different colours (measured: birch's rules replaced by aspen's,
+// its look kept, closest pair 1.30). That form differs is SpeciesDifferInFormMoreThanSeeds.
+TEST(Species, SpeciesDifferInFormAndLookMoreThanSeeds) {
+    std::map<std::string, std::vector<double>> mean;
+    std::map<std::string, double> spread;
     std::vector<std::string> leaves, barks;
     for (const auto& s : default_species().species()) {
         if (std::find(leaves.begin(), leaves.end(), s.leaf) == leaves.end()) leaves.push_back(s.leaf);
@@ -158,10 +167,9 @@ TEST(Species, SpeciesDifferMoreThanSeeds) {
     }
     for (const auto& [name, trees] : surveys()) {
         const auto& r = rules(name);
-        std::vector<std::vector<double>> f, g;
+        std::vector<std::vector<double>> f;
         for (const auto& t : trees) {
-            g.push_back(features(t.dimensions));
-            auto x = g.back();
+            auto x = features(t.dimensions);
             for (int c = 0; c < 3; ++c) x.push_back(r.bark_colour[c]);
             for (int c = 0; c < 3; ++c) x.push_back(2.0 * r.leaf_colour[c]);
             for (const auto& l : leaves) x.push_back(l == r.leaf ? 0.5 : 0.0);
@@ -177,16 +185,7 @@ TEST(Species, SpeciesDifferMoreThanSeeds) {
             sd = std::sqrt(s2 / static_cast<double>(v.size()));
         };
         stats(f, mean[name], spread[name]);
-        stats(g, form_mean[name], form_spread[name]);
     }
-    int form_apart = 0, pairs = 0;
-    for (const auto& [a, ma] : form_mean)
-        for (const auto& [b, mb] : form_mean)
-            if (a < b) {
-                ++pairs;
-                form_apart += distance(ma, mb) > std::max(form_spread[a], form_spread[b]);
-            }
-    std::printf("by form alone %d of %d pairs of species differ more than their seeds\n", form_apart, pairs);
     double worst = 1e9;
     std::string worst_pair;
     for (const auto& [a, ma] : mean)
@@ -211,4 +210,125 @@ TEST(Species, SurveysAreDeterministic) {
             EXPECT_EQ(a[k].dimensions.profile_m, b[k].dimensions.profile_m);
         }
     }
+}
+
+namespace {
+
+// Form alone, free of size and of look (no colour, no texture): per tree its crown width,
+// crown base and dbh over height, its profile over its widest band, and its branching as
+// grown (model::compute_stats and the element records: the share of each element type,
+// log elements, leaf clouds an element, deepest element, highest branch order, mean depth of
+// each element type, mean order) and as posed at rest (the mean inclination of first- and
+// higher-order elements, the share pointing down, the mean leaf-cloud size over the height).
+struct FormFeatures {
+    std::vector<std::string> names;
+    std::vector<double> values;
+    void add(const std::string& name, double v) { names.push_back(name), values.push_back(v); }
+};
+
+FormFeatures form_features(const model::RuleSet& r, int species, const scene::SurveyedTree& surveyed) {
+    FormFeatures f;
+    const auto& d = surveyed.dimensions;
+    const auto dims = features(d);
+    f.add("crown width / height", dims[0]);
+    f.add("crown base / height", dims[1]);
+    f.add("dbh / height", dims[2]);
+    for (int b = 0; b < model::kProfileBands; ++b) f.add("profile band " + std::to_string(b), dims[3 + std::size_t(b)]);
+    const auto& elements = default_elements();
+    const model::Tree tree = model::grow_tree(elements, r, species, surveyed.seed);
+    EXPECT_EQ(tree.topology_hash, surveyed.topology_hash) << r.name << ": the surveyed tree grown again";
+    const model::TreeStats st = model::compute_stats(elements, tree);
+    const double n = st.total_elements;
+    std::vector<double> depth(st.elements_per_type.size(), 0.0);
+    double order = 0.0;
+    for (const auto& inst : tree.instances) depth[inst.element] += inst.depth, order += inst.order;
+    for (std::size_t e = 0; e < st.elements_per_type.size(); ++e) {
+        const int c = st.elements_per_type[e];
+        f.add("share of " + elements[e].name, double(c) / n);
+        f.add("mean depth of " + elements[e].name, c ? depth[e] / c : 0.0);
+    }
+    f.add("log elements", std::log(n));
+    f.add("leaf clouds an element", double(st.foliage_clusters) / n);
+    f.add("deepest element", st.max_depth);
+    f.add("highest branch order", st.max_order);
+    f.add("mean branch order", order / n);
+    const model::RestPose rest = model::make_rest_pose(elements, r, tree);
+    model::TreePlacement pl;
+    model::size_tree(pl, tree);
+    model::PoseInput in{{&tree, 1}, {&pl, 1}, {&rest, 1}, {}, 0.0f};
+    in.threads = 1;
+    model::FrameInstances fi;
+    fi.pose(elements, in);
+    double up[3] = {}, count[3] = {}, down = 0.0;
+    for (std::size_t q = 0; q < tree.instances.size(); ++q) {
+        const auto& rec = fi.instances()[fi.record_of(0, q)];
+        const double y = glm::normalize(glm::vec3(rec.rows[0].y, rec.rows[1].y, rec.rows[2].y)).y;
+        const std::size_t o = std::min<std::size_t>(2, tree.instances[q].order);
+        up[o] += y, count[o] += 1.0;
+        down += y < 0.0;
+    }
+    f.add("inclination of order 1", count[1] ? up[1] / count[1] : 0.0);
+    f.add("inclination of order 2+", count[2] ? up[2] / count[2] : 0.0);
+    f.add("share pointing down", down / n);
+    double size = 0.0;
+    for (const auto& c : tree.foliage) size += c.size;
+    f.add("leaf cloud size / height", tree.foliage.empty() ? 0.0 : size / double(tree.foliage.size()) / tree.height_units);
+    return f;
+}
+
+}  // namespace
+
+// Every pair of species differs in some form feature (form_features: no colour, no texture)
+// by more than kFormApart × the larger of the two species' seed standard deviations in it.
+// Measured: closest aspen / birch, 2.48 × in the inclination of first-order branches (their
+// rules differ mostly in droop), then hornbeam / lime 2.5 × (profile band 7), beech / lime
+// 3.0 × (crown base over height); against 2.0, a margin of 1.24. With birch's rules replaced
+// by aspen's (name, reference and look kept) aspen / birch is 0.00 × apart and this fails,
+// while SpeciesDifferInFormAndLookMoreThanSeeds passes on the look alone.
+TEST(Species, SpeciesDifferInFormMoreThanSeeds) {
+    const auto& lib = default_species();
+    std::vector<std::string> names;
+    std::map<std::string, std::vector<double>> mean, sd;
+    for (std::size_t i = 0; i < lib.species().size(); ++i) {
+        const auto& r = lib.species()[i];
+        const auto& trees = surveys().at(r.name);
+        std::vector<std::vector<double>> v;
+        for (int k = 0; k < kFormSeeds; ++k) {
+            auto f = form_features(r, int(i), trees[std::size_t(k)]);
+            if (names.empty()) names = f.names;
+            v.push_back(f.values);
+        }
+        auto& m = mean[r.name];
+        auto& s = sd[r.name];
+        m.assign(names.size(), 0.0);
+        s.assign(names.size(), 0.0);
+        for (const auto& x : v)
+            for (std::size_t q = 0; q < m.size(); ++q) m[q] += x[q] / kFormSeeds;
+        for (const auto& x : v)
+            for (std::size_t q = 0; q < m.size(); ++q) s[q] += (x[q] - m[q]) * (x[q] - m[q]) / (kFormSeeds - 1);
+        for (auto& x : s) x = std::sqrt(x);
+    }
+    double worst = 1e9;
+    std::string worst_pair;
+    for (const auto& [a, ma] : mean)
+        for (const auto& [b, mb] : mean) {
+            if (!(a < b)) continue;
+            double best = 0.0;
+            std::size_t by = 0;
+            for (std::size_t q = 0; q < names.size(); ++q) {
+                // A feature neither species varies in over seeds (the element count of species
+                // that always grow to their max_elements) is a constant of the rules, as a
+                // colour is: it says nothing of form over seeds, and is not counted.
+                const double spread = std::max(sd[a][q], sd[b][q]);
+                if (spread <= 1e-9 * (1.0 + std::abs(ma[q]))) continue;
+                const double ratio = std::abs(ma[q] - mb[q]) / spread;
+                if (ratio > best) best = ratio, by = q;
+            }
+            std::printf("%-9s %-9s apart by %5.1f × the larger seed spread in %s\n", a.c_str(), b.c_str(), std::min(best, 99.9),
+                        names[by].c_str());
+            if (best < worst) worst = best, worst_pair = a + " / " + b + " (" + names[by] + ")";
+            EXPECT_GT(best, kFormApart) << a << " and " << b << " grow alike: no form feature apart by more than " << kFormApart
+                                        << " × their seed spread (best " << names[by] << ", " << best << ")";
+        }
+    std::printf("closest pair by form: %s, %.2f × the larger seed spread\n", worst_pair.c_str(), worst);
 }
