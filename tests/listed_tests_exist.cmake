@@ -1,4 +1,5 @@
 # cmake -DBINARY=<gtest binary> -DLIST=<file: one Suite.Name a line, # comments> -P listed_tests_exist.cmake
+cmake_policy(SET CMP0057 NEW)
 # Fails unless every test named in LIST is a test of BINARY (--gtest_list_tests).
 execute_process(COMMAND ${BINARY} --gtest_list_tests OUTPUT_VARIABLE listing RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)

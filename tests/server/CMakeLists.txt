@@ -16,6 +16,8 @@ if(SYLVA_THREADED_SERVER_TESTS_ONLY)
   gtest_discover_tests(sylva_server_tests TEST_FILTER ${threaded_filter} PROPERTIES LABELS server DISCOVERY_TIMEOUT 60)
 else()
   gtest_discover_tests(sylva_server_tests PROPERTIES LABELS server DISCOVERY_TIMEOUT 60)
+  # After the discovered tests: the wall-time tests run alone (serial_tests.cmake says which).
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/serial_tests.cmake)
 endif()
 add_test(NAME server_threaded_tests_exist
   COMMAND ${CMAKE_COMMAND} -DBINARY=$<TARGET_FILE:sylva_server_tests> -DLIST=${CMAKE_CURRENT_SOURCE_DIR}/threaded-tests.txt

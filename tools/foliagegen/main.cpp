@@ -85,6 +85,14 @@ bool write_leaf(const std::string& file) {
 
 // The cloud: leaves on a shell-heavy ellipsoid of radius 1 (0.85 high), each leaf facing
 // mostly outward with a random twist, so the cluster reads as a crown part from any side.
+// Three draws in z, y, x order. The draws are sequenced (arguments of one call are not: GCC
+// evaluated them last to first, clang first to last, and the committed cloud is GCC's), so
+// every compiler writes the same cloud.
+glm::vec3 draw_vec3(sylva::model::Pcg32& rng, float lo, float hi) {
+    const float z = rng.uniform(lo, hi), y = rng.uniform(lo, hi), x = rng.uniform(lo, hi);
+    return {x, y, z};
+}
+
 bool write_cloud(const std::string& dir) {
     sylva::model::Pcg32 rng(11, 0x636c6f75);  // "clou"
     std::vector<glm::vec3> pos, nrm;
@@ -93,15 +101,15 @@ bool write_cloud(const std::string& dir) {
     for (int l = 0; l < kLeaves; ++l) {
         glm::vec3 d;
         do {
-            d = glm::vec3(rng.uniform(-1.0f, 1.0f), rng.uniform(-1.0f, 1.0f), rng.uniform(-1.0f, 1.0f));
+            d = draw_vec3(rng, -1.0f, 1.0f);
         } while (glm::dot(d, d) > 1.0f || glm::dot(d, d) < 1e-4f);
         d = glm::normalize(d);
         const float r = 1.0f - kLeafLength * 0.6f - 0.55f * std::pow(rng.uniform01(), 2.0f);
         const glm::vec3 centre = d * r * glm::vec3(1.0f, 0.85f, 1.0f);
         // Leaf normal: outward, tilted up a little (leaves face the sky), plus noise.
-        glm::vec3 n = glm::normalize(d + glm::vec3(0.0f, 0.5f, 0.0f) +
-                                     0.5f * glm::vec3(rng.uniform(-1.0f, 1.0f), rng.uniform(-1.0f, 1.0f), rng.uniform(-1.0f, 1.0f)));
-        glm::vec3 along = glm::cross(n, glm::vec3(rng.uniform(-1.0f, 1.0f), 1.0f, rng.uniform(-1.0f, 1.0f)));
+        glm::vec3 n = glm::normalize(d + glm::vec3(0.0f, 0.5f, 0.0f) + 0.5f * draw_vec3(rng, -1.0f, 1.0f));
+        const float along_z = rng.uniform(-1.0f, 1.0f), along_x = rng.uniform(-1.0f, 1.0f);  // z first: see draw_vec3
+        glm::vec3 along = glm::cross(n, glm::vec3(along_x, 1.0f, along_z));
         if (glm::length(along) < 1e-3f) along = glm::cross(n, glm::vec3(1, 0, 0));
         along = glm::normalize(along);
         const float twist = rng.uniform(-1.2f, 1.2f);

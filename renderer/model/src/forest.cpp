@@ -57,7 +57,10 @@ std::vector<TreePlacement> plant_forest(const ForestSpec& spec) {
     for (std::uint64_t attempt = 0; attempt < max_attempts && points.size() < spec.trees; ++attempt) {
         const float kind = rng.uniform01();
         const bool suppressed = kind < spec.suppressed;
-        glm::vec2 p(rng.uniform(-0.5f, 0.5f) * spec.width_m, rng.uniform(-0.5f, 0.5f) * spec.depth_m);
+        // Depth first, then width: two draws in one call's arguments are unsequenced (GCC
+        // drew them last to first, clang first to last); sequenced, every compiler plants alike.
+        const float across = rng.uniform(-0.5f, 0.5f), along = rng.uniform(-0.5f, 0.5f);
+        glm::vec2 p(along * spec.width_m, across * spec.depth_m);
         if (points.size() >= anywhere && misses < 100) {
             // Reuse the two uniform draws as an angle and a distance about a standing tree.
             const glm::vec2 parent = points[static_cast<std::size_t>(rng.next_u32() % points.size())];

@@ -120,8 +120,12 @@ WangTileSet synthesize_wang_tiles(const Image& ex, const WangParams& p) {
     // T × 4b, vertical ones 4b × T, from distinct places of the exemplar.
     std::vector<Image> hstrip, vstrip;
     for (int c = 0; c < C; ++c) {
-        hstrip.push_back(crop(ex, int(rng.below(std::uint32_t(ex.width))), int(rng.below(std::uint32_t(ex.height))), T, 4 * b));
-        vstrip.push_back(crop(ex, int(rng.below(std::uint32_t(ex.width))), int(rng.below(std::uint32_t(ex.height))), 4 * b, T));
+        // y before x: the draws sequenced (a call's arguments are not: GCC drew them last to
+        // first, clang first to last), so every compiler synthesizes the same tiles.
+        const int hy = int(rng.below(std::uint32_t(ex.height))), hx = int(rng.below(std::uint32_t(ex.width)));
+        hstrip.push_back(crop(ex, hx, hy, T, 4 * b));
+        const int vy = int(rng.below(std::uint32_t(ex.height))), vx = int(rng.below(std::uint32_t(ex.width)));
+        vstrip.push_back(crop(ex, vx, vy, 4 * b, T));
     }
     const int types = model::kPolygonTypeCount;
     set.tiles.resize(std::size_t(types) * std::size_t(C * C * C * C) * std::size_t(p.variants));
