@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -452,4 +453,87 @@ TEST(Http, TarBundleByFormatOrByAcceptAndBadFieldsNamed) {
         EXPECT_EQ(r->status, 422) << body << ": " << r->body;
         EXPECT_EQ(nlohmann::json::parse(r->body)["error"]["field"], field) << body;
     }
+}
+
+namespace {
+
+// This process's resident memory (the test server runs in it), MiB.
+double resident_mib() {
+    std::ifstream in("/proc/self/status");
+    for (std::string line; std::getline(in, line);)
+        if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;  // kB
+    return -1;
+}
+
+}  // namespace
+
+// The largest forest a request may hold (100 000 trees) over HTTP, at 64×48: the estimate
+// answers what admission will decide, the render decides the same (accepted here: the
+// frame is a PNG of the size whose EXR's id channel shows trees; refused, it would be 422
+// over_budget naming the estimate's field), and the process holds at most 512 MiB more
+// afterwards. One species and a camera near the forest's corner with a 200 m far plane keep
+// it cheap: the 8 representatives grow once, and only the trees in reach are drawn.
+TEST(Http, AHundredThousandTreesAreEstimatedAdmittedAndRenderedInBoundedMemory) {
+    auto c = test::shared_server().client();
+    const std::string scene = R"({"forest": {"trees": 100000, "species": [{"name": "oak"}]},
+        "camera": {"position": [-1290, 30, -1290], "target": [-1200, 0, -1200], "far": 200},
+        "image": {"width": 64, "height": 48}})";
+    const double rss_before = resident_mib();
+    ASSERT_GT(rss_before, 0) << "no VmRSS in /proc/self/status";
+    auto est = c.Post("/v1/estimate", scene, "application/json");
+    ASSERT_TRUE(est);
+    ASSERT_EQ(est->status, 200) << est->body;
+    const auto e = nlohmann::json::parse(est->body);
+    EXPECT_EQ(e["kind"], "scene");
+    EXPECT_EQ(e["frames"], 1);
+    EXPECT_FALSE(e["device"].get<std::string>().empty());
+    EXPECT_GT(e["triangles"].get<double>(), 0);
+    EXPECT_GE(e["pixels"].get<double>(), 64.0 * 48);
+    EXPECT_GT(e["work_s"].get<double>(), 0);
+    EXPECT_NEAR(e["work_s"].get<double>(), e["geometry_s"].get<double>() + e["fill_s"].get<double>() + e["cpu_s"].get<double>(), 1e-6);
+    EXPECT_GT(e["device_bytes"].get<double>(), 64.0 * 48 * 4);
+    const bool admitted = e["admitted"].get<bool>();
+    if (admitted) {
+        EXPECT_TRUE(e["refusal"].is_null()) << e.dump();
+        EXPECT_LE(e["device_bytes"].get<double>(), e["budget"]["device_bytes"].get<double>());
+        EXPECT_LE(e["work_s"].get<double>(), e["budget"]["work_s"].get<double>());
+    } else {
+        EXPECT_EQ(e["refusal"]["status"], 422) << e.dump();
+        EXPECT_EQ(e["refusal"]["code"], "over_budget") << e.dump();
+    }
+    auto r = test::post_scene(c, scene);
+    ASSERT_TRUE(r);
+    if (!admitted) {
+        // Refused as the estimate said, before anything was posed.
+        ASSERT_EQ(r->status, 422) << r->body;
+        const auto err = nlohmann::json::parse(r->body)["error"];
+        EXPECT_EQ(err["code"], "over_budget");
+        EXPECT_EQ(err["field"], e["refusal"]["field"]);
+    } else {
+        ASSERT_EQ(r->status, 200) << r->body;
+        EXPECT_EQ(r->get_header_value("Content-Type"), "image/png");
+        const auto img = decode(r->body, "frame.png");
+        EXPECT_EQ(img.width, 64);
+        EXPECT_EQ(img.height, 48);
+        // Which pixels are trees: the same scene as EXR, its id channel (the forest and the
+        // bakes from the first request: a cache hit).
+        auto exr = test::post_scene(c, scene, {{"Accept", "image/x-exr"}});
+        ASSERT_TRUE(exr);
+        ASSERT_EQ(exr->status, 200) << exr->body;
+        const auto ids = decode(exr->body, "frame.exr");
+        ASSERT_EQ(ids.width, 64);
+        const int id = int(std::find(ids.names.begin(), ids.names.end(), "id") - ids.names.begin());
+        ASSERT_LT(id, ids.channels) << "no id channel in the EXR";
+        std::size_t tree_px = 0;
+        for (std::size_t p = 0; p < std::size_t(ids.width) * std::size_t(ids.height); ++p)
+            tree_px += ids.pixels[std::size_t(ids.channels) * p + std::size_t(id)] != 0.0f;
+        EXPECT_GT(tree_px, std::size_t(64 * 48 / 10)) << "trees cover under a tenth of the frame";
+        // The PNG is not one flat colour either.
+        std::set<float> reds;
+        for (std::size_t i = 0; i < img.pixels.size(); i += std::size_t(img.channels)) reds.insert(img.pixels[i]);
+        EXPECT_GT(reds.size(), 8u);
+    }
+    const double rss_after = resident_mib();
+    std::printf("100 000 trees: VmRSS %.0f MiB before, %.0f MiB after\n", rss_before, rss_after);
+    EXPECT_LT(rss_after - rss_before, 512.0) << "VmRSS " << rss_before << " MiB before, " << rss_after << " MiB after";
 }

@@ -3,8 +3,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -54,6 +56,33 @@ http::ServerConfig jobs_config() {
     return c;
 }
 
+// The xxh128 (XXH3, 128 bits, canonical hex) of each blob by another implementation than
+// the server's: Python's xxhash module (Debian's python3-xxhash), one process for all.
+std::vector<std::string> independent_xxh128(const std::vector<std::string>& blobs) {
+    namespace fs = std::filesystem;
+    const fs::path dir = fs::temp_directory_path() / ("sylva-xxh-" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    std::string cmd = "/usr/bin/python3 -c 'import sys, xxhash\nfor f in sys.argv[1:]: print(xxhash.xxh3_128_hexdigest(open(f, \"rb\").read()))'";
+    for (std::size_t i = 0; i < blobs.size(); ++i) {
+        const fs::path f = dir / std::to_string(i);
+        std::ofstream(f, std::ios::binary) << blobs[i];
+        cmd += " " + f.string();
+    }
+    cmd += " 2>&1";
+    std::string out;
+    if (FILE* p = ::popen(cmd.c_str(), "r")) {
+        char buf[256];
+        while (std::fgets(buf, sizeof buf, p)) out += buf;
+        ::pclose(p);
+    }
+    fs::remove_all(dir);
+    std::vector<std::string> sums;
+    std::istringstream in(out);
+    for (std::string l; std::getline(in, l);) sums.push_back(l);
+    EXPECT_EQ(sums.size(), blobs.size()) << "python3 with xxhash (Debian: python3-xxhash) answered: " << out;
+    return sums;
+}
+
 }  // namespace
 
 TEST(HttpJobs, SubmitPollDownloadTheShardsAndTheManifest) {
@@ -67,11 +96,8 @@ TEST(HttpJobs, SubmitPollDownloadTheShardsAndTheManifest) {
     const json first = json::parse(r->body);
     EXPECT_EQ(first["frames"], 5);
     EXPECT_EQ(first["shards"].size(), 3u);
-    // A shard not yet rendered is not served.
-    if (first["shards"][2]["state"] == "pending") {
-        auto early = c.Get((location + "/shards/2").c_str());
-        EXPECT_TRUE(early->status == 409 || early->status == 200) << early->status;
-    }
+    // (A shard not yet done answers 409: JobStoreTest.ADeletedRunningJobIsMarkedOnDiskAndNotResumed
+    // with the runner held, and over HTTP a restored failed job's in JobsOutliveTheServerAndResume.)
     const json st = wait_for(c, location, {"done", "failed"});
     ASSERT_EQ(st["state"], "done") << st.dump();
     EXPECT_EQ(st["frames_done"], 5);
@@ -82,18 +108,22 @@ TEST(HttpJobs, SubmitPollDownloadTheShardsAndTheManifest) {
     const json manifest = json::parse(m->body);
     ASSERT_EQ(manifest["shards"].size(), 3u);
     ASSERT_EQ(manifest["frame_index"].size(), 5u);
+    std::vector<std::string> bodies;
     for (std::size_t s = 0; s < 3; ++s) {
         auto t = c.Get((location + "/shards/" + std::to_string(s)).c_str());
         ASSERT_EQ(t->status, 200);
         EXPECT_EQ(t->get_header_value("Content-Type"), "application/x-tar");
+        bodies.push_back(t->body);
         const std::vector<unsigned char> bytes(t->body.begin(), t->body.end());
         EXPECT_EQ(bytes.size(), manifest["shards"][s]["bytes"].get<std::size_t>());
-        EXPECT_EQ(batch::xxh128_hex(bytes.data(), bytes.size()), manifest["shards"][s]["xxh128"]) << "shard " << s;
         const auto members = batch::tar_members(bytes);
         const std::size_t frames = s < 2 ? 2 : 1;
         EXPECT_EQ(members.size(), frames * 3) << "png, exr and json a frame";
         EXPECT_EQ(members.front().name, "0000000" + std::to_string(2 * s) + "_000000.png");
     }
+    // Each shard is what the manifest says, by an xxh128 that is not the server's own.
+    const auto sums = independent_xxh128(bodies);
+    for (std::size_t s = 0; s < sums.size(); ++s) EXPECT_EQ(sums[s], manifest["shards"][s]["xxh128"]) << "shard " << s;
     EXPECT_EQ(manifest["frame_index"][4]["scene"]["seed"], 5);
     EXPECT_EQ(c.Get((location + "/shards/3").c_str())->status, 404);
     EXPECT_EQ(c.Get("/v1/jobs/jdoesnotexist")->status, 404);
@@ -310,7 +340,8 @@ json read_state(const std::filesystem::path& dir, const std::string& id) {
 // A server stopped with a job done, a job cut after its first shards and a job queued; the
 // next server on the folder takes them back: the done job's bytes are served again, the cut
 // job resumes from its verified shards (kept shards untouched), the queued one runs, keys
-// replay; a broken job folder is removed, an operator's file left; one store a folder.
+// replay; a failed job is taken back with its shards not served (409), one past --job-ttl is
+// removed unread, a broken job folder is removed, an operator's file left; one store a folder.
 TEST(HttpJobs, JobsOutliveTheServerAndResume) {
     namespace fs = std::filesystem;
     http::ServerConfig cfg;
@@ -361,17 +392,45 @@ TEST(HttpJobs, JobsOutliveTheServerAndResume) {
     fs::create_directories(dir / broken);
     std::ofstream(dir / broken / api::kJobStateFile) << "{ not json";
     std::ofstream(dir / "OPERATOR-NOTES.txt") << "kept\n";
+    // A job that failed a minute ago with no shard done, and one that finished long ago
+    // (past --job-ttl): the first is taken back, its shards never served; the second removed
+    // unread.
+    const std::string failed = "j" + std::string(24, '2'), old_job = "j" + std::string(24, '1');
+    const std::int64_t now_ms = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+    const auto finished_job = [&](const std::string& id, std::int64_t finished_ms, const char* state) {
+        fs::create_directories(dir / id);
+        std::ofstream(dir / id / api::kJobStateFile)
+            << json{{"format", "sylva-job-state/1"}, {"id", id}, {"idempotency_key", id}, {"state", state}, {"created_ms", finished_ms - 1000},
+                    {"finished_ms", finished_ms}, {"error", {{"status", 422}, {"code", "invalid_job"}, {"message", "frame 0: no"}, {"field", ""}}},
+                    {"job", json::parse(small_job(4))}}.dump();
+    };
+    finished_job(failed, now_ms - 60000, "failed");
+    finished_job(old_job, 2000, "done");
     {
         test::TestServer server(cfg);
         const auto& r = server.server().jobs().restored();
-        EXPECT_EQ(r.finished, 1u);
+        EXPECT_EQ(r.finished, 2u);
         EXPECT_EQ(r.unfinished, 2u);
+        EXPECT_EQ(r.expired, 1u);
+        EXPECT_FALSE(fs::exists(dir / old_job));
         ASSERT_EQ(r.removed.size(), 1u);
         EXPECT_EQ(r.removed[0].rfind(broken + ": ", 0), 0u) << r.removed[0];
         EXPECT_NE(r.removed[0].find("damaged"), std::string::npos) << r.removed[0];
         EXPECT_FALSE(fs::exists(dir / broken));
         EXPECT_TRUE(fs::exists(dir / "OPERATOR-NOTES.txt"));
         auto c = server.client();
+        // The failed job: its shards, none done, are 409, and so is its manifest.
+        const std::string failed_loc = "/v1/jobs/" + failed;
+        ASSERT_EQ(json::parse(c.Get(failed_loc.c_str())->body)["state"], "failed");
+        for (const char* s : {"/shards/0", "/shards/1"}) {
+            auto pending = c.Get((failed_loc + s).c_str());
+            ASSERT_TRUE(pending);
+            EXPECT_EQ(pending->status, 409) << s << ": " << pending->body;
+            EXPECT_EQ(json::parse(pending->body)["error"]["code"], "shard_not_ready") << pending->body;
+        }
+        auto no_manifest = c.Get((failed_loc + "/manifest").c_str());
+        EXPECT_EQ(no_manifest->status, 409);
+        EXPECT_EQ(json::parse(no_manifest->body)["error"]["code"], "job_not_done") << no_manifest->body;
         // The done job: the same bytes, its expiry still counting.
         const json done = json::parse(c.Get(done_loc.c_str())->body);
         EXPECT_EQ(done["state"], "done");
@@ -400,52 +459,6 @@ TEST(HttpJobs, JobsOutliveTheServerAndResume) {
     fs::remove_all(dir);
 }
 
-// A job deleted while it runs is marked so on disk; if the process stops before the runner
-// lets go, the next start removes it rather than resuming it. A job that finished more than
-// --job-ttl ago is removed at start too.
-TEST(HttpJobs, AJobDeletedWhileRunningIsNotResumed) {
-    namespace fs = std::filesystem;
-    http::ServerConfig cfg;
-    const fs::path dir = own_jobs_folder("deleted", cfg);
-    std::string id;
-    {
-        test::TestServer server(cfg);
-        auto c = server.client();
-        auto r = submit(c, small_job(40, 700), "gone");
-        ASSERT_EQ(r->status, 202) << r->body;
-        const std::string loc = r->get_header_value("Location");
-        id = id_of(loc);
-        ASSERT_EQ(wait_for(c, loc, {"running"})["state"], "running");
-        ASSERT_EQ(c.Delete(loc.c_str())->status, 202);
-        // On disk at once, before the runner lets go of it (unless it has already).
-        std::ifstream in(dir / id / api::kJobStateFile);
-        if (in) {
-            const json st = json::parse(in, nullptr, false);
-            if (!st.is_discarded()) {
-                EXPECT_EQ(st["state"], "deleted");
-            }
-        }
-    }
-    // Had the process died before the folder went, the state says deleted: simulate that.
-    fs::create_directories(dir / id);
-    std::ofstream(dir / id / api::kJobStateFile) << json{{"format", "sylva-job-state/1"}, {"state", "deleted"}}.dump();
-    // And a job that finished long ago (past --job-ttl): removed, its shards not read.
-    const std::string old_job = "j" + std::string(24, '1');
-    fs::create_directories(dir / old_job);
-    std::ofstream(dir / old_job / api::kJobStateFile)
-        << json{{"format", "sylva-job-state/1"}, {"id", old_job}, {"idempotency_key", "old"}, {"state", "done"}, {"created_ms", 1000},
-                {"finished_ms", 2000}, {"error", nullptr}, {"job", json::parse(small_job(2))}}.dump();
-    {
-        test::TestServer server(cfg);
-        const auto& r = server.server().jobs().restored();
-        EXPECT_EQ(r.unfinished, 0u);
-        EXPECT_EQ(r.finished, 0u);
-        EXPECT_EQ(r.expired, 1u);
-        EXPECT_FALSE(fs::exists(dir / old_job));
-        ASSERT_EQ(r.removed.size(), 1u);
-        EXPECT_NE(r.removed[0].find("deleted while running"), std::string::npos) << r.removed[0];
-        EXPECT_EQ(server.server().jobs().size(), 0u);
-        EXPECT_FALSE(fs::exists(dir / id));
-    }
-    fs::remove_all(dir);
-}
+// A job deleted while it runs, marked so on disk and not resumed after a crash, is
+// JobStoreTest.ADeletedRunningJobIsMarkedOnDiskAndNotResumed (tests/unit/test_job_store.cpp):
+// there the runner is held inside the job's frame, so the mark is seen as the store wrote it.

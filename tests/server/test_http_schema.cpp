@@ -4,6 +4,7 @@
 
 #include "server_support.h"
 #include "sylva/api/openapi.h"
+#include "sylva/model/forest.h"
 #include "sylva/scene/json_schema.h"
 
 using namespace sylva;
@@ -26,6 +27,7 @@ TEST(HttpSchema, ServerAndPublishedSchemaAgreeOnACorpus) {
     auto c = test::shared_server().client();
     const auto doc = nlohmann::json::parse(c.Get("/openapi.json")->body);
     const scene::JsonSchema published(api::scene_schema_from_openapi(doc));
+    const std::string over_the_limit = R"({"forest": {"trees": )" + std::to_string(model::kMaxTreesPerForest + 1) + "}}";
     const std::vector<std::string> corpus = {
         R"({})",
         R"({"seed": 5, "forest": {"trees": 3}, "image": {"width": 64, "height": 48}})",
@@ -41,7 +43,7 @@ TEST(HttpSchema, ServerAndPublishedSchemaAgreeOnACorpus) {
         R"({"seed": -3})",
         R"({"seed": "7"})",
         R"({"forest": {"trees": 0}})",
-        R"({"forest": {"trees": 10001}})",
+        over_the_limit,  // one tree over the limit: refused before anything is grown
         R"({"forest": {"spacing": 0}})",
         R"({"forest": {"area": {"width": 10}}})",
         R"({"forest": {"species": []}})",
@@ -66,4 +68,12 @@ TEST(HttpSchema, ServerAndPublishedSchemaAgreeOnACorpus) {
             EXPECT_EQ(r->status, 422) << body;
         }
     }
+    // The forest's limit, by name: the field and the range allowed.
+    auto over = test::post_scene(c, over_the_limit);
+    ASSERT_TRUE(over);
+    ASSERT_EQ(over->status, 422) << over->body;
+    const auto e = nlohmann::json::parse(over->body)["error"];
+    EXPECT_EQ(e["code"], "invalid_scene");
+    EXPECT_EQ(e["field"], "/forest/trees") << over->body;
+    EXPECT_NE(e["message"].get<std::string>().find(std::to_string(model::kMaxTreesPerForest)), std::string::npos) << over->body;
 }
