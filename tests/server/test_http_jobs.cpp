@@ -182,6 +182,13 @@ TEST(HttpJobs, FinishedJobsExpireWithTheirShards) {
     http::ServerConfig cfg = jobs_config();
     cfg.job_ttl_s = 2;
     cfg.jobs_dir = (std::filesystem::temp_directory_path() / ("sylva-jobs-expiry-" + std::to_string(::getpid()))).string();
+    struct RemovedAtEnd {  // after the server (declared before it): the test's own folder
+        std::filesystem::path dir;
+        ~RemovedAtEnd() {
+            std::error_code ec;
+            std::filesystem::remove_all(dir, ec);
+        }
+    } removed_at_end{cfg.jobs_dir};
     test::TestServer server(cfg);
     auto c = server.client();
     auto r = submit(c, small_job(2), "expiring");
