@@ -26,8 +26,7 @@ target_link_libraries(sylva_unit_tests PRIVATE sylva::model sylva::scene sylva::
   assimp::assimp nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(sylva_unit_tests PRIVATE SYLVA_TEST_ASSETS="${SYLVA_ASSETS_DIR}")
 sylva_target_defaults(sylva_unit_tests)
-include(GoogleTest)
-gtest_discover_tests(sylva_unit_tests PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)
+sylva_gtest(sylva_unit_tests fast)
 
 # The committed element set must be exactly what the generator makes today.
 add_test(NAME elements_are_generated
@@ -51,7 +50,7 @@ add_executable(sylva_pose_alloc_test test_pose_alloc.cpp test_support.cpp)
 target_link_libraries(sylva_pose_alloc_test PRIVATE sylva::model GTest::gtest_main)
 target_compile_definitions(sylva_pose_alloc_test PRIVATE SYLVA_TEST_ASSETS="${SYLVA_ASSETS_DIR}")
 sylva_target_defaults(sylva_pose_alloc_test)
-gtest_discover_tests(sylva_pose_alloc_test PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)
+sylva_gtest(sylva_pose_alloc_test fast)
 
 # The committed bark exemplars must be exactly what the generator makes today.
 add_test(NAME bark_exemplars_are_generated
@@ -77,11 +76,14 @@ add_executable(sylva_cli_tests test_cli.cpp test_support.cpp)
 target_link_libraries(sylva_cli_tests PRIVATE sylva_app GTest::gtest_main)
 target_compile_definitions(sylva_cli_tests PRIVATE SYLVA_TEST_ASSETS="${SYLVA_ASSETS_DIR}")
 sylva_target_defaults(sylva_cli_tests)
-gtest_discover_tests(sylva_cli_tests PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)
+sylva_gtest(sylva_cli_tests fast)
 
-# The README's benchmark numbers are what docs/benchmark/*.json hold, measured at a clean
-# revision that the code they describe has not moved on from (tools/bench/publish.sh).
+# The README's benchmark numbers are what docs/benchmark/*.json hold, measured on exactly the
+# renderer/, shaders/ and assets/ trees of this checkout (git tree hashes; tools/bench/publish.sh),
+# and the freshness check itself on reports that name other trees.
 find_program(SYLVA_DOCS_PYTHON python3 REQUIRED)
 add_test(NAME benchmark_docs_are_current
   COMMAND ${SYLVA_DOCS_PYTHON} ${PROJECT_SOURCE_DIR}/tools/bench/benchmark_docs.py --check)
-set_tests_properties(benchmark_docs_are_current PROPERTIES LABELS fast)
+add_test(NAME benchmark_docs_self_test
+  COMMAND ${SYLVA_DOCS_PYTHON} ${PROJECT_SOURCE_DIR}/tools/bench/benchmark_docs.py --self-test)
+set_tests_properties(benchmark_docs_are_current benchmark_docs_self_test PROPERTIES LABELS fast)
