@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include <OpenImageIO/imageio.h>
+#include <glm/gtc/packing.hpp>
 
 #include "sylva/image/encode.h"
 
@@ -113,6 +114,11 @@ void expect_matches_golden(const std::string& name, const Rgba8& actual, int thr
     if (fraction > allowed_bad_fraction) write_png(out_dir / (name + ".diff.png"), diff);
     EXPECT_LE(fraction, allowed_bad_fraction) << name << ": " << bad << " pixels differ by more than " << threshold
                                               << " (worst " << worst << "); see " << (out_dir / (name + ".diff.png"));
+}
+
+glm::vec3 linear_rgb(const render::RenderedImage& img, std::size_t i) {
+    return {glm::unpackHalf1x16(img.rgba_half[4 * i]), glm::unpackHalf1x16(img.rgba_half[4 * i + 1]),
+            glm::unpackHalf1x16(img.rgba_half[4 * i + 2])};
 }
 
 }  // namespace sylva::test

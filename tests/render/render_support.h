@@ -36,6 +36,8 @@ struct Rgba8 {
     const std::uint8_t* at(std::uint32_t x, std::uint32_t y) const { return &pixels[4 * (std::size_t(y) * width + x)]; }
 };
 Rgba8 to_rgba8(const render::RenderedImage& img, float exposure = 1.0f);
+// Pixel i's linear colour (the half-float RGB the renderer read back).
+glm::vec3 linear_rgb(const render::RenderedImage& img, std::size_t i);
 
 // Writes out/NAME.png (a test artifact to look at).
 void write_artifact(const std::string& name, const Rgba8& img);

@@ -48,10 +48,6 @@ render::SceneResult render_with(const std::string& json, render::BarkDiagnostic 
     return render::render_scene(*test::env().renderer, test::env().elements, test::env().species, spec, d);
 }
 
-glm::vec3 rgb(const render::RenderedImage& img, std::size_t i) {
-    return {glm::unpackHalf1x16(img.rgba_half[4 * i]), glm::unpackHalf1x16(img.rgba_half[4 * i + 1]),
-            glm::unpackHalf1x16(img.rgba_half[4 * i + 2])};
-}
 
 struct SeamMeasure {
     double across = 0.0, inside = 0.0;  // mean squared colour difference of neighbouring pixels
@@ -72,9 +68,9 @@ SeamMeasure measure(const render::RenderedImage& shaded, const render::RenderedI
             for (const std::size_t b : {a + 1, a + W}) {
                 if (ids.id[a] == 0 || ids.id[b] == 0) continue;
                 if (std::abs(ids.depth[a] - ids.depth[b]) > 0.03f) continue;
-                const glm::vec3 d = rgb(shaded, a) - rgb(shaded, b);
+                const glm::vec3 d = test::linear_rgb(shaded, a) - test::linear_rgb(shaded, b);
                 const double e = double(glm::dot(d, d)) / 3.0;
-                if (rgb(ids, a) != rgb(ids, b)) {
+                if (test::linear_rgb(ids, a) != test::linear_rgb(ids, b)) {
                     m.across += e;
                     ++m.across_pairs;
                     m.across_dir[b == a + 1] += e;
@@ -134,7 +130,7 @@ TEST_F(RenderTest, SceneBarkChoosesExemplarAndTiles) {
     auto differ = [](const render::RenderedImage& a, const render::RenderedImage& b) {
         std::size_t n = 0;
         for (std::size_t i = 0; i < std::size_t(a.width) * a.height; ++i)
-            if (glm::length(rgb(a, i) - rgb(b, i)) > 0.02f) ++n;
+            if (glm::length(test::linear_rgb(a, i) - test::linear_rgb(b, i)) > 0.02f) ++n;
         return double(n) / (double(a.width) * a.height);
     };
     EXPECT_GT(differ(base.image(), plated.image()), 0.05) << "another exemplar changes the bark";

@@ -5,13 +5,13 @@
 #include <glm/gtc/packing.hpp>
 
 #include "render_support.h"
+#include "sylva/frame/ground_truth.h"
 #include "sylva/model/forest.h"
 
 namespace sylva {
 namespace {
 using test::RenderTest;
 
-constexpr std::uint32_t kFoliageBit = 0x80000000u;
 
 std::string scene_with(const std::string& mode, const std::string& camera = R"("position": [-14, 7, -14], "target": [0, 4.5, 0])",
                        int width = 480, int height = 360) {
@@ -40,11 +40,7 @@ render::SceneResult render_frame(const std::string& json, std::uint32_t directio
     return r;
 }
 
-glm::vec3 rgb(const render::RenderedImage& img, std::size_t i) {
-    return {glm::unpackHalf1x16(img.rgba_half[4 * i]), glm::unpackHalf1x16(img.rgba_half[4 * i + 1]),
-            glm::unpackHalf1x16(img.rgba_half[4 * i + 2])};
-}
-bool leafy(const render::RenderedImage& img, std::size_t i) { return (img.id[i] & kFoliageBit) != 0; }
+bool leafy(const render::RenderedImage& img, std::size_t i) { return (img.id[i] & render::kIdFoliageBit) != 0; }
 
 struct Comparison {
     double iou = 0.0;          // of the foliage silhouettes
@@ -62,13 +58,13 @@ Comparison compare(const render::RenderedImage& a, const render::RenderedImage& 
     for (std::size_t i = 0; i < std::size_t(a.width) * a.height; ++i) {
         const bool la = leafy(a, i), lr = leafy(ref, i);
         if (la || lr) ++either;
-        if (la) sum_a += glm::dvec3(rgb(a, i)), ++na;
-        if (lr) sum_r += glm::dvec3(rgb(ref, i)), ++nr;
+        if (la) sum_a += glm::dvec3(test::linear_rgb(a, i)), ++na;
+        if (lr) sum_r += glm::dvec3(test::linear_rgb(ref, i)), ++nr;
         if (ref.id[i] != 0 || a.id[i] != 0) ++tree_pixels;
         if ((a.id[i] != 0 && ref.id[i] != 0) && la != lr) ++order;
         if (!(la && lr)) continue;
         ++both;
-        const glm::vec3 d = glm::abs(rgb(a, i) - rgb(ref, i));
+        const glm::vec3 d = glm::abs(test::linear_rgb(a, i) - test::linear_rgb(ref, i));
         c.colour += (d.x + d.y + d.z) / 3.0;
         c.depth += std::abs(double(a.depth[i]) - double(ref.depth[i]));
     }
@@ -178,7 +174,7 @@ double leaves_over_trunk(scene::FoliageMode mode, bool trunk_in_front) {
     for (std::size_t i = 0; i < img.id.size(); ++i) {
         if ((bare.id[i] & 0x7fffffu) != 1u) continue;  // the tree (bit 30 marks its trunk)
         ++trunk;
-        if (img.id[i] & kFoliageBit) ++covered;
+        if (img.id[i] & render::kIdFoliageBit) ++covered;
     }
     EXPECT_GT(trunk, 100u);
     return trunk ? double(covered) / double(trunk) : 0.0;

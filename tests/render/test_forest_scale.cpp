@@ -12,6 +12,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "render_support.h"
+#include "sylva/frame/ground_truth.h"
 #include "sylva/frame/cost.h"
 #include "sylva/model/far_trees.h"
 #include "sylva/scene/forest_cache.h"
@@ -21,11 +22,10 @@ using test::RenderTest;
 
 namespace {
 
-constexpr std::uint32_t kFoliageBit = 0x80000000u, kTrunkBit = 0x40000000u;
 
 // A few trees of one species, each one of its representatives (so drawn by its elements it
 // is the tree its impostor shows), posed and drawn through the renderer directly.
-struct Stand {
+struct FarStand {
     std::vector<model::Tree> trees;
     std::vector<model::RestPose> rest;
     std::vector<model::TreePlacement> placements;
@@ -33,7 +33,7 @@ struct Stand {
     std::vector<model::TreeData> rest_trees;
     model::FrameInstances frame;
 
-    Stand(int species, const std::vector<glm::vec3>& positions, float height) {
+    FarStand(int species, const std::vector<glm::vec3>& positions, float height) {
         auto& e = test::env();
         for (std::size_t i = 0; i < positions.size(); ++i) {
             model::TreePlacement p;
@@ -207,7 +207,7 @@ TEST_F(RenderTest, TenAndAHundredThousandTreesRenderEachCountedWithItsId) {
             const std::uint32_t t = id & model::kTreeIndexMask;
             if (!t) continue;
             ++tree_px;
-            foliage_px += (id & kFoliageBit) != 0;
+            foliage_px += (id & render::kIdFoliageBit) != 0;
             ids.insert(t);
             EXPECT_LE(t, n);
             far_half += t > n / 2;
@@ -282,7 +282,7 @@ TEST_F(RenderTest, TenAndAHundredThousandTreesRenderEachCountedWithItsId) {
 TEST_F(RenderTest, TheTreeSwitchDissolvesWithoutAJumpBeyondTheDollysOwn) {
     // One spruce, 18 m, the camera dollying back from 24 m to 80 m: its height on screen falls
     // from about 150 px to 45, across the switch at 90 px (band 68 to 112 px).
-    Stand stand(species_index("spruce"), {glm::vec3(0.0f)}, 18.0f);
+    FarStand stand(species_index("spruce"), {glm::vec3(0.0f)}, 18.0f);
     const int steps = 40;
     auto run = [&](float tree_px, float band, std::vector<double>& jumps, std::vector<double>* whole) {
         std::vector<std::uint8_t> prev;
@@ -332,9 +332,9 @@ TEST_F(RenderTest, TreesDrawnWholeHideEachOtherMeetTheGroundCastShadowsAndCarryT
     // Tree 1 in front, tree 2 behind it and to the side, seen from 40 m; the sun from the
     // east-south-east throws their shadows across the ground to the west.
     const glm::vec3 eye(0.0f, 6.0f, -40.0f), target(0.0f, 7.0f, 0.0f);
-    Stand two(oak, {glm::vec3(0.0f), glm::vec3(4.0f, 0.0f, 14.0f)}, 16.0f);
-    Stand one(oak, {glm::vec3(0.0f)}, 16.0f);
-    Stand none(oak, {glm::vec3(0.0f, 0.0f, 900.0f)}, 16.0f);  // out of the view: bare ground
+    FarStand two(oak, {glm::vec3(0.0f), glm::vec3(4.0f, 0.0f, 14.0f)}, 16.0f);
+    FarStand one(oak, {glm::vec3(0.0f)}, 16.0f);
+    FarStand none(oak, {glm::vec3(0.0f, 0.0f, 900.0f)}, 16.0f);  // out of the view: bare ground
     const auto whole = params_for(320, 240, eye, target, 4096.0f);
     auto elements = whole;
     elements.lod.tree_px = 0.0f;
@@ -348,8 +348,8 @@ TEST_F(RenderTest, TreesDrawnWholeHideEachOtherMeetTheGroundCastShadowsAndCarryT
     std::size_t front = 0, front_kept = 0, behind = 0, foliage = 0, trunk = 0;
     for (std::size_t k = 0; k < a.id.size(); ++k) {
         const std::uint32_t t = a.id[k] & model::kTreeIndexMask;
-        foliage += t && (a.id[k] & kFoliageBit);
-        trunk += t && (a.id[k] & kTrunkBit);
+        foliage += t && (a.id[k] & render::kIdFoliageBit);
+        trunk += t && (a.id[k] & render::kIdTrunkBit);
         behind += t == 2;
         if ((b.id[k] & model::kTreeIndexMask) == 1) {
             ++front;
@@ -375,7 +375,7 @@ TEST_F(RenderTest, TreesDrawnWholeHideEachOtherMeetTheGroundCastShadowsAndCarryT
     std::vector<int> lowest_in(b.width, -1);
     for (std::uint32_t x = 0; x < b.width; ++x)
         for (std::uint32_t y = 0; y < b.height; ++y)
-            if ((b.id[std::size_t(y) * b.width + x] & kTrunkBit)) lowest_in[x] = int(y), base_row = std::max(base_row, int(y));
+            if ((b.id[std::size_t(y) * b.width + x] & render::kIdTrunkBit)) lowest_in[x] = int(y), base_row = std::max(base_row, int(y));
     for (std::uint32_t x = 0; x < b.width; ++x) {
         const int lowest = lowest_in[x];
         if (lowest < base_row - 1 || lowest + 2 >= int(b.height)) continue;  // the trunk's foot only

@@ -9,13 +9,13 @@
 #include <glm/gtc/packing.hpp>
 
 #include "render_support.h"
+#include "sylva/frame/ground_truth.h"
 #include "sylva/model/forest.h"
 
 namespace sylva {
 namespace {
 using test::RenderTest;
 
-constexpr std::uint32_t kFoliageBit = 0x80000000u;
 
 // A lone oak at the origin (a 1 m planting square), seen from above and to the south.
 std::string lone_tree(const glm::vec3& sun, const std::string& quality = "{}", const std::string& camera = R"("position": [0, 30, -32], "target": [0, 0, 4])",
@@ -267,8 +267,8 @@ TEST_F(RenderTest, TheCrownIsDarkerInsideThanAtItsRim) {
         const Frame f = render_frame(json);
         if (occlusion) test::write_artifact("crown-sky-light", test::to_rgba8(f.img, 4.0f));
         auto depth = [&](std::size_t i) { return glm::length(f.world[i] - t.crown) / t.crown_radius; };
-        const Sample inner = sample(f, [&](std::size_t i) { return (f.img.id[i] & kFoliageBit) && depth(i) < 0.45f; });
-        const Sample rim = sample(f, [&](std::size_t i) { return (f.img.id[i] & kFoliageBit) && depth(i) > 0.8f; });
+        const Sample inner = sample(f, [&](std::size_t i) { return (f.img.id[i] & render::kIdFoliageBit) && depth(i) < 0.45f; });
+        const Sample rim = sample(f, [&](std::size_t i) { return (f.img.id[i] & render::kIdFoliageBit) && depth(i) > 0.8f; });
         EXPECT_GT(inner.n, 100u);
         EXPECT_GT(rim.n, 100u);
         std::printf("occlusion %s: crown interior %.4f (%zu px), rim %.4f (%zu px), ratio %.3f\n", occlusion ? "on" : "off", inner.mean,

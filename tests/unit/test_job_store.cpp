@@ -217,7 +217,7 @@ struct JobStoreTest : ::testing::Test {
     }
 };
 
-}  // namespace
+// (the tests stay in the anonymous namespace: a fixture there may not be the base of a type outside it)
 
 // DELETE of a running job writes "deleted" into its state before the runner lets go of it;
 // a process that stops then (the folder as a crash would leave it) does not resume it. Its
@@ -397,7 +397,6 @@ TEST_F(JobStoreTest, AStateFileThatCannotBeReadIsLeftAndADamagedOneRemoved) {
     EXPECT_EQ(join(intact(store, dir, done, job, snap)), "");
 }
 
-namespace {
 
 // The full-disk scenario, in the process of a "threadsafe" death test: a fresh execution of
 // this binary (a process forked from this one would lack the threads of the pools earlier

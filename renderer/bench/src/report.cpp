@@ -46,16 +46,15 @@ std::string_view still_report_schema_text() { return reinterpret_cast<const char
 const char* source_trees_text();  // generated at build time (cmake/SylvaRevision.cmake)
 
 nlohmann::json source_trees() {
-    nlohmann::json out = nlohmann::json::object();
-    const std::string text = source_trees_text();
-    if (text == "unknown") return {{"unknown", "no git"}};
+    nlohmann::json out = {{"renderer", "unknown"}, {"shaders", "unknown"}, {"assets", "unknown"}};
+    const std::string text = source_trees_text();  // "renderer=HASH shaders=HASH assets=HASH" or "unknown"
     std::size_t at = 0;
     while (at < text.size()) {
         std::size_t end = text.find(' ', at);
         if (end == std::string::npos) end = text.size();
         const std::string item = text.substr(at, end - at);
         const std::size_t eq = item.find('=');
-        if (eq != std::string::npos) out[item.substr(0, eq)] = item.substr(eq + 1);
+        if (eq != std::string::npos && out.contains(item.substr(0, eq))) out[item.substr(0, eq)] = item.substr(eq + 1);
         at = end + 1;
     }
     return out;

@@ -121,8 +121,8 @@ std::string to_markdown(const Report& report);
 
 // What every report's numbers describe, by something a rewritten history keeps: the git
 // tree hashes of renderer/, shaders/ and assets/ at build time ({"renderer": HASH, …}; a
-// hash ends "-modified" where that folder had uncommitted changes, and the object is
-// {"unknown": "no git"} without git). tools/bench/benchmark_docs.py --check compares them
+// hash ends "-modified" where that folder had uncommitted changes, and is "unknown" without
+// git). tools/bench/benchmark_docs.py --check compares them
 // with the checkout's.
 nlohmann::json source_trees();
 std::string to_svg(const Report& report);
