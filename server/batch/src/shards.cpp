@@ -65,8 +65,11 @@ void write_atomically(const fs::path& p, const std::string& text) {
         while (done < text.size()) {
             const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
             if (n <= 0) {
+                const int write_errno = n < 0 ? errno : ENOSPC;
                 ::close(fd);
-                throw std::runtime_error("cannot write " + tmp.string());
+                std::error_code ec;
+                fs::remove(tmp, ec);  // a full disk keeps no half-written temporary file
+                throw std::runtime_error("cannot write " + tmp.string() + ": " + std::strerror(write_errno));
             }
             done += static_cast<std::size_t>(n);
         }
