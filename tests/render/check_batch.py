@@ -32,6 +32,8 @@ import tarfile
 import time
 
 import numpy as np
+
+from coco_rle import coco_mask
 import OpenImageIO as oiio
 from PIL import Image
 
@@ -93,15 +95,6 @@ def read(path):
 def xxh128(data):
     """As `xxh128sum` prints it: XXH3 128-bit, canonical (big-endian) hex."""
     return xxhash.xxh3_128_hexdigest(data)
-
-
-def coco_mask(rle):
-    """COCO's uncompressed RLE: run lengths down the columns (column-major), the first a run of zeros."""
-    h, w = rle["size"]
-    counts = np.asarray(rle["counts"], dtype=np.int64)
-    if counts.sum() != h * w or (counts < 0).any():
-        return None
-    return np.repeat(np.arange(len(counts)) % 2, counts).astype(bool).reshape(w, h).T
 
 
 def exr_ids(data, path):

@@ -27,14 +27,7 @@ from PIL import Image
 import OpenImageIO as oiio
 import numpy as np
 
-
-def coco_mask(rle):
-    """COCO's uncompressed RLE: run lengths down the columns (column-major), the first a run of zeros."""
-    h, w = rle["size"]
-    counts = np.asarray(rle["counts"], dtype=np.int64)
-    if counts.sum() != h * w or (counts < 0).any():
-        return None
-    return np.repeat(np.arange(len(counts)) % 2, counts).astype(bool).reshape(w, h).T
+from coco_rle import coco_mask
 
 
 sylva, out = sys.argv[1], sys.argv[2]

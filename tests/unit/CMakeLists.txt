@@ -1,6 +1,7 @@
 # Unit tests: no GPU, no network. Label "fast": the suite a developer runs on every change.
 add_executable(sylva_unit_tests
   test_support.cpp
+  fake_renderer.cpp
   test_prng.cpp
   test_element_set.cpp
   test_element_rules.cpp

@@ -26,6 +26,7 @@
 #include "sylva/api/render_service.h"
 #include "sylva/batch/job.h"
 #include "sylva/batch/shards.h"
+#include "fake_renderer.h"
 #include "test_support.h"
 
 namespace sylva {
@@ -35,77 +36,13 @@ namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using nlohmann::json;
 
-// The fake device: render() waits while `hold` is set, so a test can keep the store's
-// runner inside a frame of a job (the job "running") for as long as it needs.
-struct Device {
-    std::mutex mutex;
-    std::condition_variable cv;
-    bool hold = false;
-    int started = 0;
-    void set_hold(bool h) {
-        std::lock_guard<std::mutex> lock(mutex);
-        hold = h;
-        cv.notify_all();
-    }
-    bool wait_started(int n) {
-        std::unique_lock<std::mutex> lock(mutex);
-        return cv.wait_for(lock, 10s, [&] { return started >= n; });
-    }
-};
-
-// Every channel a ground-truth bundle is made of, flat: grey, 10 m away, no tree.
-class FakeRenderer final : public render::Renderer {
-public:
-    explicit FakeRenderer(Device& d) : dev_(d) {
-        caps_.name = "fake device";
-        caps_.driver = "fake driver 1";
-        caps_.type = "cpu";
-        caps_.is_cpu = true;
-        caps_.tessellation = true;
-        caps_.max_tessellation_level = 8;
-        caps_.heap_bytes = 2ull << 30;
-        bark_.exemplars = {"furrowed"};
-        bark_.configs = {texture::WangParams{64, 2, 2, 1}};
-    }
-    const render::DeviceCaps& caps() const override { return caps_; }
-    const render::BarkCatalogue& bark() const override { return bark_; }
-    std::uint32_t leaf_triangles() const override { return 300; }
-    render::RenderedImage render(const model::FrameInstances&, const render::FrameParams& p, render::FrameStats& stats) override {
-        {
-            std::unique_lock<std::mutex> lock(dev_.mutex);
-            ++dev_.started;
-            dev_.cv.notify_all();
-            dev_.cv.wait(lock, [&] { return !dev_.hold; });
-        }
-        stats.device = caps_.name;
-        const std::size_t px = std::size_t(p.width) * p.height;
-        render::RenderedImage img;
-        img.width = p.width;
-        img.height = p.height;
-        img.rgba8.assign(px * 4, 128);
-        img.rgba_half.assign(px * 4, 0x3800);
-        img.has_aux = true;
-        img.depth.assign(px, 10.0f);
-        img.id.assign(px, 0);
-        img.normal_half.assign(px * 4, 0);
-        img.motion.assign(px * 2, 0.0f);
-        return img;
-    }
-    void prepare_bark() override {}
-    void arm_fault(render::Fault) override {}
-    void clear_fault() override {}
-    bool fault_armed() const override { return false; }
-    std::uint64_t faults_fired() const override { return 0; }
-
-private:
-    Device& dev_;
-    render::DeviceCaps caps_;
-    render::BarkCatalogue bark_;
-};
+// The fake device (fake_renderer.h): render() waits while `hold` is set, so a test can keep
+// the store's runner inside a frame of a job (the job "running") for as long as it needs.
+using Device = test::FakeDevice;
 
 std::unique_ptr<api::RenderService> fake_service(Device& dev) {
     api::RenderServiceOptions o;
-    o.factory = [&dev](const render::RendererOptions&) -> std::unique_ptr<render::Renderer> { return std::make_unique<FakeRenderer>(dev); };
+    o.factory = [&dev](const render::RendererOptions&) -> std::unique_ptr<render::Renderer> { return std::make_unique<test::FakeRenderer>(dev); };
     o.queue = 4;
     auto s = std::make_unique<api::RenderService>(test::default_elements(), test::default_species(), std::move(o));
     if (!s->wait_until_started(10s)) throw std::runtime_error("the fake service did not start: " + s->start_error());
@@ -289,7 +226,7 @@ TEST_F(JobStoreTest, AShardWriteThatFailsFailsItsJobAndNoOther) {
     Snapshot snap;
     const std::string done = done_job(store, before, snap);
     dev.set_hold(true);
-    const int rendered = dev.started;
+    const int rendered = dev.renders_started;
     const auto sub = store.submit(job, "");
     ASSERT_FALSE(sub.refused);
     ASSERT_TRUE(dev.wait_started(rendered + 1));
@@ -403,6 +340,16 @@ TEST_F(JobStoreTest, AStateFileThatCannotBeReadIsLeftAndADamagedOneRemoved) {
 // this binary (a process forked from this one would lack the threads of the pools earlier
 // tests started), in its own mount namespace with a tmpfs of `kb` KiB on a folder of its own.
 // It reports each failed check on stderr and exits 0 only when there is none.
+// Makes the mount that holds `path` (and every mount below it) private in this mount
+// namespace, so the tmpfs mounted there does not propagate out: "/" where it is a mount
+// point, else the deepest mount point above `path` (in a chroot "/" is not one; EINVAL).
+bool make_private(fs::path path) {
+    if (::mount(nullptr, "/", nullptr, MS_REC | MS_PRIVATE, nullptr) == 0) return true;
+    for (; !path.empty() && path != path.root_path(); path = path.parent_path())
+        if (::mount(nullptr, path.c_str(), nullptr, MS_REC | MS_PRIVATE, nullptr) == 0) return true;
+    return false;
+}
+
 [[noreturn]] void in_small_tmpfs(int kb, const std::function<std::vector<std::string>(const fs::path&)>& body) {
     std::vector<std::string> out;
     const fs::path dir = fs::temp_directory_path() / ("sylva-full-disk-" + std::to_string(::getpid()));
@@ -411,7 +358,7 @@ TEST_F(JobStoreTest, AStateFileThatCannotBeReadIsLeftAndADamagedOneRemoved) {
     fs::create_directories(dir, ec);
     if (ec) out.push_back("cannot make " + dir.string() + ": " + ec.message());
     else if (::unshare(CLONE_NEWNS) != 0) out.push_back(std::string("unshare(CLONE_NEWNS): ") + std::strerror(errno));
-    else if (::mount(nullptr, "/", nullptr, MS_REC | MS_PRIVATE, nullptr) != 0) out.push_back(std::string("mount --make-rprivate /: ") + std::strerror(errno));
+    else if (!make_private(dir.parent_path())) out.push_back(std::string("mount --make-rprivate of the mount holding ") + dir.string() + ": " + std::strerror(errno));
     else if (::mount("tmpfs", dir.c_str(), "tmpfs", MS_NOSUID | MS_NODEV, size.c_str()) != 0) out.push_back(std::string("mount tmpfs: ") + std::strerror(errno));
     else {
         try {

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "sylva/api/render_service.h"
+#include "fake_renderer.h"
 #include "test_support.h"
 
 namespace sylva {
@@ -18,86 +19,8 @@ namespace {
 
 using namespace std::chrono_literals;
 
-// What the fake device does, shared by every renderer a factory makes.
-struct FakeDevice {
-    std::mutex mutex;
-    std::condition_variable cv;
-    bool hold = false;            // render() waits while set
-    int renders_started = 0;
-    int renders = 0;
-    int created = 0;
-    int fail_creations = 0;       // the next this many factory calls throw
-    std::vector<bool> shader_fault_requests;  // RendererOptions::fail_shader_load of each call
-    void release() {
-        std::lock_guard<std::mutex> lock(mutex);
-        hold = false;
-        cv.notify_all();
-    }
-    bool wait_started(int n) {
-        std::unique_lock<std::mutex> lock(mutex);
-        return cv.wait_for(lock, 5s, [&] { return renders_started >= n; });
-    }
-};
-
-class FakeRenderer final : public render::Renderer {
-public:
-    explicit FakeRenderer(FakeDevice& d) : dev_(d) {
-        caps_.name = "fake device";
-        caps_.driver = "fake driver 1";
-        caps_.type = "cpu";
-        caps_.is_cpu = true;
-        caps_.tessellation = true;
-        caps_.max_tessellation_level = 8;
-        caps_.heap_bytes = 2ull << 30;
-        bark_.exemplars = {"furrowed"};
-        bark_.configs = {texture::WangParams{64, 2, 2, 1}};
-    }
-    const render::DeviceCaps& caps() const override { return caps_; }
-    const render::BarkCatalogue& bark() const override { return bark_; }
-    std::uint32_t leaf_triangles() const override { return 300; }
-    render::RenderedImage render(const model::FrameInstances& frame, const render::FrameParams& p, render::FrameStats& stats) override {
-        render::check_frame_limits(frame, p, bark_.configs.size());
-        {
-            std::unique_lock<std::mutex> lock(dev_.mutex);
-            ++dev_.renders_started;
-            dev_.cv.notify_all();
-            dev_.cv.wait(lock, [&] { return !dev_.hold; });
-        }
-        // The fake's "allocation": new targets when the size changes; its "submit": every frame.
-        if (armed_ == render::Fault::DeviceMemory && (p.width != last_w_ || p.height != last_h_)) fire(render::DeviceErrorKind::OutOfDeviceMemory);
-        if (armed_ == render::Fault::DeviceLost || armed_ == render::Fault::ShaderLoad) fire(render::DeviceErrorKind::DeviceLost);
-        if (armed_ == render::Fault::HostMemory) fire(render::DeviceErrorKind::OutOfHostMemory);
-        last_w_ = p.width;
-        last_h_ = p.height;
-        stats.device = caps_.name;
-        stats.instances = frame.instances().size();
-        render::RenderedImage img;
-        img.width = p.width;
-        img.height = p.height;
-        img.rgba_half.assign(std::size_t(p.width) * p.height * 4, 0x3c00);
-        std::lock_guard<std::mutex> lock(dev_.mutex);
-        ++dev_.renders;
-        return img;
-    }
-    void prepare_bark() override {}
-    void arm_fault(render::Fault f) override { armed_ = f; }
-    void clear_fault() override { armed_ = render::Fault::None; }
-    bool fault_armed() const override { return armed_ != render::Fault::None; }
-    std::uint64_t faults_fired() const override { return fired_; }
-
-private:
-    [[noreturn]] void fire(render::DeviceErrorKind kind) {
-        armed_ = render::Fault::None;
-        ++fired_;
-        throw render::DeviceError(kind, std::string("fake call failed (") + render::to_string(kind) + ")");
-    }
-    FakeDevice& dev_;
-    render::DeviceCaps caps_;
-    render::BarkCatalogue bark_;
-    render::Fault armed_ = render::Fault::None;
-    std::uint64_t fired_ = 0;
-    std::uint32_t last_w_ = 0, last_h_ = 0;
-};
+using test::FakeDevice;
+using test::FakeRenderer;
 
 api::RenderServiceOptions options(FakeDevice& dev) {
     api::RenderServiceOptions o;
