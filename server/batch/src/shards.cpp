@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <new>
 #include <cstdio>
 #include <fstream>
 #include <future>
@@ -97,10 +98,18 @@ namespace {
 // A shard being written: appended frame by frame, hashed as it goes.
 class ShardWriter {
 public:
-    explicit ShardWriter(fs::path part) : path_(std::move(part)), state_(XXH3_createState()) {
-        XXH3_128bits_reset(state_);
+    // The file is opened before the hash state is made: a constructor that throws runs no
+    // destructor, and a state made first leaked when the part could not be opened (found by
+    // LeakSanitizer with JobStoreTest's shard that cannot be written).
+    explicit ShardWriter(fs::path part) : path_(std::move(part)) {
         fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
         if (fd_ < 0) throw std::runtime_error("cannot write " + path_.string());
+        state_ = XXH3_createState();
+        if (!state_) {
+            ::close(fd_);
+            throw std::bad_alloc();
+        }
+        XXH3_128bits_reset(state_);
     }
     ~ShardWriter() {
         if (fd_ >= 0) ::close(fd_);
@@ -133,8 +142,8 @@ public:
 
 private:
     fs::path path_;
-    XXH3_state_t* state_;
     int fd_ = -1;
+    XXH3_state_t* state_ = nullptr;
     std::uint64_t size_ = 0;
 };
 
