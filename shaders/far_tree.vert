@@ -6,6 +6,7 @@
 // quad's corners pushed by the square of their height). SYLVA_SHADOW: the quad across the
 // direction nearest to the sun's, into the cascade's clip space, for the trees that cast.
 #include "include/frame.glsl"
+#include "include/quads.glsl"
 #include "include/projection.glsl"
 #include "include/lighting.glsl"
 #include "include/far_tree.glsl"
@@ -22,7 +23,7 @@ layout(location = 4) flat out vec4 v_crown;  // the crown's centre and radius (w
 layout(location = 5) flat out float v_fade;
 
 void main() {
-    FarTree t = far_trees[gl_InstanceIndex];
+    FarTree t = far_trees[quad_index()];
     FarBake b = far_bakes[t.meta.y];
     float s = t.size.x / b.size.w;  // world metres per bake metre
     vec3 base = t.base_yaw.xyz;
@@ -40,8 +41,7 @@ void main() {
     vec3 d = far_bake_direction(view, t.base_yaw.w, cell);
     vec3 right, up;
     impostor_basis(d, right, up);
-    const vec2 corners[6] = vec2[](vec2(-1, -1), vec2(1, -1), vec2(1, 1), vec2(-1, -1), vec2(1, 1), vec2(-1, 1));
-    vec2 k = corners[gl_VertexIndex];
+    vec2 k = quad_corner();
     // The quad stands across the tree's centre (where the bake's cells were), so its
     // silhouette is the bake's in perspective too; the fragment stage moves depth off it.
     // It covers only the part of the cell the tree does.

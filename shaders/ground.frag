@@ -11,6 +11,7 @@
 layout(set = SYLVA_SET_FRAME, binding = SYLVA_BINDING_GROUND_AO) uniform sampler2D ground_occlusion;
 
 layout(location = 0) in vec3 v_world;
+layout(location = 1) in vec3 v_shadow[SYLVA_MAX_SHADOW_CASCADES];
 
 layout(location = 0) out vec4 out_colour;
 #ifdef SYLVA_AUX
@@ -33,6 +34,21 @@ float value_noise(vec2 p) {
     return mix(mix(a, b, u.x), mix(c, d, u.x), u.y);
 }
 
+// lighting.glsl's sun_visibility from the lookups the vertices made.
+float ground_sun_visibility() {
+    uint count = uint(frame.shadow_params.x);
+    vec3 c = v_shadow[SYLVA_MAX_SHADOW_CASCADES - 1];
+    uint layer = SYLVA_MAX_SHADOW_CASCADES - 1;
+    bool any_in = false;
+    for (int i = SYLVA_MAX_SHADOW_CASCADES - 1; i >= 0; --i) {
+        bool inside = uint(i) < count && in_cascade(v_shadow[i]);
+        c = inside ? v_shadow[i] : c;
+        layer = inside ? uint(i) : layer;
+        any_in = any_in || inside;
+    }
+    return any_in ? shadow_filter(c, layer) : 1.0;
+}
+
 void main() {
     vec2 p = v_world.xz;
     float n = 0.55 * value_noise(p * 0.35) + 0.3 * value_noise(p * 1.7) + 0.15 * value_noise(p * 7.0);
@@ -43,7 +59,7 @@ void main() {
         vec2 uv = (p - frame.ground_ao.xy) / frame.ground_ao.zw;
         if (all(greaterThan(uv, vec2(0.0))) && all(lessThan(uv, vec2(1.0)))) ao = texture(ground_occlusion, uv).r;
     }
-    vec3 c = shade(albedo, vec3(0.0, 1.0, 0.0), ao, sun_visibility(v_world, vec3(0.0, 1.0, 0.0), 0.0));
+    vec3 c = shade(albedo, vec3(0.0, 1.0, 0.0), ao, ground_sun_visibility());
     out_colour = frame_colour(vec4(apply_haze(c, v_world), 1.0));
 #ifdef SYLVA_AUX
     out_depth = view_distance(v_world);

@@ -7,6 +7,7 @@
 // each a quad across the sun's direction with the layers baked along it, into the
 // cascade's clip space.
 #include "include/frame.glsl"
+#include "include/quads.glsl"
 #include "include/projection.glsl"
 #include "include/lighting.glsl"
 #include "include/foliage.glsl"
@@ -31,11 +32,11 @@ layout(location = 7) flat out vec3 v_prev_shift;  // how far the cloud moved sin
 
 void main() {
 #ifdef SYLVA_SHADOW
-    Cloud c = clouds[casters[gl_InstanceIndex]];
+    Cloud c = clouds[casters[quad_index()]];
     vec3 d = -frame.sun_dir.xyz;
     uint layer_base = frame.impostor_params.w;
 #else
-    uint index = cloud_order[gl_InstanceIndex];
+    uint index = cloud_order[quad_index()];
     Cloud c = clouds[index];
     vec3 to_cloud = normalize(c.centre_radius.xyz - frame.camera_pos.xyz);
     uint best = 0u;
@@ -49,8 +50,7 @@ void main() {
 #endif
     vec3 right, up;
     impostor_basis(d, right, up);
-    const vec2 corners[6] = vec2[](vec2(-1, -1), vec2(1, -1), vec2(1, 1), vec2(-1, -1), vec2(1, 1), vec2(-1, 1));
-    vec2 k = corners[gl_VertexIndex];
+    vec2 k = quad_corner();
     float half_size = c.centre_radius.w * frame.cloud.x;
     v_world = c.centre_radius.xyz + (k.x * right + k.y * up) * half_size;
 #ifdef SYLVA_SHADOW

@@ -24,29 +24,43 @@ vec3 sky_radiance(vec3 dir) {
 
 bool occlusion_on() { return frame.shadow_params.w != 0.0; }
 
-// How much of the sun reaches `world`: the first cascade that holds it (with room for the
-// filter), four bilinear depth comparisons on a rotated grid `softness` texels wide. The
-// lookup moves off the surface along `n` by a texel and a half of that cascade (less where
-// the surface faces the sun) and `lift` metres toward the sun: with the casters' slope
-// bias, no surface shadows itself (acne) and nothing lifts off its shadow.
+// The lookup point of cascade `i` for `world` in its clip space: moved off the surface along
+// `n` by a texel and a half of that cascade (less where the surface faces the sun) and `lift`
+// metres toward the sun, so that with the casters' slope bias no surface shadows itself
+// (acne) and nothing lifts off its shadow. The cascades are orthographic: the map is affine,
+// so a plane's vertices may compute it and let it interpolate (ground.vert).
+vec3 shadow_lookup(uint i, vec3 world, vec3 n, float lift) {
+    float ndl = dot(n, frame.sun_dir.xyz);
+    float texel = frame.shadow_cascade[i].x;
+    vec3 p = world + n * (texel * 1.5 * (1.0 - 0.5 * abs(ndl))) + frame.sun_dir.xyz * lift;
+    vec4 c = frame.shadow_vp[i] * vec4(p, 1.0);
+    return vec3(c.xy * 0.5 + 0.5, c.z);
+}
+
+// Whether cascade lookup `c` lies inside its cascade with room for the filter.
+bool in_cascade(vec3 c) {
+    float margin = (frame.shadow_params.y + 2.0) * frame.shadow_params.z;
+    return all(greaterThanEqual(c.xy, vec2(margin))) && all(lessThanEqual(c.xy, vec2(1.0 - margin))) && c.z <= 1.0;
+}
+
+// The sun's visibility at lookup `c` of cascade `i`: four bilinear depth comparisons on a
+// rotated grid `softness` texels wide (one without a filter).
+float shadow_filter(vec3 c, uint i) {
+    float r = frame.shadow_params.y * frame.shadow_params.z;
+    if (r <= 0.0) return texture(shadow_map, vec4(c.xy, float(i), c.z));
+    float s = texture(shadow_map, vec4(c.xy + vec2(-0.25, -0.75) * r, float(i), c.z));
+    s += texture(shadow_map, vec4(c.xy + vec2(0.75, -0.25) * r, float(i), c.z));
+    s += texture(shadow_map, vec4(c.xy + vec2(0.25, 0.75) * r, float(i), c.z));
+    s += texture(shadow_map, vec4(c.xy + vec2(-0.75, 0.25) * r, float(i), c.z));
+    return s * 0.25;
+}
+
+// How much of the sun reaches `world` (normal `n`): the first cascade that holds it.
 float sun_visibility(vec3 world, vec3 n, float lift) {
     uint count = uint(frame.shadow_params.x);
-    if (count == 0u) return 1.0;
-    float ndl = dot(n, frame.sun_dir.xyz);
     for (uint i = 0u; i < count; ++i) {
-        float texel = frame.shadow_cascade[i].x;
-        vec3 p = world + n * (texel * 1.5 * (1.0 - 0.5 * abs(ndl))) + frame.sun_dir.xyz * lift;
-        vec4 c = frame.shadow_vp[i] * vec4(p, 1.0);
-        vec2 uv = c.xy * 0.5 + 0.5;
-        float margin = (frame.shadow_params.y + 2.0) * frame.shadow_params.z;
-        if (any(lessThan(uv, vec2(margin))) || any(greaterThan(uv, vec2(1.0 - margin))) || c.z > 1.0) continue;
-        float r = frame.shadow_params.y * frame.shadow_params.z;
-        if (r <= 0.0) return texture(shadow_map, vec4(uv, float(i), c.z));
-        float s = texture(shadow_map, vec4(uv + vec2(-0.25, -0.75) * r, float(i), c.z));
-        s += texture(shadow_map, vec4(uv + vec2(0.75, -0.25) * r, float(i), c.z));
-        s += texture(shadow_map, vec4(uv + vec2(0.25, 0.75) * r, float(i), c.z));
-        s += texture(shadow_map, vec4(uv + vec2(-0.75, 0.25) * r, float(i), c.z));
-        return s * 0.25;
+        vec3 c = shadow_lookup(i, world, n, lift);
+        if (in_cascade(c)) return shadow_filter(c, i);
     }
     return 1.0;
 }

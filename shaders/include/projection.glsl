@@ -6,11 +6,14 @@
 // its view matrix, with w = 1 and depth (distance − near) / (far − near) so the depth test
 // orders by distance. Needs frame.glsl. Triangles stay straight on screen: a fisheye bends
 // their vertices only.
-// Every choice between projections is a select (mix with a bool; any() for an or, which
-// would short-circuit into a branch), never a branch on a uniform: lavapipe inlines the
-// uniforms that branches test into variants of a shader, and branches on the projection
-// had the server's resident memory grow 100-190 MiB over the load test's soak (selects:
-// flat).
+// The frame's own lens is a specialization constant (gpu::Config::fisheye: a forest pipeline
+// is made for either), so a perspective or orthographic frame's vertices do not pay the
+// fisheye's arctangent (10 of 135 ms of the 100-tree forest pass on lavapipe). Every other
+// choice between projections is a select (mix with a bool; any() for an or, which would
+// short-circuit into a branch), never a branch on a uniform: lavapipe inlines the uniforms
+// that branches test into variants of a shader, and branches on the projection had the
+// server's resident memory grow 100-190 MiB over the load test's soak (selects: flat).
+layout(constant_id = SYLVA_SPEC_FISHEYE) const bool kFisheyeLens = false;
 
 bool is_fisheye(vec4 p) { return p.x == 1.0; }
 bool is_orthographic(vec4 p) { return p.x == 2.0; }
@@ -26,8 +29,8 @@ vec2 fisheye_ndc(vec3 v, vec4 p) {
 // Clip position of a world point in this frame's view.
 vec4 project_clip(vec3 world) {
     vec4 c = frame.view_proj * vec4(world, 1.0);
-    vec4 f = vec4(fisheye_ndc(c.xyz, frame.projection), (length(c.xyz) - frame.projection_depth.x) * frame.projection_depth.y, 1.0);
-    return mix(c, f, bvec4(is_fisheye(frame.projection)));
+    if (!kFisheyeLens) return c;
+    return vec4(fisheye_ndc(c.xyz, frame.projection), (length(c.xyz) - frame.projection_depth.x) * frame.projection_depth.y, 1.0);
 }
 
 // Depth (0 … 1) of a world point in this frame's view, as the depth test compares it.
@@ -50,22 +53,26 @@ vec2 clip_ndc(vec4 c, vec4 p) { return mix(c.xy / c.w, fisheye_ndc(c.xyz, p), bv
 // gl_ClipDistance[0] of a world point: a fisheye keeps what lies less than its clip angle
 // off the axis (its back hemisphere is cut away); other views clip nothing.
 float view_clip_distance(vec3 world) {
+    if (!kFisheyeLens) return 1.0;
     vec3 v = (frame.view_proj * vec4(world, 1.0)).xyz;
-    return mix(1.0, -v.z / max(length(v), 1e-30) - frame.projection.w, is_fisheye(frame.projection));
+    return -v.z / max(length(v), 1e-30) - frame.projection.w;
 }
 
 // The world-space direction of the view ray through NDC `ndc` (the sky), and false where a
 // fisheye's image circle does not reach.
 bool view_ray(vec2 ndc, out vec3 dir) {
     vec4 far_point = frame.inv_view_proj * vec4(ndc, 1.0, 1.0);
+    if (kFisheyeLens) {
+        vec2 t = ndc / frame.projection.yz;  // θ · unit(xy) in view space
+        float theta = length(t);
+        vec2 d = mix(vec2(0.0), t / theta, bvec2(theta > 0.0));
+        dir = normalize(mat3(frame.inv_view_proj) * vec3(d * sin(theta), -cos(theta)));
+        return theta <= frame.projection_depth.z;
+    }
     vec4 near_point = frame.inv_view_proj * vec4(ndc, 0.0, 1.0);
     vec3 perspective = normalize(far_point.xyz / far_point.w - frame.camera_pos.xyz);
     vec3 parallel = normalize(far_point.xyz / far_point.w - near_point.xyz / near_point.w);  // orthographic: far minus near
-    vec2 t = ndc / frame.projection.yz;  // fisheye: θ · unit(xy) in view space
-    float theta = length(t);
-    vec2 d = mix(vec2(0.0), t / theta, bvec2(theta > 0.0));
-    vec3 fisheye = normalize(mat3(frame.inv_view_proj) * vec3(d * sin(theta), -cos(theta)));
-    dir = mix(mix(perspective, parallel, bvec3(is_orthographic(frame.projection))), fisheye, bvec3(is_fisheye(frame.projection)));
-    return any(bvec2(!is_fisheye(frame.projection), theta <= frame.projection_depth.z));  // no short circuit: no branch
+    dir = mix(perspective, parallel, bvec3(is_orthographic(frame.projection)));
+    return true;
 }
 #endif

@@ -7,15 +7,15 @@
 
 // Set 0: per frame.
 #define SYLVA_SET_FRAME 0
-#define SYLVA_BINDING_FRAME 0      // uniform Frame (std140; frame.glsl, FrameUniforms)
-#define SYLVA_BINDING_INSTANCES 1  // model::InstanceData[]
-#define SYLVA_BINDING_PALETTE 2    // model::JointPose[]
-#define SYLVA_BINDING_QUADS 4      // QuadData[] of every element mesh
-#define SYLVA_BINDING_CLOUDS 5     // model::FoliageData[]
-#define SYLVA_BINDING_SHADOW_MAP 6 // the shadow cascades (sampler2DArrayShadow)
-#define SYLVA_BINDING_CASTERS 7    // the shadow pass's caster indices (records, clouds)
-#define SYLVA_BINDING_TREES 8      // model::TreeData[]: crowns and trunk bases
-#define SYLVA_BINDING_GROUND_AO 9  // the ground occlusion map (sampler2D, top-down)
+#define SYLVA_BINDING_FRAME 0       // uniform Frame (std140; frame.glsl, FrameUniforms)
+#define SYLVA_BINDING_INSTANCES 1   // model::InstanceData[]
+#define SYLVA_BINDING_PALETTE 2     // model::JointPose[]
+#define SYLVA_BINDING_QUADS 4       // QuadData[] of every element mesh
+#define SYLVA_BINDING_CLOUDS 5      // model::FoliageData[]
+#define SYLVA_BINDING_SHADOW_MAP 6  // the shadow cascades (sampler2DArrayShadow)
+#define SYLVA_BINDING_CASTERS 7     // the shadow pass's caster indices (records, clouds)
+#define SYLVA_BINDING_TREES 8       // model::TreeData[]: crowns and trunk bases
+#define SYLVA_BINDING_GROUND_AO 9   // the ground occlusion map (sampler2D, top-down)
 // The previous frame's pose (motion, SYLVA_AUX): records aligned with this frame's, its
 // joint palette and leaf clouds.
 #define SYLVA_BINDING_PREV_INSTANCES 10
@@ -47,6 +47,9 @@
 
 // Push constants (byte offsets): tessellation parameters (tessellation stages), the bark
 // draw (fragment: first quad, primitives a quad), the impostor layer being baked (vertex).
+// Specialization constants (vk::GraphicsPipelineDesc::specialization, by id).
+#define SYLVA_SPEC_FISHEYE 0  // the frame's camera is a fisheye (projection.glsl; gpu::Config::fisheye)
+
 #define SYLVA_PUSH_TESSELLATION_OFFSET 0
 #define SYLVA_PUSH_TESSELLATION_SIZE 20
 #define SYLVA_PUSH_BARK_OFFSET 32

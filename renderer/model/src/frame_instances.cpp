@@ -33,6 +33,20 @@ glm::quat rotation_of(const glm::mat4& m) {
     return glm::normalize(glm::quat_cast(r));
 }
 
+// S(s) · B · S(1/s) · R(k·60°) (growth_stretch, root_face_rotation): how a child sits on its
+// parent's leaf face B, in the parent's stretched space. The same products without them:
+// the stretches scale B's row 1 and column 1, and R turns columns 0 and 2.
+glm::mat4 attachment(const glm::mat4& b, float s, int k) {
+    glm::mat4 x = b;
+    for (int c = 0; c < 4; ++c) x[c][1] *= s;
+    x[1] *= 1.0f / s;
+    const glm::mat4 r = root_face_rotation(k);
+    const glm::vec4 c0 = x[0] * r[0][0] + x[2] * r[0][2], c2 = x[0] * r[2][0] + x[2] * r[2][2];
+    x[0] = c0;
+    x[2] = c2;
+    return x;
+}
+
 // How far joint j's part of the element reaches, in model units: to the leaf face it
 // carries, else to its first child joint, else to the element's top.
 float reach(const Element& e, std::size_t j) {
@@ -77,6 +91,13 @@ void FrameInstances::pose(const ElementSet& elements, const PoseInput& in) {
         }
     }
     posed_count_ = static_cast<std::uint32_t>(pose_order_.size());
+    element_joint_base_.resize(E);
+    joint_constants_.clear();
+    for (std::size_t e = 0; e < E; ++e) {
+        element_joint_base_[e] = static_cast<std::uint32_t>(joint_constants_.size());
+        for (std::size_t j = 0; j < elements[e].joints.size(); ++j)
+            joint_constants_.push_back({rotation_of(elements[e].joints[j].joint_transform), reach(elements[e], j)});
+    }
     // Records are grouped by element, trees in order within each group: tree t's first
     // record of element e follows every earlier tree's.
     std::uint32_t first = 0;
@@ -226,13 +247,13 @@ void FrameInstances::pose_tree(const ElementSet& elements, const PoseInput& in, 
             const std::uint32_t jk = pe.leaf_faces[inst.parent_face].joint;
             const InstanceData& prec = instances_[record_index_[tree_base_[t] + p]];
             const RigidTransform a = from_pose(palette_[prec.palette + jk]);
-            const glm::mat4 b = growth_stretch(pi.stretch) * pe.building_transforms[inst.parent_face] * growth_stretch(1.0f / pi.stretch);
-            f = frames[p] * a.matrix() * b * root_face_rotation(inst.rotation);
+            f = frames[p] * a.matrix() * attachment(pe.building_transforms[inst.parent_face], pi.stretch, inst.rotation);
         }
         frames[i] = f;
         const glm::mat4 w = m * f;
-        const glm::quat w_rot = rotation_of(w);
-        const float radius_m = metres * glm::length(glm::vec3(f[0]));
+        const glm::quat w_rot = windy ? rotation_of(w) : glm::quat(1.0f, 0.0f, 0.0f, 0.0f);  // only the wind needs it
+        const float f_scale = glm::length(glm::vec3(f[0]));
+        const float radius_m = metres * f_scale;
 
         // Joint palette: A_j = A_parent · (J'_j R_j J'_j⁻¹) in the stretched space.
         const std::uint32_t base = next_joint;
@@ -241,10 +262,11 @@ void FrameInstances::pose_tree(const ElementSet& elements, const PoseInput& in, 
             const Joint& joint = e.joints[j];
             glm::quat r = rest ? rest->rotations[rest->joint_base[i] + j] : glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
             const glm::vec3 pj(joint.joint_transform[3].x, joint.joint_transform[3].y * inst.stretch, joint.joint_transform[3].z);
-            const glm::quat rj = rotation_of(joint.joint_transform);
+            const JointConstants& jc = joint_constants_[element_joint_base_[inst.element] + j];
+            const glm::quat rj = jc.rotation;
             if (windy && joint.parent >= 0 && joint.max_bend_deg > 0.0f) {
                 const glm::vec3 world_pos = glm::vec3(w * glm::vec4(pj, 1.0f));
-                const float segment_m = reach(e, j) * inst.stretch * metres * glm::length(glm::vec3(f[0]));
+                const float segment_m = jc.reach * inst.stretch * metres * f_scale;
                 float angle =
                     wind_angle(in.wind, in.time, glm::radians(joint.max_bend_deg), radius_m, segment_m,
                                static_cast<std::uint32_t>(inst.seed >> 7) + static_cast<std::uint32_t>(j) * 0x9e3779b9u, world_pos);
@@ -256,8 +278,9 @@ void FrameInstances::pose_tree(const ElementSet& elements, const PoseInput& in, 
                                                   palette_[base + joint.parent].rotation.y, palette_[base + joint.parent].rotation.z)
                                       : glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
                 const glm::vec3 axis_world = glm::normalize(w_rot * (parent_rot * (rj * (r * kGrowthAxis))));
-                const float phi = std::acos(std::clamp(glm::dot(axis_world, wind_dir), -1.0f, 1.0f));
-                angle = std::clamp(angle * std::sin(phi), -0.5f * phi, 0.5f * phi);
+                const float cos_phi = std::clamp(glm::dot(axis_world, wind_dir), -1.0f, 1.0f);
+                const float phi = std::acos(cos_phi);
+                angle = std::clamp(angle * std::sqrt(1.0f - cos_phi * cos_phi), -0.5f * phi, 0.5f * phi);  // sin φ
                 const glm::vec3 axis_joint = glm::inverse(w_rot * rj) * bend_axis;
                 r = r * glm::angleAxis(angle, axis_joint);
             }
@@ -278,14 +301,14 @@ void FrameInstances::pose_tree(const ElementSet& elements, const PoseInput& in, 
         d.seed = static_cast<std::uint32_t>(inst.seed ^ (inst.seed >> 32));
         d.palette = base;
         d.stretch = inst.stretch;
-        const glm::mat4 ws = w * growth_stretch(inst.stretch);
-        for (int c = 0; c < 8; ++c) {
-            const glm::vec3 p((c & 1) ? e.bounds_max.x : e.bounds_min.x, (c & 2) ? e.bounds_max.y : e.bounds_min.y,
-                              (c & 4) ? e.bounds_max.z : e.bounds_min.z);
-            const glm::vec3 wp = glm::vec3(ws * glm::vec4(p, 1.0f));
-            tree_lo = glm::min(tree_lo, wp);
-            tree_hi = glm::max(tree_hi, wp);
-        }
+        // The bounds' eight corners under w · S(stretch): the lowest corner's image plus, per
+        // axis, the edge's image where it lowers (raises) a coordinate.
+        const glm::vec3 corner = glm::vec3(w * glm::vec4(e.bounds_min.x, e.bounds_min.y * inst.stretch, e.bounds_min.z, 1.0f));
+        const glm::vec3 size = e.bounds_max - e.bounds_min;
+        const glm::vec3 ex = glm::vec3(w[0]) * size.x, ey = glm::vec3(w[1]) * (size.y * inst.stretch), ez = glm::vec3(w[2]) * size.z;
+        const glm::vec3 zero(0.0f);
+        tree_lo = glm::min(tree_lo, corner + glm::min(ex, zero) + glm::min(ey, zero) + glm::min(ez, zero));
+        tree_hi = glm::max(tree_hi, corner + glm::max(ex, zero) + glm::max(ey, zero) + glm::max(ez, zero));
     }
     lo = glm::min(lo, tree_lo);
     hi = glm::max(hi, tree_hi);

@@ -166,11 +166,11 @@ void ForestPass::record(vk::CommandList& cmd, const FrameContext& f) {
         // (frame::CloudOrder).
         if (in.cloud_exact) {
             cmd.bind_pipeline(pipes.impostor.get());
-            cmd.draw(6, in.cloud_exact);
+            cmd.draw_quads(in.cloud_exact);
         }
         if (in.cloud_flat) {
             cmd.bind_pipeline(pipes.impostor_flat.get());
-            cmd.draw(6, in.cloud_flat, in.cloud_exact);
+            cmd.draw_quads(in.cloud_flat, in.cloud_exact);
         }
     }
     if (in.far_trees) {
@@ -178,11 +178,11 @@ void ForestPass::record(vk::CommandList& cmd, const FrameContext& f) {
         // then the small ones flat, front to back (their depth test comes first).
         if (in.far_exact) {
             cmd.bind_pipeline(pipes.far_tree.get());
-            cmd.draw(6, in.far_exact);
+            cmd.draw_quads(in.far_exact);
         }
         if (in.far_trees > in.far_exact) {
             cmd.bind_pipeline(pipes.far_tree_flat.get());
-            cmd.draw(6, in.far_trees - in.far_exact, in.far_exact);
+            cmd.draw_quads(in.far_trees - in.far_exact, in.far_exact);
         }
     }
     cmd.bind_pipeline(pipes.sky.get());

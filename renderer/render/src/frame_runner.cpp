@@ -32,7 +32,7 @@ void ForestRenderer::Impl::set_up(FrameContext& f) {
     const bool aux = p.aux && p.msaa == 1;
     // The tone map folded into the forest pass where nothing reads the linear colour.
     const bool tone = p.msaa == 1 && !aux && !(p.readback && p.linear);
-    f.config = {p.msaa, aux, aux && p.ground_truth, tone};
+    f.config = {p.msaa, aux, aux && p.ground_truth, tone, p.camera.lens.projection == scene::Projection::Fisheye};
     f.pipes = &pipelines.forest(f.config);
     ensure_targets(ctx, targets, p.width, p.height, f.config, f.pipes->pass, {pipelines.tone_pass(), layouts.tone.get(), tone_sampler});
     if (p.readback && p.linear) ensure_linear_readback(ctx, targets);

@@ -124,9 +124,14 @@ struct Config {
     // tone-maps its own fragments into the 8-bit target (kToneFormat), and the tone map pass
     // does not run (a full-screen pass saved: 6-10 ms at 1280×720 on lavapipe).
     bool tone = false;
+    // The camera is a fisheye: the forest pipelines are specialized for it (SYLVA_SPEC_FISHEYE,
+    // shaders/include/projection.glsl); the targets are the same.
+    bool fisheye = false;
     bool resolves() const { return samples > 1; }
     std::uint32_t colour_attachments() const { return gt ? 5u : aux ? 3u : 1u; }
-    auto tie() const { return std::tuple(samples, aux, gt, tone); }
+    auto tie() const { return std::tuple(samples, aux, gt, tone, fisheye); }
+    // What the render targets and the forest render pass depend on.
+    auto targets_tie() const { return std::tuple(samples, aux, gt, tone); }
     bool operator<(const Config& o) const { return tie() < o.tie(); }
     bool operator==(const Config& o) const { return tie() == o.tie(); }
 };

@@ -45,7 +45,7 @@ void GroundOcclusionPass::record(vk::CommandList& cmd, const FrameContext& f) {
                           &clear, 1);
     cmd.bind_pipeline(pipelines_.ground_occlusion());
     cmd.bind_sets(f.layout, f.sets.data(), f.set_count);
-    cmd.draw(6, static_cast<std::uint32_t>(f.instances.tree_data().size()));
+    cmd.draw_quads(static_cast<std::uint32_t>(f.instances.tree_data().size()));
     cmd.end_render_pass();
 }
 

@@ -135,6 +135,7 @@ const ForestPipelines& Pipelines::forest(gpu::Config c) {
         // shaded only where nothing else is.
         d.depth_write = depth_write;
         d.colour_attachments = c.colour_attachments();
+        d.specialization = {c.fisheye ? 1u : 0u};  // SYLVA_SPEC_FISHEYE
         d.layout = layout_;
         d.pass = p.pass;
         return vk::create_graphics_pipeline(ctx_, cache_, d);

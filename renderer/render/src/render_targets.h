@@ -27,7 +27,9 @@ struct RenderTargets {
     vk::Buffer colour_read, distance_read, id_read, normal_read, motion_read, tone_read;
     // The image the colour is read from: the resolve target with MSAA, else colour.
     VkImage colour_result() const { return config.resolves() ? resolve.get() : colour.get(); }
-    bool matches(std::uint32_t w, std::uint32_t h, gpu::Config c) const { return framebuffer && width == w && height == h && config == c; }
+    bool matches(std::uint32_t w, std::uint32_t h, gpu::Config c) const {
+        return framebuffer && width == w && height == h && config.targets_tie() == c.targets_tie();
+    }
 };
 
 // What the tone map pass needs to make its part of the targets.

@@ -68,7 +68,7 @@ void ShadowPass::record(vk::CommandList& cmd, const FrameContext& f) {
         }
         if (c.clouds.count && impostors && pipes.impostor) {
             cmd.bind_pipeline(pipes.impostor);
-            cmd.draw(6, c.clouds.count, c.clouds.first);
+            cmd.draw_quads(c.clouds.count, c.clouds.first);
         } else if (c.clouds.count && leaves && pipes.leaves) {
             cmd.bind_pipeline(pipes.leaves);
             cmd.bind_vertex_buffer(foliage.vertices.get());
@@ -77,7 +77,7 @@ void ShadowPass::record(vk::CommandList& cmd, const FrameContext& f) {
         }
         if (far_trees && pipes.far_tree) {
             cmd.bind_pipeline(pipes.far_tree);
-            cmd.draw(6, far_trees);
+            cmd.draw_quads(far_trees);
         }
         cmd.end_render_pass();
     }

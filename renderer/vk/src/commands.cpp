@@ -43,6 +43,11 @@ void CommandList::draw(std::uint32_t vertices, std::uint32_t instances, std::uin
     ++draws_;
 }
 
+void CommandList::draw_quads(std::uint32_t count, std::uint32_t first) {
+    vkCmdDraw(cmd_, 6 * count, 1, 6 * first, 0);
+    ++draws_;
+}
+
 void CommandList::draw_indexed(std::uint32_t indices, std::uint32_t instances, std::uint32_t first_index, std::int32_t vertex_offset,
                                std::uint32_t first_instance) {
     vkCmdDrawIndexed(cmd_, indices, instances, first_index, vertex_offset, first_instance);

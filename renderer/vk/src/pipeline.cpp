@@ -58,10 +58,16 @@ Unique<VkPipeline> create_graphics_pipeline(const Context& ctx, const PipelineCa
         cm = module(d.tess_control);
         em = module(d.tess_evaluation);
     }
+    std::vector<VkSpecializationMapEntry> entries(d.specialization.size());
+    for (std::size_t i = 0; i < entries.size(); ++i)
+        entries[i] = {std::uint32_t(i), std::uint32_t(i * sizeof(std::uint32_t)), sizeof(std::uint32_t)};
+    const VkSpecializationInfo spec{std::uint32_t(entries.size()), entries.data(), d.specialization.size() * sizeof(std::uint32_t),
+                                    d.specialization.data()};
     VkPipelineShaderStageCreateInfo stages[4]{};
     for (auto& st : stages) {
         st.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
         st.pName = "main";
+        st.pSpecializationInfo = entries.empty() ? nullptr : &spec;
     }
     std::uint32_t stage_count = 0;
     auto add_stage = [&](VkShaderStageFlagBits stage, VkShaderModule m) {

@@ -209,6 +209,14 @@ private:
         glm::vec3 lo{0.0f}, hi{0.0f};   // bounds of what this thread posed
     };
     void pose_tree(const ElementSet& elements, const PoseInput& input, std::size_t tree, PoseScratch& scratch);
+    // Each element's joints, what posing takes from them every frame (made once a pose()):
+    // the rotation of the joint transform and how far the joint's part reaches.
+    struct JointConstants {
+        glm::quat rotation{1.0f, 0.0f, 0.0f, 0.0f};
+        float reach = 0.0f;
+    };
+    std::vector<JointConstants> joint_constants_;
+    std::vector<std::uint32_t> element_joint_base_;  // per element: its first in joint_constants_
 
     std::vector<InstanceData> instances_;
     std::vector<JointPose> palette_;

@@ -41,6 +41,9 @@ public:
     void bind_vertex_buffer(VkBuffer buffer);
     void bind_index_buffer(VkBuffer buffer);
     void draw(std::uint32_t vertices, std::uint32_t instances, std::uint32_t first_instance = 0);
+    // `count` quads from quad `first` as one plain draw of six vertices a quad (the shader's
+    // quad is gl_VertexIndex / 6: shaders/include/quads.glsl).
+    void draw_quads(std::uint32_t count, std::uint32_t first = 0);
     void draw_indexed(std::uint32_t indices, std::uint32_t instances, std::uint32_t first_index, std::int32_t vertex_offset,
                       std::uint32_t first_instance);
     std::uint32_t draw_calls() const { return draws_; }

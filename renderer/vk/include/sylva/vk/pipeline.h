@@ -36,6 +36,8 @@ struct GraphicsPipelineDesc {
     float depth_bias_constant = 0.0f, depth_bias_slope = 0.0f;
     std::uint32_t colour_attachments = 1;  // colour writes of all four channels, no blending
     bool multiply_blend = false;           // instead: the target times the fragment's colour
+    // Specialization constants of every stage, 32 bits each, constant_id = their index.
+    std::vector<std::uint32_t> specialization;
     VkPipelineLayout layout = VK_NULL_HANDLE;
     VkRenderPass pass = VK_NULL_HANDLE;
 };
