@@ -35,7 +35,7 @@ target_compile_definitions(sylva_http PRIVATE SYLVA_VERSION="${PROJECT_VERSION}"
 sylva_target_defaults(sylva_http)
 
 # The `sylva` executable: subcommands over the plain functions of the libraries.
-add_library(sylva_app STATIC app/assets.cpp app/commands.cpp app/render_command.cpp app/serve_command.cpp app/bench_command.cpp app/batch_command.cpp app/batch_bench.cpp)
+add_library(sylva_app STATIC app/allocator.cpp app/assets.cpp app/commands.cpp app/render_command.cpp app/serve_command.cpp app/bench_command.cpp app/batch_command.cpp app/batch_bench.cpp)
 target_include_directories(sylva_app PUBLIC app)
 target_link_libraries(sylva_app PUBLIC sylva::model sylva::scene sylva::render sylva::image sylva::bench sylva::batch sylva_http
   PRIVATE spdlog::spdlog)

@@ -1,6 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Trees drawn whole: one quad a tree, all in one draw (6 vertices an instance). Each tree
+// Trees drawn whole: one quad a tree, all in one draw (six vertices a quad: quads.glsl). Each tree
 // takes the bake direction nearest to the eye's (relative to its yaw) and its quad lies
 // across that direction, scaled to the tree's height; its top sways with the wind (the
 // quad's corners pushed by the square of their height). SYLVA_SHADOW: the quad across the

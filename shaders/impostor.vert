@@ -1,7 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// 2.5D impostors (method §6): one camera-facing quad per leaf cloud, all in one draw (6
-// vertices an instance). Each cloud takes the bake direction nearest to the direction from
+// 2.5D impostors (method §6): one camera-facing quad per leaf cloud, all in one draw (six
+// vertices a quad: quads.glsl). Each cloud takes the bake direction nearest to the direction from
 // the eye to it (beyond the method: a wide view sees clouds from different directions), and
 // its quad lies across that direction. SYLVA_SHADOW: the clouds of a cascade's caster list,
 // each a quad across the sun's direction with the layers baked along it, into the

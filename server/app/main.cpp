@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "allocator.h"
 #include "assets.h"
 #include "batch_bench.h"
 #include "batch_command.h"
@@ -19,6 +20,7 @@
 #include "sylva/scene/schema_docs.h"
 
 int main(int argc, char** argv) {
+    sylva::app::tune_allocator();
     CLI::App app{"Sylva: procedural, animated forests from a finite element set", "sylva"};
     app.set_version_flag("--version", SYLVA_VERSION);
     app.require_subcommand(1);
