@@ -1,8 +1,8 @@
 #version 450
 // The tone map pass: the forest pass's linear colour (resolved) through exposure, the
-// filmic tone curve and the sRGB transfer function into the 8-bit target PNG, JPEG, WebP
-// and GIF are encoded from. The same arithmetic as image::to_srgb8 on the host (which
-// tone-maps a linear readback): codes agree to within one step where pow() rounds apart.
+// filmic tone curve into the 8-bit sRGB target PNG, JPEG, WebP and GIF are encoded from
+// (its store applies the transfer function). The same arithmetic as image::to_srgb8 on the
+// host (which tone-maps a linear readback): codes agree to within one step.
 #extension GL_GOOGLE_include_directive : require
 #include "include/shared.h"
 #include "include/tone.glsl"
@@ -16,5 +16,5 @@ layout(location = 0) out vec4 out_colour;
 
 void main() {
     vec3 v = texelFetch(hdr, ivec2(gl_FragCoord.xy), 0).rgb;
-    out_colour = vec4(tone_encode(v.r, tone.exposure), tone_encode(v.g, tone.exposure), tone_encode(v.b, tone.exposure), 1.0);
+    out_colour = vec4(tone_display(v.r, tone.exposure), tone_display(v.g, tone.exposure), tone_display(v.b, tone.exposure), 1.0);
 }

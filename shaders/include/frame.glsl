@@ -36,14 +36,14 @@ layout(set = SYLVA_SET_FRAME, binding = SYLVA_BINDING_FRAME, std140) uniform Fra
 #include "tone.glsl"
 #endif
 // What a forest fragment stores as its colour: the linear colour, or with SYLVA_TONE (one
-// sample, no linear or aux readback: gpu::Config::tone) its 8-bit code through the tone
-// map, so no full-screen pass follows (the same arithmetic as the tone map pass; alpha 1).
+// sample, no linear or aux readback: gpu::Config::tone) its display value through the tone
+// map, which the 8-bit sRGB target encodes, so no full-screen pass follows (the same
+// arithmetic as the tone map pass; alpha 1).
 vec4 frame_colour(vec4 linear) {
 #ifdef SYLVA_TONE
     float e = frame.tone.x;
-    return vec4(tone_encode(linear.r, e), tone_encode(linear.g, e), tone_encode(linear.b, e), 1.0);
+    return vec4(tone_display(linear.r, e), tone_display(linear.g, e), tone_display(linear.b, e), 1.0);
 #else
     return linear;
 #endif
 }
-

@@ -92,10 +92,12 @@ for y in range(spec.height):
 total = spec.width * spec.height * 3
 check(worst <= 1, "PNG codes within one step of the tone curve of the EXR's linear colour (worst %d)" % worst)
 # The PNG's codes come from the fragments' own colour in full precision (the forest pass
-# tone-maps a one-sample 8-bit frame itself); the EXR holds it as half floats (11 bits of
-# mantissa), so a code near a step's edge may round the other way: measured 2.0 % of samples
-# one step apart, none more. A wrong exposure, curve or transfer function moves most codes.
-check(off <= total // 25, "PNG codes equal to the formula's for 96 %% of samples (%d of %d differ)" % (off, total))
+# tone-maps a one-sample 8-bit frame itself) through the sRGB target's own encoder (lavapipe's
+# is an approximation within a step); the EXR holds the colour as half floats (11 bits of
+# mantissa), so a code near a step's edge may round the other way: measured 6.4 % of samples
+# one step apart on lavapipe (2.0 % with the transfer function in the shader), none more. A
+# wrong exposure, curve or transfer function moves most codes.
+check(off <= total // 10, "PNG codes equal to the formula's for 90 %% of samples (%d of %d differ)" % (off, total))
 
 
 def psnr(a, b):

@@ -20,8 +20,10 @@ inline constexpr VkFormat kIdFormat = VK_FORMAT_R32_UINT;
 inline constexpr VkFormat kNormalFormat = VK_FORMAT_R16G16B16A16_SFLOAT;  // world normal (ground truth)
 inline constexpr VkFormat kMotionFormat = VK_FORMAT_R32G32_SFLOAT;        // pixels moved since the previous frame (ground truth)
 inline constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
-// The tone map pass's target: 8-bit sRGB codes, stored as UNORM (the shader encodes).
-inline constexpr VkFormat kToneFormat = VK_FORMAT_R8G8B8A8_UNORM;
+// The tone map pass's target (and the forest pass's with Config::tone): 8-bit sRGB codes;
+// the shaders write display values and the store applies the transfer function
+// (shaders/include/tone.glsl).
+inline constexpr VkFormat kToneFormat = VK_FORMAT_R8G8B8A8_SRGB;
 // The impostor bake (method §6): directions × yaw variants layers of RGBA16F (lit colour,
 // alpha the depth offset along the direction in cloud radii; 4 where no leaf is).
 inline constexpr VkFormat kImpostorFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
