@@ -6,7 +6,8 @@
 namespace sylva::app {
 
 void tune_allocator() {
-    mallopt(M_MMAP_THRESHOLD, kMmapThreshold);
+    mallopt(M_ARENA_MAX, 1);  // one heap for every thread (a thread's own heap is unmapped when it empties)
+    mallopt(M_MMAP_MAX, 0);   // no block of its own mapping: every block from the heap
     mallopt(M_TRIM_THRESHOLD, kTrimThreshold);
 }
 

@@ -3,14 +3,14 @@
 
 namespace sylva::app {
 
-// Large blocks from the heap, kept once freed: glibc otherwise maps every block over its
-// mmap threshold afresh and unmaps it when freed, and lavapipe allocates and frees blocks
-// of tens of MiB every frame. The threshold starts at 128 KiB and rises only as large
-// blocks are freed, so whether a frame page-faults through them depended on which frames
-// came before it: a 100-tree frame after 10-tree frames took 370 ms against 220 ms fresh
-// (about 20 000 page faults a frame, docs/benchmark.md "History"). Fixed thresholds: mmap
-// only above kMmapThreshold, heap top returned only above kTrimThreshold free.
-inline constexpr int kMmapThreshold = 32 << 20;   // glibc's largest
+// One heap for every thread, every block from it and kept once freed (no mmap per block;
+// the heap's top returned only above kTrimThreshold free). glibc otherwise maps a block over
+// its mmap threshold afresh and unmaps it when freed, and a thread's own heap (arena) when
+// it empties, and lavapipe allocates and frees blocks of tens of MiB every frame on its
+// threads: a frame then page-faults through them (20 000-30 000 faults a frame). The
+// dynamic threshold rises only as large blocks are freed, so whether a frame paid depended
+// on the frames before it: `sylva bench --counts 1,10,50,100` had its 100-tree row at
+// 364-372 ms against 191-222 ms without the faults (docs/benchmark.md "History").
 inline constexpr int kTrimThreshold = 512 << 20;  // what the process keeps free at most
 void tune_allocator();
 
