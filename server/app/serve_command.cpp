@@ -9,8 +9,6 @@
 #include <stdexcept>
 #include <thread>
 
-#include <malloc.h>
-
 #include <httplib.h>
 #include <spdlog/spdlog.h>
 #include "sylva/render/forest_renderer.h"
@@ -65,26 +63,7 @@ void apply_environment(http::ServerConfig& c, const std::vector<std::string>& gi
     if (const char* v = std::getenv("SYLVA_API_TOKEN"); v && *v) c.api_token = v;
 }
 
-void tune_malloc_for_service() {
-    // Requests are planned (forest grown, first frame posed) and encoded on the HTTP
-    // threads, and their plans freed on the render worker. glibc gives each thread its own
-    // malloc arena (up to 8 a core): with 20 threads that measured +80 MiB resident and a
-    // climb of 12 MiB in the soak as connections landed on threads not used before. Two
-    // shared arenas keep the service's memory flat (tools/load/load-test.sh's soak bounds
-    // its growth). Blocks under 16 MiB — a 1280×720 frame's readback (3.7 MB), the PNG's
-    // filtered rows and output — come from the arenas and are reused request after request:
-    // with every block of 256 KiB or more mapped afresh instead, the page faults of a new
-    // mapping cost 11–46 ms of readback and doubled the PNG encode (1 and 100 trees,
-    // 1280×720, the machine busy); the soak measured −0.6 MiB growth with 16 MiB (564 MiB
-    // resident) against +1.8 / +3.7 MiB with 256 KiB (~520 MiB). Larger blocks (a 4096²
-    // frame) are still mapped and returned. MALLOC_ARENA_MAX / MALLOC_MMAP_THRESHOLD_ in
-    // the environment, when set, are glibc's and win.
-    if (!std::getenv("MALLOC_ARENA_MAX")) mallopt(M_ARENA_MAX, 2);
-    if (!std::getenv("MALLOC_MMAP_THRESHOLD_")) mallopt(M_MMAP_THRESHOLD, 16 * 1024 * 1024);
-}
-
 int cmd_serve(const Assets& assets, const http::ServerConfig& config) {
-    tune_malloc_for_service();
     http::HttpServer server(assets.elements, assets.species, assets.hash(), config,
                             render::vulkan_renderer_factory(assets.elements, assets.species, &assets.bark, &assets.foliage, cache_dir(),
                                                             config.fault_injection));
@@ -119,7 +98,6 @@ int cmd_serve(const Assets& assets, const http::ServerConfig& config) {
 }
 
 LocalService::LocalService(const Assets& assets, http::ServerConfig config) {
-    tune_malloc_for_service();
     config.port = 0;
     server_ = std::make_unique<http::HttpServer>(assets.elements, assets.species, assets.hash(), config,
                                                  render::vulkan_renderer_factory(assets.elements, assets.species, &assets.bark,

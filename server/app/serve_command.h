@@ -14,10 +14,6 @@ namespace sylva::app {
 // Flags given on the command line win over the environment. Throws std::invalid_argument
 // for values that are not numbers in range.
 void apply_environment(http::ServerConfig& config, const std::vector<std::string>& flags_given);
-
-// The allocator settings the service runs with (two arenas, 16 MiB mmap threshold); `sylva
-// serve` and LocalService call it before starting threads.
-void tune_malloc_for_service();
 // Serves until SIGTERM or SIGINT; then stops accepting, finishes in-flight renders and
 // returns 0.
 int cmd_serve(const Assets& assets, const http::ServerConfig& config);
