@@ -37,16 +37,9 @@ float value_noise(vec2 p) {
 // lighting.glsl's sun_visibility from the lookups the vertices made.
 float ground_sun_visibility() {
     uint count = uint(frame.shadow_params.x);
-    vec3 c = v_shadow[SYLVA_MAX_SHADOW_CASCADES - 1];
-    uint layer = SYLVA_MAX_SHADOW_CASCADES - 1;
-    bool any_in = false;
-    for (int i = SYLVA_MAX_SHADOW_CASCADES - 1; i >= 0; --i) {
-        bool inside = uint(i) < count && in_cascade(v_shadow[i]);
-        c = inside ? v_shadow[i] : c;
-        layer = inside ? uint(i) : layer;
-        any_in = any_in || inside;
-    }
-    return any_in ? shadow_filter(c, layer) : 1.0;
+    for (uint i = 0u; i < count; ++i)
+        if (in_cascade(v_shadow[i])) return shadow_filter(v_shadow[i], i);
+    return 1.0;
 }
 
 void main() {

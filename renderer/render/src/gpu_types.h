@@ -131,9 +131,9 @@ struct Config {
     bool fisheye = false;
     bool resolves() const { return samples > 1; }
     std::uint32_t colour_attachments() const { return gt ? 5u : aux ? 3u : 1u; }
-    auto tie() const { return std::tuple(samples, aux, gt, tone, fisheye); }
     // What the render targets and the forest render pass depend on.
     auto targets_tie() const { return std::tuple(samples, aux, gt, tone); }
+    auto tie() const { return std::tuple_cat(targets_tie(), std::tuple(fisheye)); }
     bool operator<(const Config& o) const { return tie() < o.tie(); }
     bool operator==(const Config& o) const { return tie() == o.tie(); }
 };
