@@ -35,7 +35,13 @@ void main() {
 #endif
         return;
     }
-    out_colour = frame_colour(vec4(sky_radiance(dir), 1.0));
+    // Below the horizon, where nothing was drawn (past the ground quad or the far plane): the
+    // land going on to the horizon, the ground's mean colour lit without shadow, in the haze
+    // of its distance (a background: no depth, no id).
+    float t = -frame.camera_pos.y / min(dir.y, -1e-6);
+    vec3 land_albedo = mix(frame.ground.rgb * 0.75, mix(frame.ground.rgb * 1.25, vec3(0.16, 0.12, 0.07), 0.35), 0.5);
+    vec3 land = apply_haze(shade(land_albedo, vec3(0.0, 1.0, 0.0), 1.0, 1.0), frame.camera_pos.xyz + dir * t);
+    out_colour = frame_colour(vec4(mix(sky_radiance(dir), land, float(dir.y < 0.0 && frame.camera_pos.y > 0.0)), 1.0));
 #ifdef SYLVA_AUX
     out_depth = uintBitsToFloat(0x7f800000u);  // +infinity: nothing there
     out_id = 0u;

@@ -30,6 +30,14 @@ layout(set = SYLVA_SET_FRAME, binding = SYLVA_BINDING_FRAME, std140) uniform Fra
     vec4 prev_projection;   // the previous frame's camera's, as projection (with prev_view_proj)
     vec4 view_axis;         // xyz the camera's view direction (unit, world)
     vec4 tone;              // x exposure (SYLVA_TONE: the forest pass writes the 8-bit frame)
+    // The sky (lighting.glsl's sky_radiance; renderer/scene daylight.h): a physical sky's
+    // Perez coefficients A…E for (Y, x, y) and its zenith's values over the distribution
+    // there; x its radiance's scale (0: the gradient), y the gradient's exponent; the haze's
+    // colour toward the sun (horizon_colour: away from it).
+    vec4 sky_perez[5];
+    vec4 sky_zenith;
+    vec4 sky_params;
+    vec4 horizon_sun;
 } frame;
 
 #ifdef SYLVA_TONE

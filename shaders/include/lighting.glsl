@@ -10,15 +10,35 @@ struct TreeData {
 layout(std430, set = SYLVA_SET_FRAME, binding = SYLVA_BINDING_TREES) readonly buffer Trees { TreeData trees[]; };
 layout(set = SYLVA_SET_FRAME, binding = SYLVA_BINDING_SHADOW_MAP) uniform sampler2DArrayShadow shadow_map;
 
+// A physical sky (Preetham et al. 1999; renderer/scene daylight.cpp's sky_radiance, the
+// same numbers): the Perez distribution of luminance and chromaticity, xyY to linear sRGB.
+vec3 physical_sky(vec3 dir) {
+    float cos_theta = max(dir.y, 0.01);
+    float cos_gamma = clamp(dot(dir, frame.sun_dir.xyz), -1.0, 1.0);
+    float gamma = acos(cos_gamma);
+    vec3 f = (1.0 + frame.sky_perez[0].xyz * exp(frame.sky_perez[1].xyz / cos_theta)) *
+             (1.0 + frame.sky_perez[2].xyz * exp(frame.sky_perez[3].xyz * gamma) + frame.sky_perez[4].xyz * (cos_gamma * cos_gamma));
+    vec3 yxy = frame.sky_zenith.xyz * f;
+    float y = max(yxy.z, 1e-4);
+    vec3 xyz = vec3(yxy.y * yxy.x / y, yxy.x, (1.0 - yxy.y - y) * yxy.x / y);
+    mat3 to_rgb = mat3(3.2406, -0.9689, 0.0557, -1.5372, 1.8758, -0.2040, -0.4986, 0.0415, 1.0570);
+    return max(to_rgb * xyz, vec3(0.0)) * frame.sky_params.x;
+}
+
 vec3 sky_radiance(vec3 dir) {
     float up = clamp(dir.y, 0.0, 1.0);
-    vec3 sky = mix(frame.horizon_colour.rgb, frame.sky_colour.rgb, pow(up, 0.45));
+    // The gradient (an overcast sky's: exponent 1, the CIE overcast sky) or the physical
+    // sky, chosen by a select (a uniform branch makes lavapipe keep shader variants).
+    vec3 gradient = mix(frame.horizon_colour.rgb, frame.sky_colour.rgb, pow(up, frame.sky_params.y));
+    vec3 sky = mix(gradient, physical_sky(dir), float(frame.sky_params.x > 0.0));
     // sun⁹⁰⁰ as exp(900·(sun − 1)) (the two differ by at most 0.0003, i.e. 0.009 of the
     // sun colour after the ×30) and sun¹² by multiplication: pow is exp2(log2) on a CPU
-    // device, and the sky covers half the frame.
+    // device, and the sky covers half the frame. The glow only on the gradient (the
+    // physical sky has its own about the sun).
     float sun = max(dot(dir, frame.sun_dir.xyz), 0.0);
     float s3 = sun * sun * sun, s6 = s3 * s3;
-    sky += frame.sun_colour.rgb * (exp(900.0 * (sun - 1.0)) * 30.0 + s6 * s6 * 0.25);
+    float glow = frame.sky_params.x > 0.0 ? 0.0 : s6 * s6 * 0.25;
+    sky += frame.sun_colour.rgb * (exp(900.0 * (sun - 1.0)) * 30.0 + glow);
     return sky;
 }
 
@@ -82,10 +102,16 @@ float crown_occlusion(vec3 p, vec4 crown, float deepest) {
     return mix(deepest, 1.0, smoothstep(0.15, 1.0, d)) * (1.0 - 0.25 * below);
 }
 
+// Aerial perspective: extinction (horizon_colour.w per metre, from the visibility) toward the
+// horizon's colour, brighter toward the sun.
 vec3 apply_haze(vec3 c, vec3 world) {
-    float d = length(world - frame.camera_pos.xyz);
+    vec3 to = world - frame.camera_pos.xyz;
+    float d = length(to);
     float f = 1.0 - exp(-frame.horizon_colour.w * d);
-    return mix(c, frame.horizon_colour.rgb, f);
+    vec2 h = to.xz, s = frame.sun_dir.xz;
+    float toward = max(dot(h, s), 0.0) * inversesqrt(max(dot(h, h) * dot(s, s), 1e-8));
+    vec3 air = mix(frame.horizon_colour.rgb, frame.horizon_sun.rgb, toward * toward);
+    return mix(c, air, f);
 }
 uint hash_u32(uint x) {
     x ^= x >> 16; x *= 0x7feb352du; x ^= x >> 15; x *= 0x846ca68bu; x ^= x >> 16;

@@ -167,6 +167,23 @@ TreeLook compare_trees(const frame::RenderedImage& a, const frame::RenderedImage
     return t;
 }
 
+// The lower half of an 8-bit sRGB frame: its mean luma (Rec. 709 weights on the encoded
+// values, 0..1) and mean HSV saturation.
+std::pair<double, double> lower_half_luminance_and_saturation(const test::Rgba8& img) {
+    double luma = 0.0, saturation = 0.0;
+    std::size_t n = 0;
+    for (std::uint32_t y = img.height / 2; y < img.height; ++y)
+        for (std::uint32_t x = 0; x < img.width; ++x) {
+            const std::uint8_t* p = img.at(x, y);
+            const double r = p[0] / 255.0, g = p[1] / 255.0, b = p[2] / 255.0;
+            luma += 0.2126 * r + 0.7152 * g + 0.0722 * b;
+            const double hi = std::max({r, g, b}), lo = std::min({r, g, b});
+            saturation += hi > 0.0 ? (hi - lo) / hi : 0.0;
+            ++n;
+        }
+    return {luma / double(n), saturation / double(n)};
+}
+
 }  // namespace
 
 TEST_F(RenderTest, TenAndAHundredThousandTreesRenderEachCountedWithItsId) {
@@ -218,7 +235,27 @@ TEST_F(RenderTest, TenAndAHundredThousandTreesRenderEachCountedWithItsId) {
         EXPECT_GT(far_half, tree_px / 4);
         EXPECT_GT(tree_px, img.id.size() / 4);
         EXPECT_GT(foliage_px, tree_px / 2);
-        test::write_artifact("forest-scale-" + std::to_string(n), test::to_rgba8(img));
+        const test::Rgba8 shown = test::to_rgba8(img);
+        test::write_artifact("forest-scale-" + std::to_string(n), shown);
+        // Not a milky veil: a sunlit canopy seen from above in clear air is dark and green
+        // (forest albedo is about a tenth). With the old haze (0.0015 per metre: a visibility
+        // of 2.6 km) the lower half measured luminance 0.75 and saturation 0.10.
+        const auto [luminance, saturation] = lower_half_luminance_and_saturation(shown);
+        EXPECT_LT(luminance, 0.6) << "a bright veil over the canopy";
+        EXPECT_GT(saturation, 0.3) << "a grey veil over the canopy";
+        if (n == 10000u) {
+            // The automatic camera's view of the same stand (from the south-west, 15° up).
+            char automatic[256];
+            std::snprintf(
+                automatic, sizeof automatic,
+                R"({"seed": 2, "forest": {"trees": %u, "area": {"width": %.1f, "depth": %.1f}}, "image": {"width": 320, "height": 180}})",
+                n, side, side);
+            const test::Rgba8 framed = test::to_rgba8(render_cached(automatic, cache).image());
+            test::write_artifact("forest-scale-10000-automatic", framed);
+            const auto [l, sat] = lower_half_luminance_and_saturation(framed);
+            EXPECT_LT(l, 0.6) << "a bright veil over the stand";
+            EXPECT_GT(sat, 0.3) << "a grey veil over the stand";
+        }
         if (n != 100000u) continue;
         // The far trees look like the same trees drawn by their elements: the forest's west
         // edge seen from 250 m outside it, the far plane 35 m into it (nothing nearer in the

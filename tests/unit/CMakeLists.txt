@@ -12,6 +12,7 @@ add_executable(sylva_unit_tests
   test_forest.cpp
   test_export.cpp
   test_scene.cpp
+  test_daylight.cpp
   test_camera.cpp
   test_output.cpp
   test_crown_silhouette.cpp

@@ -130,7 +130,7 @@ FrameParams frame_params(const DeviceProfile& device, const scene::SceneSpec& sp
     for (const auto& c : spec.cameras) all_orthographic = all_orthographic && c.projection == scene::Projection::Orthographic;
     if (all_orthographic) p.impostor_directions = 1;
     p.shadows = default_shadows(caps);
-    p.shadows.enabled = spec.shadows.enabled;
+    p.shadows.enabled = spec.shadows.enabled && spec.light.sky != scene::Sky::Overcast;  // an overcast sky has no sun
     if (spec.shadows.cascades > 0) p.shadows.cascades = static_cast<std::uint32_t>(spec.shadows.cascades);
     if (spec.shadows.resolution > 0) {
         if (caps.max_image_side > 0 && std::uint32_t(spec.shadows.resolution) > caps.max_image_side)

@@ -256,7 +256,10 @@ json view_metadata(const ViewContext& v, const std::vector<TreeInView>& in_view)
     j["light"] = {{"sun_direction", vec(spec.light.sun_direction)},
                   {"sun_intensity", spec.light.sun_intensity},
                   {"sun_colour", vec(spec.light.sun_colour)},
-                  {"ambient", spec.light.ambient}};
+                  {"ambient", spec.light.ambient},
+                  {"sky", std::string(scene::name_of(spec.light.sky))},
+                  {"sky_colour", vec(spec.light.sky_colour)},
+                  {"haze_per_metre", spec.light.haze}};
     j["level_of_detail"] = {{"preset", spec.ground_truth ? "ground_truth" : "default"},
                             {"foliage", v.foliage},
                             {"coarse_px", v.lod.coarse_px},

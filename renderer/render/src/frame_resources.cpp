@@ -162,6 +162,10 @@ BakeKey FrameResources::write_uniforms(const frame::FrameParams& p, const Unifor
     u.sky_colour = glm::vec4(p.light.sky_colour, p.light.ambient);
     u.horizon_colour = glm::vec4(p.light.horizon_colour, p.light.haze);
     u.ground = glm::vec4(p.light.ground_colour, p.far_m * 0.9f);
+    for (int i = 0; i < 5; ++i) u.sky_perez[i] = glm::vec4(p.light.clear.perez[i], 0.0f);
+    u.sky_zenith = glm::vec4(p.light.clear.zenith, 0.0f);
+    u.sky_params = glm::vec4(p.light.sky_scale, p.light.sky == scene::Sky::Overcast ? 1.0f : 0.45f, 0.0f, 0.0f);
+    u.horizon_sun = glm::vec4(p.light.horizon_sun_colour, 0.0f);
     // Bark: the scene's configuration, and per species the first layer of its exemplar
     // (or of the scene's exemplar for every species).
     const std::vector<int>& exemplars = *in.species_exemplar;

@@ -68,9 +68,13 @@ struct FrameUniforms {
     glm::vec4 prev_projection;   // the previous frame's camera's projection
     glm::vec4 view_axis;         // xyz the camera's view direction (world)
     glm::vec4 tone;              // x exposure (Config::tone: the forest pass writes the 8-bit frame)
+    glm::vec4 sky_perez[5];      // a physical sky's Perez coefficients A…E for (Y, x, y)
+    glm::vec4 sky_zenith;        // its zenith's (Y, x, y) over the distribution there
+    glm::vec4 sky_params;        // x radiance scale (0: the gradient sky), y the gradient's exponent
+    glm::vec4 horizon_sun;       // rgb the haze's colour toward the sun
 };
 static_assert(sizeof(FrameUniforms) == 2 * 64 + 6 * 16 + kMaxSpecies * 16 + 16 + kMaxSpecies * 16 + (kMaxImpostorDirections + 1) * 16 + 32 +
-                                           frame::kMaxShadowCascades * 80 + 32 + 64 + 32 + 64 + 16,
+                                           frame::kMaxShadowCascades * 80 + 32 + 64 + 32 + 64 + 16 + 8 * 16,
               "FrameUniforms must match frame.glsl's std140 layout");
 
 // Per quad of every element mesh (shaders/include/bark.glsl): edge identities S, E, N, W

@@ -1,9 +1,14 @@
 // Parsing a scene: schema validation, defaults, the canonical form (see scene.h).
 #include "sylva/scene/scene.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <string>
 #include <utility>
+
+#include <glm/gtc/constants.hpp>
 
 #include "sylva/model/json_text.h"
 
@@ -120,6 +125,77 @@ json parse_json(std::string_view text) {
         throw SceneError(e.pointer().empty() ? "/" : e.pointer(), e.what(), true);
     }
 }
+
+namespace {
+// light.sun: the date, time and place, to the sun's direction (daylight.h).
+void read_sun_moment(const json& sun, SceneSpec::Light& light, std::vector<SchemaIssue>& issues) {
+    SolarMoment m;
+    const std::string date = sun["date"].get<std::string>(), time = sun["time"].get<std::string>();
+    m.year = std::stoi(date.substr(0, 4));
+    m.month = std::stoi(date.substr(5, 2));
+    m.day = std::stoi(date.substr(8, 2));
+    static constexpr int kDays[] = {31, 29, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+    const bool leap = (m.year % 4 == 0 && m.year % 100 != 0) || m.year % 400 == 0;
+    if (m.year < 1900 || m.year > 2100) issues.push_back({"/light/sun/date", date + ": the year must be 1900 to 2100"});
+    if (m.day > kDays[m.month - 1] || (m.month == 2 && m.day == 29 && !leap))
+        issues.push_back({"/light/sun/date", date + " is not a day of the calendar"});
+    m.local_hours = std::stoi(time.substr(0, 2)) + std::stoi(time.substr(3, 2)) / 60.0 +
+                    (time.size() > 5 ? std::stoi(time.substr(6, 2)) / 3600.0 : 0.0);
+    m.utc_offset_h = sun["utc_offset"].get<double>();
+    m.latitude_deg = sun["latitude"].get<double>();
+    m.longitude_deg = sun["longitude"].get<double>();
+    const SunPosition p = solar_position(m);
+    if (p.elevation_deg <= 0.0) {
+        char text[160];
+        std::snprintf(text, sizeof text, "the sun is %.1f° below the horizon then and there (azimuth %.1f°): Sylva draws daylight",
+                      -p.elevation_deg, p.azimuth_deg);
+        issues.push_back({"/light/sun", text});
+        return;
+    }
+    light.sun_direction = sun_direction(p.azimuth_deg, p.elevation_deg);
+}
+
+// The sky model's share of the light (SceneSpec::Light): a physical sky's sun colour, mean
+// sky colour and horizon colours; an overcast sky's grey gradient and no sun.
+constexpr float kSkyScale = 0.058f;  // frame units per kcd/m²: a clear sky's zenith with the sun 53° up is 0.4
+void resolve_sky(SceneSpec::Light& light) {
+    if (light.sky == Sky::Overcast) {
+        // CIE overcast: L(h) = L_z (1 + 2 sin h) / 3 (sky_radiance's gradient with exponent 1).
+        light.sun_intensity = 0.0f;
+        light.sun_colour = glm::vec3(0.0f);
+        light.sky_colour = glm::vec3(2.25f, 2.3f, 2.4f);  // as bright as a camera exposed for it sees it
+        light.horizon_colour = light.horizon_sun_colour = light.sky_colour / 3.0f;
+        return;
+    }
+    if (light.sky != Sky::Physical) return;
+    const glm::vec3 sun = light.sun_direction;
+    const float elevation = glm::degrees(std::asin(std::clamp(sun.y, 0.0f, 1.0f)));
+    light.clear = clear_sky(sun, light.turbidity);
+    light.sky_scale = kSkyScale;
+    const glm::vec3 zenith_sun = sun_transmittance(90.0, light.turbidity);
+    light.sun_colour = light.sun_colour * sun_transmittance(elevation, light.turbidity) / zenith_sun;
+    // The sky's mean radiance seen by a level surface (cosine-weighted), and the horizon's
+    // six degrees up toward and away from the sun (the haze's colours).
+    glm::vec3 sum(0.0f);
+    float weight = 0.0f;
+    constexpr int kRings = 8, kSegments = 16;
+    for (int r = 0; r < kRings; ++r) {
+        const float h = (float(r) + 0.5f) / kRings * glm::half_pi<float>();
+        for (int a = 0; a < kSegments; ++a) {
+            const float az = (float(a) + 0.5f) / kSegments * glm::two_pi<float>();
+            const glm::vec3 dir(std::cos(h) * std::sin(az), std::sin(h), std::cos(h) * std::cos(az));
+            const float w = std::sin(h) * std::cos(h);  // cos θ · solid angle's sin θ
+            sum += w * sky_radiance(light.clear, dir);
+            weight += w;
+        }
+    }
+    light.sky_colour = kSkyScale * sum / weight;
+    const glm::vec2 toward = glm::length(glm::vec2(sun.x, sun.z)) > 1e-4f ? glm::normalize(glm::vec2(sun.x, sun.z)) : glm::vec2(1.0f, 0.0f);
+    const float up = std::sin(glm::radians(6.0f)), across = std::cos(glm::radians(6.0f));
+    light.horizon_sun_colour = kSkyScale * sky_radiance(light.clear, {toward.x * across, up, toward.y * across});
+    light.horizon_colour = kSkyScale * sky_radiance(light.clear, {-toward.x * across, up, -toward.y * across});
+}
+}  // namespace
 
 SceneSpec parse_scene(std::string_view text) { return parse_scene_json(parse_json(text)); }
 
@@ -266,16 +342,31 @@ SceneSpec parse_scene_json(const json& input) {
     }
 
     const auto& l = j["light"];
-    const glm::vec3 sun = vec3(l["sun_direction"]);
-    if (glm::length(sun) < 1e-6f) issues.push_back({"/light/sun_direction", "must not be the zero vector"});
-    else s.light.sun_direction = glm::normalize(sun);
+    const json* light_given = input.contains("light") && input["light"].is_object() ? &input["light"] : nullptr;
+    s.light.sky = value_of<Sky>(l["sky"].get<std::string>()).value_or(Sky::Physical);
+    s.light.turbidity = l["turbidity"].get<float>();
+    s.light.visibility_km = l["visibility_km"].get<float>();
+    if (l.contains("sun")) {
+        if (light_given && light_given->contains("sun_direction"))
+            issues.push_back({"/light/sun", "give the sun's direction or its date, time and place, not both"});
+        read_sun_moment(l["sun"], s.light, issues);
+    } else {
+        const glm::vec3 sun = vec3(l["sun_direction"]);
+        if (glm::length(sun) < 1e-6f) issues.push_back({"/light/sun_direction", "must not be the zero vector"});
+        else s.light.sun_direction = glm::normalize(sun);
+        if (s.light.sky == Sky::Physical && s.light.sun_direction.y < 0.0f)
+            issues.push_back({"/light/sun_direction", "points below the horizon: a physical sky needs the sun above it (y > 0)"});
+    }
     s.light.sun_colour = vec3(l["sun_colour"]);
     s.light.sun_intensity = l["sun_intensity"].get<float>();
     s.light.sky_colour = vec3(l["sky_colour"]);
     s.light.horizon_colour = vec3(l["horizon_colour"]);
+    s.light.horizon_sun_colour = s.light.horizon_colour;
     s.light.ambient = l["ambient"].get<float>();
     s.light.ground_colour = vec3(l["ground_colour"]);
-    s.light.haze = l["haze"].get<float>();
+    s.light.haze_given = l.contains("haze");
+    s.light.haze = s.light.haze_given ? l["haze"].get<float>() : extinction_per_metre(s.light.visibility_km);
+    resolve_sky(s.light);
 
     const auto& im = j["image"];
     s.image.width = im["width"].get<std::uint32_t>();

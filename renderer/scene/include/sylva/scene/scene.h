@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sylva/model/rule_set.h"
+#include "sylva/scene/daylight.h"
 #include "sylva/scene/json_schema.h"
 #include "sylva/scene/output_format.h"
 
@@ -37,6 +38,9 @@ using Season = model::Season;
 // A camera's projection (camera.h holds the mapping): a pinhole, an equidistant fisheye
 // (r = f·θ, the image circle inscribed in the shorter side) or an orthographic view.
 enum class Projection : std::uint8_t { Perspective, Fisheye, Orthographic };
+// The sky (daylight.h): Preetham's clear sky for the sun, a two-colour gradient, or the CIE
+// overcast sky (no sun).
+enum class Sky : std::uint8_t { Physical, Gradient, Overcast };
 
 // The schema's names of the enumerations, each table written once (OutputFormat's is the
 // table of output formats, output_format.h): name_of(value) and value_of<E>(name) (nullopt
@@ -55,6 +59,8 @@ inline constexpr EnumName<Projection> kProjectionNames[] = {
     {Projection::Perspective, "perspective"}, {Projection::Fisheye, "fisheye"}, {Projection::Orthographic, "orthographic"}};
 inline constexpr EnumName<Season> kSeasonNames[] = {
     {Season::Spring, "spring"}, {Season::Summer, "summer"}, {Season::Autumn, "autumn"}, {Season::Winter, "winter"}};
+inline constexpr EnumName<Sky> kSkyNames[] = {{Sky::Physical, "physical"}, {Sky::Gradient, "gradient"}, {Sky::Overcast, "overcast"}};
+constexpr const auto& names_of(Sky) { return kSkyNames; }
 constexpr const auto& names_of(Batching) { return kBatchingNames; }
 constexpr const auto& names_of(Season) { return kSeasonNames; }
 constexpr const auto& names_of(Projection) { return kProjectionNames; }
@@ -115,15 +121,28 @@ struct SceneSpec {
         float far_m = 2000.0f;
     } camera;                     // the first of `cameras`
     std::vector<Camera> cameras;  // every view, at least one
+    // The light as drawn: parse_scene resolves a date, time and place to sun_direction and,
+    // for a physical or overcast sky, sets sun_colour (through the air), sky_colour (the
+    // sky's mean, the ambient light's colour), the horizon's colours and haze (from the
+    // visibility) from the model (daylight.h).
     struct Light {
         glm::vec3 sun_direction{0.0f, 1.0f, 0.0f};  // normalised, toward the sun
         glm::vec3 sun_colour{1.0f};
         float sun_intensity = 3.0f;
         glm::vec3 sky_colour{0.3f, 0.5f, 0.9f};
-        glm::vec3 horizon_colour{0.7f, 0.8f, 0.9f};
+        glm::vec3 horizon_colour{0.7f, 0.8f, 0.9f};      // the haze's colour (away from the sun)
+        glm::vec3 horizon_sun_colour{0.7f, 0.8f, 0.9f};  // the haze's colour toward the sun
         float ambient = 0.5f;
         glm::vec3 ground_colour{0.1f, 0.2f, 0.05f};
-        float haze = 0.004f;
+        float haze = 0.004f;  // extinction per metre
+        Sky sky = Sky::Physical;
+        float turbidity = 2.2f;
+        float visibility_km = 30.0f;
+        bool haze_given = false;  // haze set directly, not from the visibility
+        // A physical sky's model (clear_sky), for the sky pass; sky_scale its radiance's
+        // factor to the frame's units (0: not physical).
+        ClearSky clear{};
+        float sky_scale = 0.0f;
     } light;
     struct Image {
         std::uint32_t width = 1280;
