@@ -281,13 +281,14 @@ TEST_F(RenderTest, TheCrownIsDarkerInsideThanAtItsRim) {
                     inner.n, rim.mean, rim.n, inner.mean / rim.mean);
         return inner.mean / rim.mean;
     };
-    // Sky light only. Without occlusion the interior is a little darker than the rim already
-    // (measured 0.88: the clouds' own shading as volumes); with it, clearly darker than that
-    // (measured 0.71).
+    // Sky light only. Without occlusion the interior is darker than the rim already (the
+    // clouds' own shading as volumes: measured 0.64 in clear air; 0.88 under the old default
+    // haze of 0.0015 per metre, whose colour at 16 m was most of these dark pixels); with
+    // it, clearly darker than that (measured 0.36).
     const double on = ratio(true), off = ratio(false);
-    EXPECT_LT(on, 0.8);
-    EXPECT_GT(off, 0.85);
-    EXPECT_LT(on, 0.9 * off);
+    EXPECT_LT(on, 0.5);
+    EXPECT_GT(off, 0.5);
+    EXPECT_LT(on, 0.7 * off);
 }
 
 }  // namespace
