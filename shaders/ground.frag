@@ -47,11 +47,20 @@ void main() {
     float n = 0.55 * value_noise(p * 0.35) + 0.3 * value_noise(p * 1.7) + 0.15 * value_noise(p * 7.0);
     vec3 soil = vec3(0.16, 0.12, 0.07);
     vec3 albedo = mix(frame.ground.rgb * 0.75, mix(frame.ground.rgb * 1.25, soil, 0.35), n);
-    float ao = 1.0;
-    if (occlusion_on() && frame.ground_ao.z > 0.0) {
+    vec3 map = vec3(1.0);  // the ground map: sky seen, ground not under needle-leaved, broadleaved crowns
+    if (frame.ground_ao.z > 0.0) {
         vec2 uv = (p - frame.ground_ao.xy) / frame.ground_ao.zw;
-        if (all(greaterThan(uv, vec2(0.0))) && all(lessThan(uv, vec2(1.0)))) ao = texture(ground_occlusion, uv).r;
+        if (all(greaterThan(uv, vec2(0.0))) && all(lessThan(uv, vec2(1.0)))) map = texture(ground_occlusion, uv).rgb;
     }
+    float ao = occlusion_on() ? map.r : 1.0;
+    // The forest floor: under the crowns their litter (leaves brown, needles darker and
+    // redder) with moss where the noise is high, grass in the gaps, the edge patchy.
+    float needles = 1.0 - map.g, leaves = 1.0 - map.b;
+    float cover = clamp(needles + leaves, 0.0, 1.0);
+    vec3 litter = mix(vec3(0.13, 0.095, 0.06), vec3(0.10, 0.068, 0.045), needles / max(needles + leaves, 1e-3)) * (0.75 + 0.5 * n);
+    litter = mix(litter, vec3(0.05, 0.09, 0.025), 0.75 * smoothstep(0.6, 0.75, n));
+    float floor_share = smoothstep(0.2, 0.6, cover + 0.3 * (n - 0.5)) * float(frame.floor_params.y);
+    albedo = mix(albedo, litter, floor_share);
     vec3 c = shade(albedo, vec3(0.0, 1.0, 0.0), ao, ground_sun_visibility());
     out_colour = frame_colour(vec4(apply_haze(c, v_world), 1.0));
 #ifdef SYLVA_AUX

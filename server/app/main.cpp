@@ -123,7 +123,9 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     bench_cmd->add_flag("--no-fixed-camera", bench.no_fixed_camera,
                         "skip the fixed_camera variant (the default's camera orbits; fixed_camera keeps its first view)");
-    bench_cmd->add_flag("--ablations", bench.ablations, "also per_element, instanced, no_lod and foliage_geometry, with ratios");
+    bench_cmd->add_flag(
+        "--ablations", bench.ablations,
+        "also per_element, instanced, no_lod, foliage_geometry, no_shadows, no_ambient_occlusion and no_floor, with ratios");
     bench_cmd->add_option("--no-lod-max-trees", bench.no_lod_max_trees,
                           "largest count the no-LOD rows and the SSIM check run at (default 10 on CPU devices, 1000 on GPUs)");
     bench_cmd->add_option("--time-budget", bench.time_budget_s, "seconds; rows not started in time are reported as not reached")

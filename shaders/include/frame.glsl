@@ -38,6 +38,7 @@ layout(set = SYLVA_SET_FRAME, binding = SYLVA_BINDING_FRAME, std140) uniform Fra
     vec4 sky_zenith;
     vec4 sky_params;
     vec4 horizon_sun;
+    uvec4 floor_params;     // x the needle-leaved species (a bit each), y 1: the forest floor (ground.frag)
 } frame;
 
 #ifdef SYLVA_TONE

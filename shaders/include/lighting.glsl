@@ -5,7 +5,7 @@
 struct TreeData {
     vec4 crown;  // world centre, radius in metres
     vec4 base;   // world trunk base, trunk radius in metres
-    vec4 lod;    // x fade: the tree's elements keep the pixels whose dither is at least this
+    vec4 lod;    // x fade: the tree's elements keep the pixels whose dither is at least this; y species, z the crown's radius at rest
 };
 layout(std430, set = SYLVA_SET_FRAME, binding = SYLVA_BINDING_TREES) readonly buffer Trees { TreeData trees[]; };
 layout(set = SYLVA_SET_FRAME, binding = SYLVA_BINDING_SHADOW_MAP) uniform sampler2DArrayShadow shadow_map;

@@ -80,5 +80,7 @@
 #define SYLVA_FAR_CELL_H 128
 // Shadow cascades (renderer/frame/include/sylva/frame/shadow.h, kMaxShadowCascades).
 #define SYLVA_MAX_SHADOW_CASCADES 4
+// The ground occlusion map's side in texels (gpu::kGroundOcclusionSize).
+#define SYLVA_GROUND_OCCLUSION_SIZE 512
 
 #endif

@@ -291,5 +291,46 @@ TEST_F(RenderTest, TheCrownIsDarkerInsideThanAtItsRim) {
     EXPECT_LT(on, 0.7 * off);
 }
 
+TEST_F(RenderTest, TheForestFloorIsLitterUnderTheCrownAndGrassInTheOpen) {
+    // Seen from above without foliage, shadows or occlusion, so only the ground's albedo
+    // differs: under an oak leaf litter (brown: red over green), under a spruce needle
+    // litter (darker), in the open grass (green); with ground.floor false grass everywhere.
+    const glm::vec3 sun = glm::normalize(glm::vec3(0.2f, 1.0f, 0.1f));
+    const std::string quality = R"({"foliage": "none", "shadows": {"enabled": false}, "ambient_occlusion": false})";
+    const std::string camera = R"("position": [0, 30, -9], "target": [0, 0, 0])";
+    struct Ground {
+        double under_rg, open_rg, under_luma;
+    };
+    auto measure = [&](const std::string& species, bool floor) {
+        std::string json = lone_tree(sun, quality, camera, floor ? "" : R"(, "ground": {"floor": false})", 320, 240);
+        json.replace(json.find(R"("name": "oak")"), 13, R"("name": ")" + species + R"(")");
+        const Tree t = the_tree(json);
+        const Frame f = render_frame(json);
+        double ur = 0, ug = 0, ul = 0, orr = 0, og = 0;
+        std::size_t un = 0, on = 0;
+        for (std::size_t i = 0; i < f.luma.size(); ++i) {
+            if (!f.ground(i)) continue;
+            const float d = glm::length(glm::vec2(f.world[i].x - t.crown.x, f.world[i].z - t.crown.z));
+            const float r = glm::unpackHalf1x16(f.img.rgba_half[4 * i]), g = glm::unpackHalf1x16(f.img.rgba_half[4 * i + 1]);
+            if (d < 0.6f * t.crown_radius && d > 6.0f * t.trunk_radius) {
+                ur += r, ug += g, ul += f.luma[i], ++un;
+            } else if (d > 2.0f * t.crown_radius) {
+                orr += r, og += g, ++on;
+            }
+        }
+        EXPECT_GT(un, 200u) << species;
+        EXPECT_GT(on, 200u) << species;
+        std::printf("%s, floor %s: under the crown r/g %.2f (luma %.4f, %zu px), open r/g %.2f (%zu px)\n", species.c_str(),
+                    floor ? "on" : "off", ur / ug, ul / double(un), un, orr / og, on);
+        return Ground{ur / ug, orr / og, ul / double(un)};
+    };
+    const Ground oak = measure("oak", true), spruce = measure("spruce", true), bare = measure("oak", false);
+    EXPECT_GT(oak.under_rg, 1.1) << "leaf litter under the oak";
+    EXPECT_GT(spruce.under_rg, 1.1) << "needle litter under the spruce";
+    EXPECT_LT(spruce.under_luma, 0.9 * oak.under_luma) << "needle litter is darker";
+    EXPECT_LT(oak.open_rg, 0.9) << "grass in the open";
+    EXPECT_LT(bare.under_rg, 0.9) << "ground.floor false: grass under the crown too";
+}
+
 }  // namespace
 }  // namespace sylva

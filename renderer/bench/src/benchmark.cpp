@@ -93,6 +93,7 @@ scene::SceneSpec row_scene(std::uint32_t trees, const Options& o, const Variant&
     s.foliage = v.foliage;
     if (v.no_shadows) s.shadows.enabled = false;
     if (v.no_ambient_occlusion) s.ambient_occlusion = false;
+    if (v.no_floor) s.forest_floor = false;
     if (v.elements_only) s.lod.tree_px = 0.0f;
     return s;
 }
@@ -158,6 +159,10 @@ Report run(frame::Renderer& renderer, const model::ElementSet& elements, const m
         v = def;
         v.name = "no_ambient_occlusion";
         v.no_ambient_occlusion = true;
+        variants.push_back(v);
+        v = def;
+        v.name = "no_floor";
+        v.no_floor = true;
         variants.push_back(v);
     }
     const double budget_ms = o.time_budget_s * 1000.0;

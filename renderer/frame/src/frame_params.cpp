@@ -140,6 +140,7 @@ FrameParams frame_params(const DeviceProfile& device, const scene::SceneSpec& sp
     }
     if (spec.shadows.softness >= 0.0f) p.shadows.softness = spec.shadows.softness;
     p.ambient_occlusion = spec.ambient_occlusion;
+    p.forest_floor = spec.forest_floor;
     p.aux = readback.aux;
     p.linear = readback.linear || readback.aux;
     p.colour8 = readback.colour8;

@@ -143,7 +143,7 @@ void FrameInstances::pose(const ElementSet& elements, const PoseInput& in) {
         TreeData& td = tree_data_[t];
         td = t < in.rest_trees.size() ? in.rest_trees[t]
                                       : TreeData{glm::vec4(in.placements[t].position, 1e-3f), glm::vec4(in.placements[t].position, 0.0f)};
-        td.lod.x = 1.0f;
+        td.lod = glm::vec4(1.0f, float(in.placements[t].species), td.crown.w, 0.0f);
         extend_by_crown(td, lo, hi);
         any = true;
     }
@@ -179,7 +179,7 @@ void FrameInstances::select_trees(const PoseInput& in, const LodView& view) {
         // A tree drawn whole is its rest crown, posed or not (so a view draws the same
         // whichever other views had it posed).
         td = fade >= 1.0f ? rest : posed_tree_data_[t];
-        td.lod.x = fade;
+        td.lod = glm::vec4(fade, float(p.species), rest.crown.w, 0.0f);
         if (fade <= 0.0f || !tree_in_view(rest, p.height_m, view)) continue;
         FarTreeData f;
         f.base_yaw = glm::vec4(p.position, p.yaw);
@@ -356,7 +356,7 @@ void FrameInstances::pose_tree(const ElementSet& elements, const PoseInput& in, 
     }
     const float ring = tree.instances.empty() ? 1.0f : elements[tree.instances[0].element].root_face.radius;
     td.base = glm::vec4(in.placements[t].position, ring * metres);
-    td.lod = glm::vec4(0.0f);
+    td.lod = glm::vec4(0.0f, float(in.placements[t].species), t < in.rest_trees.size() ? in.rest_trees[t].crown.w : td.crown.w, 0.0f);
 }
 
 void FrameInstances::cull(const ElementSet& elements, const LodView& view) {

@@ -153,7 +153,7 @@ RuleSet RuleSet::parse(std::string_view json_text, std::string_view origin, cons
     }
     if (root.has("foliage")) {
         const auto f = root["foliage"];
-        f.allow_only({"size", "min_order", "anchor_probability", "leaf", "deciduous", "terminal"});
+        f.allow_only({"size", "min_order", "anchor_probability", "leaf", "deciduous", "terminal", "litter"});
         if (f.has("leaf")) {
             rs.leaf = f["leaf"].string();
             if (rs.leaf.empty() || rs.leaf.size() > 64 || rs.leaf.find('/') != std::string::npos)
@@ -163,6 +163,11 @@ RuleSet RuleSet::parse(std::string_view json_text, std::string_view origin, cons
         rs.foliage_min_order = static_cast<int>(f["min_order"].integer(0, kMaxTreeDepth));
         rs.foliage_anchor_probability = f["anchor_probability"].real(0.0f, 1.0f);
         if (f.has("deciduous")) rs.deciduous = f["deciduous"].boolean();
+        if (f.has("litter")) {
+            const std::string litter = f["litter"].string();
+            if (litter != "leaves" && litter != "needles") f["litter"].fail("must be \"leaves\" or \"needles\"");
+            rs.needle_litter = litter == "needles";
+        }
         rs.foliage_terminal = f.has("terminal") ? f["terminal"].boolean() : true;
     }
     if (root.has("pose")) {

@@ -112,6 +112,7 @@ ForestRenderer::Impl::Impl(vk::Context& c, const model::ElementSet& elements, co
     for (std::size_t i = 0; i < species.species().size(); ++i) {
         uniforms.bark_tint[i] = glm::vec4(species.species()[i].bark_colour, 0.0f);
         uniforms.leaf_colour[i] = glm::vec4(species.species()[i].leaf_colour, 0.0f);
+        if (species.species()[i].needle_litter) uniforms.needle_species |= 1u << i;
         for (const auto season : {model::Season::Spring, model::Season::Summer, model::Season::Autumn, model::Season::Winter})
             uniforms.season_leaf[static_cast<std::size_t>(season)][i] = species.species()[i].leaf_colour_in(season);
         int leaf = 0;

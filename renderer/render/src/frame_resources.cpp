@@ -214,7 +214,8 @@ BakeKey FrameResources::write_uniforms(const frame::FrameParams& p, const Unifor
     }
     u.shadow_params =
         glm::vec4(float(cascades), p.shadows.softness, 1.0f / float(std::max(p.shadows.resolution, 1u)), p.ambient_occlusion ? 1.0f : 0.0f);
-    u.ground_ao = p.ambient_occlusion ? in.ground_ao : glm::vec4(0.0f);
+    u.ground_ao = in.ground_ao;  // the ground map's rectangle when its pass ran (its occlusion only with ambient_occlusion)
+    u.floor_params = glm::uvec4(in.needle_species, p.forest_floor ? 1u : 0u, 0u, 0u);
     const scene::CameraMatrices& pc = p.has_previous_camera ? p.previous_camera : p.camera;
     u.prev_view_proj = pc.proj * pc.view;
     auto projection = [](const scene::Lens& l) {

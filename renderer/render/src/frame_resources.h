@@ -46,6 +46,7 @@ struct UniformInputs {
     // Per season (model::Season), per species: the leaf colour (rgb) the frame's season takes.
     std::array<std::array<glm::vec3, gpu::kMaxSpecies>, 4> season_leaf{};
     const std::vector<int>* species_exemplar = nullptr;  // per species: its exemplar
+    std::uint32_t needle_species = 0;                    // a bit per species whose leaves are needles (the floor's litter)
     glm::uvec4 bark_params{};                            // of the frame's bark configuration
     std::uint32_t bark_layers_per_set = 0;
     float cloud_radius = 1.0f;

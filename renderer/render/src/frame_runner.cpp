@@ -94,7 +94,7 @@ void ForestRenderer::Impl::set_up(FrameContext& f) {
     uniforms.impostor_layers = f.bake_layers;  // the key: a frame that adds the sun's layers bakes again
     uniforms.cascades = &cascades;
     uniforms.sun_layer = view_layers;
-    f.ground_occlusion = p.ambient_occlusion && !fi.tree_data().empty();
+    f.ground_occlusion = (p.ambient_occlusion || p.forest_floor) && !fi.tree_data().empty();
     uniforms.ground_ao = f.ground_occlusion ? ground_occlusion_rect(fi) : glm::vec4(0.0f);
     const BakeKey key = frame.write_uniforms(p, uniforms);
     f.bake = false;

@@ -37,8 +37,9 @@ static_assert(kMaxShadowCascades == frame::kMaxShadowCascades);
 // The shadow map: one D32 layer a cascade, sampled with depth comparison.
 inline constexpr VkFormat kShadowFormat = VK_FORMAT_D32_SFLOAT;
 // The ground occlusion map: a top-down R16F (sky visibility, 1 open ground).
-inline constexpr VkFormat kGroundOcclusionFormat = VK_FORMAT_R16_SFLOAT;
-inline constexpr std::uint32_t kGroundOcclusionSize = 512;
+// r the sky a ground point sees; g, b what of it no needle-leaved, no broadleaved crown covers.
+inline constexpr VkFormat kGroundOcclusionFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
+inline constexpr std::uint32_t kGroundOcclusionSize = SYLVA_GROUND_OCCLUSION_SIZE;
 
 // std140 mirror of shaders/include/frame.glsl.
 struct FrameUniforms {
@@ -72,9 +73,10 @@ struct FrameUniforms {
     glm::vec4 sky_zenith;        // its zenith's (Y, x, y) over the distribution there
     glm::vec4 sky_params;        // x radiance scale (0: the gradient sky), y the gradient's exponent
     glm::vec4 horizon_sun;       // rgb the haze's colour toward the sun
+    glm::uvec4 floor_params;     // x the needle-leaved species (a bit each), y 1: the forest floor
 };
 static_assert(sizeof(FrameUniforms) == 2 * 64 + 6 * 16 + kMaxSpecies * 16 + 16 + kMaxSpecies * 16 + (kMaxImpostorDirections + 1) * 16 + 32 +
-                                           frame::kMaxShadowCascades * 80 + 32 + 64 + 32 + 64 + 16 + 8 * 16,
+                                           frame::kMaxShadowCascades * 80 + 32 + 64 + 32 + 64 + 16 + 9 * 16,
               "FrameUniforms must match frame.glsl's std140 layout");
 
 // Per quad of every element mesh (shaders/include/bark.glsl): edge identities S, E, N, W

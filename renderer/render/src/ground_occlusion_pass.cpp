@@ -22,9 +22,11 @@ glm::vec4 ground_occlusion_rect(const model::FrameInstances& frame) {
     const auto& trees = frame.tree_data();
     if (trees.empty()) return glm::vec4(0.0f);
     glm::vec2 lo(std::numeric_limits<float>::max()), hi(std::numeric_limits<float>::lowest());
+    // About each trunk base by its crown's radius at rest (lod.z), not the posed crown's, so
+    // the map's texels stay where they are while the crowns sway (the floor holds still).
     for (const auto& t : trees) {
-        const glm::vec2 b(t.base.x, t.base.z), c(t.crown.x, t.crown.z);
-        const float reach = std::max(glm::length(c - b) + 1.2f * t.crown.w, 10.0f * t.base.w);
+        const glm::vec2 b(t.base.x, t.base.z);
+        const float reach = std::max(2.0f * (t.lod.z > 0.0f ? t.lod.z : t.crown.w), 10.0f * t.base.w);
         lo = glm::min(lo, b - glm::vec2(reach));
         hi = glm::max(hi, b + glm::vec2(reach));
     }

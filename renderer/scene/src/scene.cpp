@@ -435,6 +435,7 @@ SceneSpec parse_scene_json(const json& input) {
     if (sh.contains("resolution")) s.shadows.resolution = sh["resolution"].get<int>();
     if (sh.contains("softness")) s.shadows.softness = sh["softness"].get<float>();
     s.ambient_occlusion = j["quality"]["ambient_occlusion"].get<bool>();
+    s.forest_floor = j["ground"]["floor"].get<bool>();
 
     const auto& bk = j["bark"];
     if (bk.contains("exemplar")) s.bark.exemplar = bk["exemplar"].get<std::string>();

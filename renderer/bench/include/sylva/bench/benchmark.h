@@ -33,13 +33,14 @@ inline constexpr float kOrbitDegreesPerFrame = 0.5f;
 // What one variant changes against the default quality.
 struct Variant {
     std::string name =
-        "default";  // default, fixed_camera, per_element, instanced, no_lod, foliage_geometry, no_shadows, no_ambient_occlusion
+        "default";  // default, fixed_camera, per_element, instanced, no_lod, foliage_geometry, no_shadows, no_ambient_occlusion, no_floor
     scene::Batching batching = scene::Batching::Instanced;
     scene::FoliageMode foliage = scene::FoliageMode::Impostor;
     bool no_lod = false;                // every element tessellated at the device's maximum level
     bool fixed_camera = false;          // the first view for the whole row (default: the orbit)
     bool no_shadows = false;            // quality.shadows.enabled false
     bool no_ambient_occlusion = false;  // quality.ambient_occlusion false
+    bool no_floor = false;              // ground.floor false
     bool elements_only = false;         // quality.lod.tree_px 0: every tree by its elements (no tree-level detail)
 };
 
@@ -53,7 +54,7 @@ struct Options {
     // fields above or the variant.
     nlohmann::json quality = nlohmann::json::object();
     bool fixed_camera = true;  // also run the fixed_camera variant (reported beside the default)
-    bool ablations = false;    // also run per_element, instanced, no_lod, foliage_geometry, no_shadows, no_ambient_occlusion
+    bool ablations = false;    // also run per_element, instanced, no_lod, foliage_geometry, no_shadows, no_ambient_occlusion, no_floor
     // no_lod rows (and the SSIM check against them) only up to this many trees; on
     // lavapipe a no-LOD frame of a big forest takes minutes. 0: the device's default
     // (10 on CPU devices, 1000 on GPUs).

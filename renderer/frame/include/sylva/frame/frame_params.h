@@ -85,6 +85,7 @@ struct FrameParams {
     // interiors, trunk bases, the ground under crowns).
     ShadowSettings shadows;
     bool ambient_occlusion = true;
+    bool forest_floor = true;  // the floor by the canopy (the ground occlusion pass draws the cover too)
     // The depth and tree-id outputs (EXR, tests; 1 sample only). Without them a frame
     // writes one colour target instead of three.
     bool aux = true;

@@ -70,7 +70,9 @@ static_assert(sizeof(FarTreeData) == 48);
 struct TreeData {
     glm::vec4 crown{0.0f};  // world centre (xyz), radius in metres (w): the clouds' bounding sphere about their mean
     glm::vec4 base{0.0f};   // world position of the trunk base (xyz), trunk radius in metres (w)
-    glm::vec4 lod{0.0f};    // x fade (0: elements only, 1: impostor only)
+    // x fade (0: elements only, 1: impostor only), y species index, z the crown radius at rest
+    // (the forest floor: its litter does not sway)
+    glm::vec4 lod{0.0f};
 };
 static_assert(sizeof(TreeData) == 48);
 

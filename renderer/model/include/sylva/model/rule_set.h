@@ -114,6 +114,7 @@ struct RuleSet {
     glm::vec3 spring_leaf_colour{0.2f, 0.4f, 0.1f};  // linear RGB, spring's fresh leaves (default: leaf_colour)
     glm::vec3 autumn_leaf_colour{0.2f, 0.4f, 0.1f};  // linear RGB, autumn (default: leaf_colour)
     bool deciduous = false;                          // sheds its foliage: leaf-off in winter
+    bool needle_litter = false;                      // what it drops on the forest floor: needles, else leaves
     // The leaf colour in a season: spring's, the summer leaf_colour, autumn's; in winter an
     // evergreen keeps its autumn colour (a deciduous species has no leaves then).
     glm::vec3 leaf_colour_in(Season season) const {

@@ -181,6 +181,7 @@ struct SceneSpec {
         float softness = -1.0f;
     } shadows;
     bool ambient_occlusion = true;
+    bool forest_floor = true;   // ground.floor: litter, needles, moss and grass by the canopy
     bool ground_truth = false;  // quality.preset ground_truth (already applied to foliage and lod)
 
     struct Bark {              // empty / 0: each species' own exemplar, the default tiles
