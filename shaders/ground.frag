@@ -59,7 +59,7 @@ void main() {
     float cover = clamp(needles + leaves, 0.0, 1.0);
     vec3 litter = mix(vec3(0.13, 0.095, 0.06), vec3(0.10, 0.068, 0.045), needles / max(needles + leaves, 1e-3)) * (0.75 + 0.5 * n);
     litter = mix(litter, vec3(0.05, 0.09, 0.025), 0.75 * smoothstep(0.6, 0.75, n));
-    float floor_share = smoothstep(0.2, 0.6, cover + 0.3 * (n - 0.5)) * float(frame.floor_params.y);
+    float floor_share = smoothstep(0.15, 0.8, cover + 0.35 * (n - 0.5)) * float(frame.floor_params.y);
     albedo = mix(albedo, litter, floor_share);
     vec3 c = shade(albedo, vec3(0.0, 1.0, 0.0), ao, ground_sun_visibility());
     out_colour = frame_colour(vec4(apply_haze(c, v_world), 1.0));

@@ -27,7 +27,7 @@ void main() {
     // Its texel's own point, not the interpolated one (the square's size follows the posed
     // crown, and its interpolation would move the floor by a rounding from frame to frame).
     vec2 texel_xz = frame.ground_ao.xy + gl_FragCoord.xy * (1.0 / float(SYLVA_GROUND_OCCLUSION_SIZE)) * frame.ground_ao.zw;
-    float cover = 0.85 * (1.0 - smoothstep(0.55, 1.15, length(texel_xz - v_base.xz) / v_litter));
+    float cover = 0.6 * (1.0 - smoothstep(0.4, 1.15, length(texel_xz - v_base.xz) / v_litter));
     float needles = float(v_needles);
     out_visibility = vec4(crown * contact, 1.0 - cover * needles, 1.0 - cover * (1.0 - needles), 1.0);
 }

@@ -325,8 +325,8 @@ TEST_F(RenderTest, TheForestFloorIsLitterUnderTheCrownAndGrassInTheOpen) {
         return Ground{ur / ug, orr / og, ul / double(un)};
     };
     const Ground oak = measure("oak", true), spruce = measure("spruce", true), bare = measure("oak", false);
-    EXPECT_GT(oak.under_rg, 1.1) << "leaf litter under the oak";
-    EXPECT_GT(spruce.under_rg, 1.1) << "needle litter under the spruce";
+    EXPECT_GT(oak.under_rg, 1.0) << "leaf litter under the oak";
+    EXPECT_GT(spruce.under_rg, 1.0) << "needle litter under the spruce";
     EXPECT_LT(spruce.under_luma, 0.9 * oak.under_luma) << "needle litter is darker";
     EXPECT_LT(oak.open_rg, 0.9) << "grass in the open";
     EXPECT_LT(bare.under_rg, 0.9) << "ground.floor false: grass under the crown too";
