@@ -15,15 +15,7 @@ TEST(SolarPosition, MatchesNrelSpaReferenceCase) {
     // Reda & Andreas (NREL TP-560-34302), the report's example: 2003-10-17 12:30:30 at −7 h,
     // 39.742476° N 105.1786° W: topocentric zenith 50.11162°, azimuth 194.34024° (at 820 mbar
     // and 11 °C, which refract 0.004° less than the standard atmosphere assumed here).
-    SolarMoment m;
-    m.year = 2003;
-    m.month = 10;
-    m.day = 17;
-    m.local_hours = 12.0 + 30.0 / 60.0 + 30.0 / 3600.0;
-    m.utc_offset_h = -7.0;
-    m.latitude_deg = 39.742476;
-    m.longitude_deg = -105.1786;
-    const SunPosition p = solar_position(m);
+    const SunPosition p = solar_position({2003, 10, 17, 12.0 + 30.0 / 60.0 + 30.0 / 3600.0, -7.0, 39.742476, -105.1786});
     EXPECT_NEAR(90.0 - p.elevation_deg, 50.11162, 0.02);
     EXPECT_NEAR(angle_between(p.azimuth_deg, 194.34024), 0.0, 0.02);
 }
@@ -39,15 +31,7 @@ TEST(SolarPosition, NoonElevationIsNinetyLessLatitudeAndDeclination) {
     for (const Case& c : cases) {
         double best = -90.0, best_azimuth = 0.0, best_declination = 0.0;
         for (int minute = 9 * 60; minute <= 15 * 60; ++minute) {
-            SolarMoment m;
-            m.year = 2026;
-            m.month = c.month;
-            m.day = c.day;
-            m.local_hours = minute / 60.0;
-            m.utc_offset_h = c.offset;
-            m.latitude_deg = c.lat;
-            m.longitude_deg = c.lon;
-            const SunPosition p = solar_position(m);
+            const SunPosition p = solar_position({2026, c.month, c.day, minute / 60.0, c.offset, c.lat, c.lon});
             if (p.elevation_deg > best) {
                 best = p.elevation_deg;
                 best_azimuth = p.azimuth_deg;
@@ -61,14 +45,7 @@ TEST(SolarPosition, NoonElevationIsNinetyLessLatitudeAndDeclination) {
 }
 
 TEST(SolarPosition, MorningSunIsInTheEastAndDirectionFollowsTheAxes) {
-    SolarMoment m;
-    m.year = 2026;
-    m.month = 3;
-    m.day = 20;
-    m.local_hours = 8.0;
-    m.latitude_deg = 0.0;
-    m.longitude_deg = 0.0;
-    const SunPosition p = solar_position(m);
+    const SunPosition p = solar_position({2026, 3, 20, 8.0, 0.0, 0.0, 0.0});
     EXPECT_NEAR(p.azimuth_deg, 90.0, 1.0);  // equator, equinox: rises due east
     // On the equator at the equinox the elevation is 90° less the hour angle: 4 h and the
     // equation of time's 7.4 min before noon.

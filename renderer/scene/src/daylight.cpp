@@ -94,7 +94,6 @@ float sun_zenith_of(glm::vec3 sun_dir) { return std::acos(std::clamp(sun_dir.y, 
 ClearSky clear_sky(glm::vec3 sun_dir, float turbidity) {
     ClearSky s;
     const float t = std::clamp(turbidity, 1.7f, 10.0f);
-    s.turbidity = t;
     s.sun_dir = glm::normalize(sun_dir);
     const float ts = sun_zenith_of(s.sun_dir);
     // Preetham et al., appendix A.2: the distribution's coefficients against turbidity.

@@ -345,7 +345,6 @@ SceneSpec parse_scene_json(const json& input) {
     const json* light_given = input.contains("light") && input["light"].is_object() ? &input["light"] : nullptr;
     s.light.sky = value_of<Sky>(l["sky"].get<std::string>()).value_or(Sky::Physical);
     s.light.turbidity = l["turbidity"].get<float>();
-    s.light.visibility_km = l["visibility_km"].get<float>();
     if (l.contains("sun")) {
         if (light_given && light_given->contains("sun_direction"))
             issues.push_back({"/light/sun", "give the sun's direction or its date, time and place, not both"});
@@ -364,8 +363,7 @@ SceneSpec parse_scene_json(const json& input) {
     s.light.horizon_sun_colour = s.light.horizon_colour;
     s.light.ambient = l["ambient"].get<float>();
     s.light.ground_colour = vec3(l["ground_colour"]);
-    s.light.haze_given = l.contains("haze");
-    s.light.haze = s.light.haze_given ? l["haze"].get<float>() : extinction_per_metre(s.light.visibility_km);
+    s.light.haze = l.contains("haze") ? l["haze"].get<float>() : extinction_per_metre(l["visibility_km"].get<float>());
     resolve_sky(s.light);
 
     const auto& im = j["image"];

@@ -36,7 +36,6 @@ struct ClearSky {
     glm::vec3 perez[5];  // A…E, each for (Y, x, y)
     glm::vec3 zenith;    // (Y_z / F_Y(0, θs), x_z / F_x(0, θs), y_z / F_y(0, θs)); Y in kcd/m²
     glm::vec3 sun_dir;
-    float turbidity = 2.5f;
 };
 // Turbidity 2 (very clear) to 10 (hazy); the sun at least 0.5° up (lower is clamped there).
 ClearSky clear_sky(glm::vec3 sun_dir, float turbidity);

@@ -137,8 +137,6 @@ struct SceneSpec {
         float haze = 0.004f;  // extinction per metre
         Sky sky = Sky::Physical;
         float turbidity = 2.2f;
-        float visibility_km = 30.0f;
-        bool haze_given = false;  // haze set directly, not from the visibility
         // A physical sky's model (clear_sky), for the sky pass; sky_scale its radiance's
         // factor to the frame's units (0: not physical).
         ClearSky clear{};
