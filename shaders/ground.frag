@@ -1,6 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Grass and soil: albedo varied by value noise on world xz, lit like the branches.
+// The ground's surface: grass and soil varied by value noise on world xz, the forest floor
+// under the crowns, lit like the branches by the terrain's normal.
 #include "include/frame.glsl"
 #include "include/projection.glsl"
 #ifdef SYLVA_GT
@@ -11,7 +12,8 @@
 layout(set = SYLVA_SET_FRAME, binding = SYLVA_BINDING_GROUND_AO) uniform sampler2D ground_occlusion;
 
 layout(location = 0) in vec3 v_world;
-layout(location = 1) in vec3 v_shadow[SYLVA_MAX_SHADOW_CASCADES];
+layout(location = 1) in vec3 v_normal;
+layout(location = 2) in vec3 v_shadow[SYLVA_MAX_SHADOW_CASCADES];
 
 layout(location = 0) out vec4 out_colour;
 #ifdef SYLVA_AUX
@@ -61,13 +63,14 @@ void main() {
     litter = mix(litter, vec3(0.05, 0.09, 0.025), 0.75 * smoothstep(0.6, 0.75, n));
     float floor_share = smoothstep(0.15, 0.8, cover + 0.35 * (n - 0.5)) * float(frame.floor_params.y);
     albedo = mix(albedo, litter, floor_share);
-    vec3 c = shade(albedo, vec3(0.0, 1.0, 0.0), ao, ground_sun_visibility());
+    vec3 normal = normalize(v_normal);
+    vec3 c = shade(albedo, normal, ao, ground_sun_visibility());
     out_colour = frame_colour(vec4(apply_haze(c, v_world), 1.0));
 #ifdef SYLVA_AUX
     out_depth = view_distance(v_world);
     out_id = 0u;
 #ifdef SYLVA_GT
-    out_normal = vec4(0.0, 1.0, 0.0, 0.0);
+    out_normal = vec4(normal, 0.0);
     out_motion = motion_pixels(v_world, v_world);  // the ground holds still
 #endif
 #endif

@@ -16,6 +16,8 @@ add_library(sylva_model STATIC
   src/leaf_cloud.cpp
   src/tree_measure.cpp
   src/far_trees.cpp
+  src/terrain.cpp
+  src/undergrowth.cpp
 )
 add_library(sylva::model ALIAS sylva_model)
 target_include_directories(sylva_model PUBLIC include PRIVATE src)

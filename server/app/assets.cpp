@@ -6,6 +6,7 @@
 #include "sylva/image/assets.h"
 #include "sylva/model/error.h"
 #include "sylva/model/prng.h"
+#include "sylva/scene/scene.h"
 
 namespace sylva::app {
 
@@ -34,6 +35,7 @@ std::filesystem::path cache_dir() {
 }
 
 Assets load_assets(const std::filesystem::path& dir) {
+    scene::set_height_map_dir(dir / "terrain");  // terrain.height_map.asset names a map there
     auto elements = model::ElementSet::load(dir / "elements");
     auto species = model::SpeciesLibrary::load(dir / "species", elements);
     texture::BarkLibrary bark;

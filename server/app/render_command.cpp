@@ -106,6 +106,8 @@ int cmd_render(const Assets& assets, const RenderOptions& opt, std::ostream& out
         << (s.primitives_measured ? " (pipeline statistics)" : " (CPU estimate)") << "\n"
         << "foliage     " << s.foliage_clouds << " leaf clouds, " << s.foliage_triangles << " triangles, " << s.impostor_layers
         << " impostor layers baked\n"
+        << "ground      " << s.ground_patches << " terrain patches (" << s.ground_patches * 128 << " triangles), " << s.undergrowth
+        << " undergrowth cards\n"
         << "time        grow " << r.timings.grow_ms << " ms, pose " << r.timings.pose_ms << " ms, upload " << s.upload_ms << " ms, render "
         << s.gpu_ms << " ms, readback " << s.readback_ms << " ms\n"
         << "frame       " << r.timings.frame_ms << " ms (pose + upload + draw, mean)\n";

@@ -8,7 +8,7 @@ layout(set = SYLVA_SET_FRAME, binding = SYLVA_BINDING_FRAME, std140) uniform Fra
     vec4 sun_colour;      // rgb
     vec4 sky_colour;      // rgb zenith, w ambient strength
     vec4 horizon_colour;  // rgb, w haze density per metre
-    vec4 ground;          // rgb albedo, w half size of the ground quad
+    vec4 ground;          // rgb albedo, w how far the ground reaches about the camera
     vec4 bark[SYLVA_MAX_SPECIES];        // per species: rgb bark tint, w first texture layer of its exemplar
     uvec4 bark_params;    // x edge colours, y variants, z 1 when bark tiles are loaded, w diagnostic (BarkDiagnostic)
     vec4 leaf[SYLVA_MAX_SPECIES];        // per species: rgb leaf colour (linear), w leaf texture layer + 256 × impostor slot
@@ -39,6 +39,8 @@ layout(set = SYLVA_SET_FRAME, binding = SYLVA_BINDING_FRAME, std140) uniform Fra
     vec4 sky_params;
     vec4 horizon_sun;
     uvec4 floor_params;     // x the needle-leaved species (a bit each), y 1: the forest floor (ground.frag)
+    vec4 terrain_lattice;   // the ground's lattice: xy world x, z of cell (0, 0), z metres a cell
+    ivec4 terrain_grid;     // the height texture's samples a side (x, z); their cells are the lattice's
 } frame;
 
 #ifdef SYLVA_TONE

@@ -34,6 +34,15 @@
 #define SYLVA_BINDING_FAR_ALBEDO 16
 #define SYLVA_BINDING_FAR_SURFACE 17
 #define SYLVA_BINDING_CLOUD_ORDER 18  // the view's leaf clouds in drawing order (frame::CloudOrder)
+// The terrain (model::Terrain): its heights (R32F, one texel a sample, read by texelFetch)
+// and the view's ground patches (model::TerrainPatch as ivec4: origin x, z in lattice
+// cells, level, the coarser edges).
+#define SYLVA_BINDING_TERRAIN_HEIGHTS 19
+#define SYLVA_BINDING_TERRAIN_PATCHES 20
+// The view's undergrowth (model::UndergrowthCard[]) and its card art (sampler2DArray, a
+// layer a model::UndergrowthKind).
+#define SYLVA_BINDING_UNDERGROWTH 21
+#define SYLVA_BINDING_UNDERGROWTH_ART 22
 // Set 1: the bark tile configuration the scene chose.
 #define SYLVA_SET_BARK 1
 #define SYLVA_BINDING_BARK_TILES 0
@@ -66,9 +75,8 @@
 // Species the frame uniforms carry colours for: a renderer refuses a species library of
 // more (instances index these arrays by species).
 #define SYLVA_MAX_SPECIES 16
-// A fisheye's ground (ground.vert): cells a side of the grid it is drawn as, finer near the
-// camera (a perspective or orthographic view draws the one quad).
-#define SYLVA_FISHEYE_GROUND_CELLS 64
+// The ground's patches (ground.vert): cells a side (model::TerrainLod::kPatchCells).
+#define SYLVA_TERRAIN_PATCH_CELLS 8
 // Impostor bake directions (1 or a 3×3 grid across the view).
 #define SYLVA_MAX_IMPOSTOR_DIRECTIONS 9
 // Whole-tree bakes: representatives a species (model::kRepresentativesPerSpecies), view

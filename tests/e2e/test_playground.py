@@ -295,7 +295,7 @@ def run_browser(server, chromium, chromedriver, shots):
         shot("05-orbit.png")
 
         # 7b. A ground-truth channel: the class mask of the tar bundle, drawn by the page in
-        # its palette (sky, ground, trunk, branch, foliage).
+        # its palette (sky, ground, trunk, branch, foliage, undergrowth).
         renders, src = counter("renders"), frame()["src"]
         driver.find_element(By.CSS_SELECTOR, "#channel option[value='class']").click()
         f = wait(lambda: rendered_after(renders, src)() and frame(), "the class channel")
@@ -306,7 +306,7 @@ def run_browser(server, chromium, chromedriver, shots):
                      "c.width = f.naturalWidth; c.height = f.naturalHeight; const x = c.getContext('2d'); x.drawImage(f, 0, 0);"
                      "const d = x.getImageData(0, 0, c.width, c.height).data; const s = new Set();"
                      "for (let i = 0; i < d.length; i += 4) s.add(d[i] + ',' + d[i + 1] + ',' + d[i + 2]); return [...s];")
-        check(len(colours) >= 3 and all(c in ["120,170,230", "96,120,64", "120,72,40", "230,160,60", "60,190,70"] for c in colours),
+        check(len(colours) >= 3 and all(c in ["120,170,230", "96,120,64", "120,72,40", "230,160,60", "60,190,70", "200,230,90"] for c in colours),
               f"the class picture holds the classes' colours only ({colours[:8]})")
         shot("06-class.png")
         renders, src = counter("renders"), frame()["src"]

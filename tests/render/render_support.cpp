@@ -1,5 +1,6 @@
 #include "render_support.h"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -113,6 +114,20 @@ void expect_matches_golden(const std::string& name, const Rgba8& actual, int thr
     if (fraction > allowed_bad_fraction) write_png(out_dir / (name + ".diff.png"), diff);
     EXPECT_LE(fraction, allowed_bad_fraction) << name << ": " << bad << " pixels differ by more than " << threshold << " (worst " << worst
                                               << "); see " << (out_dir / (name + ".diff.png"));
+}
+
+std::vector<glm::vec3> pixel_points(const frame::RenderedImage& img, const scene::CameraMatrices& cam) {
+    const glm::mat4 inv = glm::inverse(cam.proj * cam.view);
+    std::vector<glm::vec3> out(std::size_t(img.width) * img.height);
+    for (std::uint32_t y = 0; y < img.height; ++y)
+        for (std::uint32_t x = 0; x < img.width; ++x) {
+            const std::size_t i = std::size_t(y) * img.width + x;
+            const glm::vec4 far = inv * glm::vec4((float(x) + 0.5f) / float(img.width) * 2.0f - 1.0f,
+                                                  (float(y) + 0.5f) / float(img.height) * 2.0f - 1.0f, 1.0f, 1.0f);
+            const glm::vec3 dir = glm::normalize(glm::vec3(far) / far.w - cam.position);
+            out[i] = cam.position + dir * (std::isfinite(img.depth[i]) ? img.depth[i] : 0.0f);
+        }
+    return out;
 }
 
 glm::vec3 linear_rgb(const frame::RenderedImage& img, std::size_t i) {

@@ -36,6 +36,9 @@ struct Rgba8 {
     const std::uint8_t* at(std::uint32_t x, std::uint32_t y) const { return &pixels[4 * (std::size_t(y) * width + x)]; }
 };
 Rgba8 to_rgba8(const frame::RenderedImage& img, float exposure = 1.0f);
+// Each pixel's surface point in the world: the camera's ray through the pixel's centre at the
+// distance channel's value (the camera itself where the distance is infinite). Not a fisheye.
+std::vector<glm::vec3> pixel_points(const frame::RenderedImage& img, const scene::CameraMatrices& cam);
 // Pixel i's linear colour (the half-float RGB the renderer read back).
 glm::vec3 linear_rgb(const frame::RenderedImage& img, std::size_t i);
 

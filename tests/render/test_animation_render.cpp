@@ -56,6 +56,7 @@ TEST_F(RenderTest, GifOfNFramesDecodesToNFramesOfTheRequestedSize) {
 
 TEST_F(RenderTest, PosedTreeMatchesGolden) {
     const auto r = test::render_golden_json(R"({"seed": 3, "forest": {"trees": 1, "species": [{"name": "oak", "height": [8, 9]}]},
+                                         "ground": {"undergrowth": {"density": 0}},
                                          "camera": {"position": [-9, 5, -9], "target": [0, 4, 0]},
                                          "wind": {"strength": 10, "gustiness": 0.7, "turbulence": 0.4}, "time": 2.5,
                                          "image": {"width": 320, "height": 240}, "quality": {"tessellation": {"max_level": 1}}})");
@@ -65,6 +66,7 @@ TEST_F(RenderTest, PosedTreeMatchesGolden) {
 TEST_F(RenderTest, BarkCloseUpOnAForkMatchesGolden) {
     // The oak's bole close: Wang-tile bark across quads and the joins.
     const auto r = test::render_golden_json(R"({"seed": 2, "forest": {"trees": 1, "species": [{"name": "oak", "height": [8, 9]}]},
+                                         "ground": {"undergrowth": {"density": 0}},
                                          "camera": {"position": [-1.9, 1.5, -1.9], "target": [0, 1.4, 0], "fov_deg": 40},
                                          "wind": {"strength": 0}, "image": {"width": 320, "height": 240},
                                          "quality": {"tessellation": {"max_level": 4}, "foliage": "none"}})");

@@ -35,7 +35,7 @@ std::string fork_closeup() {
     std::snprintf(camera, sizeof camera, R"("camera": {"position": [%.4f, %.4f, %.4f], "target": [%.4f, %.4f, %.4f], "fov_deg": 20})",
                   eye.x, eye.y, eye.z, at.x, at.y, at.z);
     return "{" + forest + ", " + camera + R"(,
-    "wind": {"strength": 0}, "image": {"width": 640, "height": 480}, "light": {"haze": 0},
+    "wind": {"strength": 0}, "image": {"width": 640, "height": 480}, "light": {"haze": 0}, "ground": {"undergrowth": {"density": 0}},
     "quality": {"tessellation": {"max_level": 4}, "foliage": "none"}})";
 }
 const std::string& close_up() {

@@ -16,7 +16,7 @@ TEST_F(RenderTest, InstancedDrawCallsAndMeshBuffersDoNotGrowWithTrees) {
     std::string mix;
     for (const auto& name : test::env().species.names())
         mix += (mix.empty() ? "" : ", ") + std::string(R"({"name": ")") + name + R"(", "height": [11, 12]})";
-    const char* fmt = R"({"seed": 1, "forest": {"trees": %d, "species": [%s]},
+    const char* fmt = R"({"seed": 1, "forest": {"trees": %d, "species": [%s]}, "ground": {"undergrowth": {"density": 0}},
                          "image": {"width": 160, "height": 90}, "quality": {"batching": "instanced", "foliage": "none",
                                                                     "lod": {"coarse_px": 0, "cull_px": 0, "frustum_cull": false, "tree_px": 0}}})";
     std::vector<char> text(mix.size() + 512);

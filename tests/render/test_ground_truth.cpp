@@ -186,7 +186,8 @@ TEST_F(RenderTest, BoxesAndPixelCountsAreTheIdChannels) {
 }
 
 TEST_F(RenderTest, EveryClassIsPresentAndAgreesWithIdAndSpecies) {
-    // A low camera inside the stand: sky above, ground below, trunks, branches and leaves.
+    // A low camera inside the stand: sky above, ground and undergrowth below, trunks, branches
+    // and leaves.
     const auto r = render_bundle_scene(R"({"seed": 7, "forest": {"trees": 12}, "image": {"width": 480, "height": 300},
         "camera": {"position": [-20, 3, -20], "target": [0, 9, 0]}, "quality": {"preset": "ground_truth"},
         "output": {"format": "tar"}})");
@@ -195,12 +196,12 @@ TEST_F(RenderTest, EveryClassIsPresentAndAgreesWithIdAndSpecies) {
     for (const auto& p : r.forest->placements) species.push_back(p.species);
     const auto cam = frame::camera_model(r.cameras[0], scene::parse_scene("{}").camera, img.width, img.height);
     const auto ch = frame::derive_channels(img, species, cam);
-    std::size_t count[5] = {};
+    std::size_t count[6] = {};
     for (std::size_t i = 0; i < ch.cls.size(); ++i) {
-        ASSERT_LT(ch.cls[i], 5u);
+        ASSERT_LT(ch.cls[i], 6u);
         ++count[ch.cls[i]];
         const auto cls = static_cast<frame::SemanticClass>(ch.cls[i]);
-        if (cls == frame::SemanticClass::Sky || cls == frame::SemanticClass::Ground) {
+        if (cls == frame::SemanticClass::Sky || cls == frame::SemanticClass::Ground || cls == frame::SemanticClass::Undergrowth) {
             EXPECT_EQ(ch.id[i], 0u);
             EXPECT_EQ(ch.species[i], 0u);
         } else {
@@ -208,7 +209,7 @@ TEST_F(RenderTest, EveryClassIsPresentAndAgreesWithIdAndSpecies) {
             EXPECT_EQ(ch.species[i], std::uint32_t(species[ch.id[i] - 1] + 1));
         }
     }
-    for (int c = 0; c < 5; ++c) EXPECT_GT(count[c], 200u) << frame::kSemanticNames[c];
+    for (int c = 0; c < 6; ++c) EXPECT_GT(count[c], 200u) << frame::kSemanticNames[c];
     // Camera-space normals: unit length on surfaces, the ground's facing up (−y in OpenCV axes).
     std::size_t ground_up = 0;
     for (std::size_t i = 0; i < ch.cls.size(); ++i) {

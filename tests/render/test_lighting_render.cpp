@@ -66,21 +66,14 @@ Frame render_frame(const std::string& json, std::size_t index = 0) {
     Frame f;
     f.img = result.frames.at(index);
     const scene::CameraMatrices cam = scene::resolve_camera(spec, glm::vec3(-1.0f), glm::vec3(1.0f));
-    const glm::mat4 inv = glm::inverse(cam.proj * cam.view);
     const std::size_t n = std::size_t(f.img.width) * f.img.height;
-    f.world.resize(n);
+    f.world = test::pixel_points(f.img, cam);
     f.luma.resize(n);
-    for (std::uint32_t y = 0; y < f.img.height; ++y)
-        for (std::uint32_t x = 0; x < f.img.width; ++x) {
-            const std::size_t i = std::size_t(y) * f.img.width + x;
-            const glm::vec4 far = inv * glm::vec4((float(x) + 0.5f) / float(f.img.width) * 2.0f - 1.0f,
-                                                  (float(y) + 0.5f) / float(f.img.height) * 2.0f - 1.0f, 1.0f, 1.0f);
-            const glm::vec3 dir = glm::normalize(glm::vec3(far) / far.w - cam.position);
-            f.world[i] = cam.position + dir * (std::isfinite(f.img.depth[i]) ? f.img.depth[i] : 0.0f);
-            const float r = glm::unpackHalf1x16(f.img.rgba_half[4 * i]), g = glm::unpackHalf1x16(f.img.rgba_half[4 * i + 1]),
-                        b = glm::unpackHalf1x16(f.img.rgba_half[4 * i + 2]);
-            f.luma[i] = 0.2126f * r + 0.7152f * g + 0.0722f * b;
-        }
+    for (std::size_t i = 0; i < n; ++i) {
+        const float r = glm::unpackHalf1x16(f.img.rgba_half[4 * i]), g = glm::unpackHalf1x16(f.img.rgba_half[4 * i + 1]),
+                    b = glm::unpackHalf1x16(f.img.rgba_half[4 * i + 2]);
+        f.luma[i] = 0.2126f * r + 0.7152f * g + 0.0722f * b;
+    }
     return f;
 }
 

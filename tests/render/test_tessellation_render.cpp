@@ -157,6 +157,7 @@ TEST_F(RenderTest, NoBackgroundShowsThroughJoinsOfPosedTessellatedTrees) {
         for (int k = 0; k < 4; ++k) {
             const float a = glm::radians(20.0f + 90.0f * float(k));
             auto spec = scene::parse_scene(R"({"seed": 8, "forest": {"trees": 1, "species": [{"name": "birch", "height": [11, 12]}]},
+                                             "ground": {"undergrowth": {"density": 0}},
                                              "wind": {"strength": 12, "gustiness": 0.8},
                                              "image": {"width": 320, "height": 240},
                                              "quality": {"tessellation": {"max_level": 8, "full_detail_distance": 10, "lod_distance": 50}, "foliage": "none", "lod": {"coarse_px": 0, "cull_px": 0, "frustum_cull": false}}})");
@@ -209,6 +210,7 @@ TEST_F(RenderTest, TessellationStatisticsAreReported) {
 
 TEST_F(RenderTest, TessellatedTreeMatchesGolden) {
     const auto r = test::render_golden_json(R"({"seed": 3, "forest": {"trees": 1, "species": [{"name": "oak", "height": [8, 9]}]},
+                                         "ground": {"undergrowth": {"density": 0}},
                                          "camera": {"position": [-9, 5, -9], "target": [0, 4, 0]},
                                          "wind": {"strength": 10, "gustiness": 0.7, "turbulence": 0.4}, "time": 2.5,
                                          "image": {"width": 320, "height": 240}, "quality": {"tessellation": {"max_level": 8}}})");

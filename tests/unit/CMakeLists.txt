@@ -13,6 +13,8 @@ add_executable(sylva_unit_tests
   test_export.cpp
   test_scene.cpp
   test_daylight.cpp
+  test_terrain.cpp
+  test_undergrowth.cpp
   test_camera.cpp
   test_output.cpp
   test_crown_silhouette.cpp
@@ -31,6 +33,8 @@ add_executable(sylva_unit_tests
 # sylva_http for the route table (test_api.cpp: metric labels, the OpenAPI document's operations).
 target_link_libraries(sylva_unit_tests PRIVATE sylva::model sylva::scene sylva::frame sylva::api sylva_http sylva::batch sylva::image sylva::texture sylva_elementgen
   assimp::assimp nlohmann_json::nlohmann_json GTest::gtest_main)
+pkg_check_modules(OIIO_UNIT_TEST REQUIRED IMPORTED_TARGET OpenImageIO)
+target_link_libraries(sylva_unit_tests PRIVATE PkgConfig::OIIO_UNIT_TEST)  # test_terrain.cpp writes height maps
 target_compile_definitions(sylva_unit_tests PRIVATE SYLVA_TEST_ASSETS="${SYLVA_ASSETS_DIR}")
 sylva_target_defaults(sylva_unit_tests)
 sylva_gtest(sylva_unit_tests fast)

@@ -21,7 +21,7 @@ cmake --build --preset release
 sylva=build/release/server/sylva
 "$sylva" bench --no-lod-max-trees 100 --time-budget 1800 \
   --json docs/benchmark/lavapipe.json --markdown docs/benchmark/lavapipe.md --svg docs/images/benchmark-lavapipe.svg
-"$sylva" bench --ablations --no-fixed-camera --counts 1,10,100 --frames 10 --time-budget 1800 \
+"$sylva" bench --ablations --no-fixed-camera --counts 1,10,100,100000 --frames 10 --time-budget 1800 \
   --json docs/benchmark/lavapipe-ablations.json --markdown docs/benchmark/lavapipe-ablations.md
 "$sylva" bench --still --json docs/benchmark/lavapipe-still.json --markdown docs/benchmark/lavapipe-still.md
 "$sylva" bench --batch-throughput --batch-trees 10,50,100 --batch-frames 24 --width 640 --height 360 \

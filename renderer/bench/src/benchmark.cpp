@@ -86,6 +86,9 @@ scene::SceneSpec row_scene(std::uint32_t trees, const Options& o, const Variant&
     }
     s.wind.strength = 4.0f;
     s.wind.gustiness = 0.5f;
+    // Rolling land: 20 m from the lowest to the highest point, hills 400 m across.
+    s.terrain.relief_m = v.no_terrain ? 0.0f : 20.0f;
+    s.terrain.scale_m = 400.0f;
     s.image.width = o.width;
     s.image.height = o.height;
     s.image.msaa = 1;
@@ -94,6 +97,7 @@ scene::SceneSpec row_scene(std::uint32_t trees, const Options& o, const Variant&
     if (v.no_shadows) s.shadows.enabled = false;
     if (v.no_ambient_occlusion) s.ambient_occlusion = false;
     if (v.no_floor) s.forest_floor = false;
+    if (v.no_undergrowth) s.undergrowth.density = 0.0f;
     if (v.elements_only) s.lod.tree_px = 0.0f;
     return s;
 }
@@ -164,6 +168,14 @@ Report run(frame::Renderer& renderer, const model::ElementSet& elements, const m
         v.name = "no_floor";
         v.no_floor = true;
         variants.push_back(v);
+        v = def;
+        v.name = "no_terrain";
+        v.no_terrain = true;
+        variants.push_back(v);
+        v = def;
+        v.name = "no_undergrowth";
+        v.no_undergrowth = true;
+        variants.push_back(v);
     }
     const double budget_ms = o.time_budget_s * 1000.0;
     auto out_of_time = [&] { return ms(start, Clock::now()) > budget_ms; };
@@ -188,6 +200,8 @@ Report run(frame::Renderer& renderer, const model::ElementSet& elements, const m
             const scene::SceneSpec spec = row_scene(trees, o, v);
             const scene::Forest forest = scene::build_forest(spec, elements, species);
             frame::FrameParams p = frame::frame_params(renderer, spec, image::readback_of(scene::OutputFormat::Png, spec));
+            p.terrain = forest.terrain;
+            p.canopy = forest.canopy;
             p.pass_times = true;  // every pass timed on the device (pass_device_ms)
             if (v.no_lod) {
                 p.tess = frame::default_tessellation(info);
@@ -206,11 +220,12 @@ Report run(frame::Renderer& renderer, const model::ElementSet& elements, const m
             input.partial = !forest.prototype.empty();
             input.posed = none;
             frame.pose(elements, input);
-            const scene::CameraMatrices first_view = scene::resolve_camera(spec, frame.bounds_min(), frame.bounds_max());
+            const scene::CameraMatrices first_view = scene::resolve_camera(spec, frame.bounds_min(), frame.bounds_max(), *forest.terrain);
             // Frame f's view: the first one turned by f · kOrbitDegreesPerFrame about the
             // vertical through its target (the same for every frame of a fixed_camera row).
             scene::SceneSpec orbit = spec;
             orbit.camera.automatic = false;
+            orbit.camera.above_ground = false;  // first_view's heights are the world's
             orbit.camera.target = first_view.target;
             auto view_at = [&](std::uint32_t f) {
                 if (v.fixed_camera || f == 0) return first_view;

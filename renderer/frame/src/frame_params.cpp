@@ -2,6 +2,8 @@
 // level-of-detail view of a frame, and the limits every renderer checks a frame against.
 #include "sylva/frame/frame_params.h"
 
+#include "sylva/model/prng.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -141,6 +143,10 @@ FrameParams frame_params(const DeviceProfile& device, const scene::SceneSpec& sp
     if (spec.shadows.softness >= 0.0f) p.shadows.softness = spec.shadows.softness;
     p.ambient_occlusion = spec.ambient_occlusion;
     p.forest_floor = spec.forest_floor;
+    p.undergrowth = {spec.undergrowth.density, spec.undergrowth.distance_m, model::derive_seed(spec.seed, 0x756e646572ull)};  // "under"
+    p.wind = {spec.wind.direction, spec.wind.strength, spec.wind.gustiness, spec.wind.turbulence};
+    p.time = spec.time;
+    p.previous_time = spec.time - 1.0f / spec.fps;
     p.aux = readback.aux;
     p.linear = readback.linear || readback.aux;
     p.colour8 = readback.colour8;

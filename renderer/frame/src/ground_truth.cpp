@@ -34,7 +34,10 @@ json vec(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
 }  // namespace
 
 SemanticClass semantic_class(std::uint32_t id, float depth) {
-    if ((id & kIdTreeMask) == 0) return std::isinf(depth) ? SemanticClass::Sky : SemanticClass::Ground;
+    if ((id & kIdTreeMask) == 0) {
+        if (id & kIdUndergrowthBit) return SemanticClass::Undergrowth;
+        return std::isinf(depth) ? SemanticClass::Sky : SemanticClass::Ground;
+    }
     if (id & kIdFoliageBit) return SemanticClass::Foliage;
     return (id & kIdTrunkBit) ? SemanticClass::Trunk : SemanticClass::Branch;
 }
@@ -271,7 +274,7 @@ json view_metadata(const ViewContext& v, const std::vector<TreeInView>& in_view)
     json species = json::array();
     for (const auto& rules : v.species->species()) species.push_back(rules.name);
     j["species"] = species;
-    j["classes"] = {kSemanticNames[0], kSemanticNames[1], kSemanticNames[2], kSemanticNames[3], kSemanticNames[4]};
+    j["classes"] = kSemanticNames;
     json trees = json::array();
     const scene::Forest& f = *v.forest;
     for (std::size_t t = 0; t < f.placements.size(); ++t) {

@@ -44,6 +44,8 @@ ScenePlan plan_scene(const DeviceProfile& device, const model::ElementSet& eleme
     const scene::Forest& forest = *plan.forest;
     const Readback readback = options.readback ? *options.readback : read_everything(spec);
     plan.params = frame_params(device, spec, readback);
+    plan.params.terrain = forest.terrain;
+    plan.params.canopy = forest.canopy;
     plan.tree_boxes = readback.tree_boxes;
     // The first frame: posed, the camera framing its forest (it stays put for the later
     // frames), culled, and its cost estimated before anything is drawn.
@@ -65,7 +67,7 @@ ScenePlan plan_scene(const DeviceProfile& device, const model::ElementSet& eleme
     for (const auto& cam : spec.cameras) {
         scene::SceneSpec one = spec;
         one.camera = cam;
-        plan.cameras.push_back(scene::resolve_camera(one, plan.first_frame.bounds_min(), plan.first_frame.bounds_max()));
+        plan.cameras.push_back(scene::resolve_camera(one, plan.first_frame.bounds_min(), plan.first_frame.bounds_max(), *forest.terrain));
     }
     std::vector<model::LodView> lods;
     for (const auto& cam : plan.cameras) {
@@ -131,6 +133,8 @@ SceneResult render_plan(Renderer& renderer, const model::ElementSet& elements, S
             frame.pose(elements, input);
             pose_ms = ms_since(t0);
         }
+        plan.params.time = input.time;
+        plan.params.previous_time = input.time - 1.0f / spec.fps;
         if (motion) {
             model::PoseInput before = input;
             before.time = spec.time + (static_cast<float>(i) - 1.0f) / spec.fps;

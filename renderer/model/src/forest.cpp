@@ -69,6 +69,13 @@ std::vector<TreePlacement> plant_forest(const ForestSpec& spec) {
                 continue;
             }
         }
+        if (spec.terrain && !spec.terrain->flat()) {
+            const float slope = spec.terrain->slope_deg(p.x, p.y) / spec.max_slope_deg;
+            if (slope > 1.0f || rng.uniform01() < slope * slope) {
+                ++misses;
+                continue;
+            }
+        }
         const long cx = std::lround(std::floor(p.x / cell));
         const long cz = std::lround(std::floor(p.y / cell));
         bool free = true;
@@ -91,7 +98,10 @@ std::vector<TreePlacement> plant_forest(const ForestSpec& spec) {
     if (points.size() < spec.trees) {
         std::ostringstream m;
         m << "cannot plant " << spec.trees << " trees at least " << r << " m apart in " << spec.width_m << " x " << spec.depth_m
-          << " m (room for about " << points.size() << "); enlarge the area or lower the spacing";
+          << " m (room for about " << points.size()
+          << (spec.terrain && !spec.terrain->flat() ? " on slopes under " + std::to_string(int(spec.max_slope_deg)) + " degrees"
+                                                    : std::string())
+          << "); enlarge the area or lower the spacing";
         bad(m.str());
     }
 
@@ -101,15 +111,31 @@ std::vector<TreePlacement> plant_forest(const ForestSpec& spec) {
         // Each tree's own stream: its species, yaw and scale do not depend on the others.
         Pcg32 t(derive_seed(spec.seed, 0x74726565ull + i), 0x7472);
         TreePlacement pl;
-        pl.position = {points[i].x, 0.0f, points[i].y};
-        const float u = t.uniform01() * total_weight;
+        const float ground = spec.terrain ? spec.terrain->height(points[i].x, points[i].y) : 0.0f;
+        pl.position = {points[i].x, ground, points[i].y};
+        // The species whose elevation band holds the trunk base (all, on level ground without
+        // bands), by weight; none: the nearest band's.
+        auto grows_here = [&](const SpeciesShare& s) { return ground >= s.elevation_m.min && ground <= s.elevation_m.max; };
+        float here_weight = 0.0f;
+        for (const auto& s : spec.species) here_weight += grows_here(s) ? s.weight : 0.0f;
+        const float u = t.uniform01() * (here_weight > 0.0f ? here_weight : total_weight);
         float acc = 0.0f;
         const SpeciesShare* share = &spec.species.back();
-        for (const auto& s : spec.species) {
-            acc += s.weight;
-            if (u < acc) {
+        if (here_weight > 0.0f) {
+            for (const auto& s : spec.species) {
+                if (!grows_here(s)) continue;
                 share = &s;
-                break;
+                acc += s.weight;
+                if (u < acc) break;
+            }
+        } else {
+            float nearest = 1e30f;
+            for (const auto& s : spec.species) {
+                const float d = std::max(s.elevation_m.min - ground, ground - s.elevation_m.max);
+                if (d < nearest) {
+                    nearest = d;
+                    share = &s;
+                }
             }
         }
         pl.species = share->species;

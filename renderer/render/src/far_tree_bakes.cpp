@@ -207,6 +207,8 @@ void FarTreeBakes::bake(const model::ElementSet& elements, const model::RuleSet&
         p.ambient_occlusion = false;
         p.tessellate = false;
         p.albedo_bake = true;
+        p.terrain = nullptr;  // the bake's trees stand on level ground, with nothing about them
+        p.undergrowth.density = 0.0f;
         p.bark_diagnostic = frame::BarkDiagnostic::None;
         if (p.foliage == scene::FoliageMode::Billboard) p.foliage = scene::FoliageMode::Impostor;
         const float tan_half_v = 0.5f * float(kReps) * ch / kCameraDistanceM;

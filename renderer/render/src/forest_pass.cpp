@@ -116,8 +116,18 @@ void ForestPass::record(vk::CommandList& cmd, const FrameContext& f) {
     // costs on lavapipe). The ground stays first: drawn after the trees it crashes lavapipe
     // 22.3's rasterizer thread (reproduced; not understood).
     cmd.bind_pipeline(pipes.ground.get());
-    const bool fisheye = f.params.camera.lens.projection == scene::Projection::Fisheye;
-    cmd.draw(fisheye ? 6u * SYLVA_FISHEYE_GROUND_CELLS * SYLVA_FISHEYE_GROUND_CELLS : 6u, 1);
+    if (f.terrain_patches) {
+        cmd.bind_index_buffer(f.ground_indices);
+        cmd.draw_indexed(6u * SYLVA_TERRAIN_PATCH_CELLS * SYLVA_TERRAIN_PATCH_CELLS, f.terrain_patches, 0, 0, 0);
+    }
+    if (f.undergrowth) {
+        cmd.bind_pipeline(pipes.undergrowth.get());
+        cmd.draw(12u, f.undergrowth);
+    }
+    if (f.undergrowth) {
+        cmd.bind_pipeline(pipes.undergrowth.get());
+        cmd.draw(12u, f.undergrowth);
+    }
     cmd.bind_vertex_buffer(meshes.vertices.get());
     cmd.bind_index_buffer(meshes.indices.get());
     if (in.statistics) in.statistics->begin(cmd);

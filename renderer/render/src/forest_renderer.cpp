@@ -13,6 +13,8 @@
 #include "forest_renderer_impl.h"
 #include "impostor_bake_pass.h"
 #include "readback_pass.h"
+#include "sylva/texture/mip_chain.h"
+#include "sylva/texture/undergrowth_cards.h"
 #include "sylva/vk/upload.h"
 #include "tone_map_pass.h"
 
@@ -104,6 +106,36 @@ ForestRenderer::Impl::Impl(vk::Context& c, const model::ElementSet& elements, co
     shadow_map.ensure(c, 1, 1, pipelines.shadow_pass());
     ground_ao.create(c, pipelines.ground_occlusion_pass());
     frame.bind_maps(shadow_map.image.view(), shadow_sampler, ground_ao.image.view(), ground_sampler);
+    terrain_sampler = samplers.request({false, false, 0.0f}, "terrain heights");
+    ensure_terrain(nullptr);
+    {
+        constexpr std::uint32_t n = SYLVA_TERRAIN_PATCH_CELLS;
+        std::vector<std::uint32_t> idx;
+        const std::uint32_t corners[6][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 0}, {1, 1}, {0, 1}};
+        for (std::uint32_t k = 0; k < n; ++k)
+            for (std::uint32_t i = 0; i < n; ++i)
+                for (const auto& corner : corners) idx.push_back((k + corner[1]) * (n + 1) + i + corner[0]);
+        terrain_indices = std::move(vk::upload_buffers(
+            c, {{idx.data(), idx.size() * sizeof(std::uint32_t), VK_BUFFER_USAGE_INDEX_BUFFER_BIT, "terrain patch indices"}})[0]);
+    }
+    {
+        // The undergrowth's card art, with its mips.
+        constexpr std::uint32_t kArt = 128;
+        const auto art = texture::undergrowth_cards(kArt);
+        const auto chain = texture::srgb_mip_chain(art.data(), kArt, model::kUndergrowthKinds);
+        vk::ImageDesc d;
+        d.format = VK_FORMAT_R8G8B8A8_SRGB;
+        d.width = kArt;
+        d.height = kArt;
+        d.mips = texture::mip_levels(kArt);
+        d.layers = model::kUndergrowthKinds;
+        d.array = true;
+        d.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+        d.name = "undergrowth art";
+        undergrowth_art = vk::Image(c, d);
+        vk::upload_image(c, undergrowth_art, chain.data(), chain.size(), 4);
+        frame.bind_undergrowth_art(undergrowth_art.view(), samplers.request({}, "undergrowth art"));
+    }
     frame.bind_far(far_bakes.entries(), far_bakes.albedo_view(), far_bakes.surface_view(), far_bakes.sampler());
     startup.pipeline_cache_loaded = cache.loaded_bytes();
     if (species.species().size() > gpu::kMaxSpecies)
@@ -128,6 +160,26 @@ ForestRenderer::Impl::Impl(vk::Context& c, const model::ElementSet& elements, co
     uniforms.cloud_radius = foliage.cloud_radius;
     if (!foliage.empty()) foliage.ensure_impostors(128, kImpostorBlock, pipelines.bake_pass());
     make_passes();
+}
+
+void ForestRenderer::Impl::ensure_terrain(const std::shared_ptr<const model::Terrain>& terrain) {
+    if (terrain_heights.get() && terrain == terrain_shown) return;
+    if (terrain_heights.get() && terrain && terrain_shown && terrain->flat() && terrain_shown->flat()) return;
+    const bool flat = !terrain || terrain->flat();
+    const std::uint32_t nx = flat ? 1u : terrain->nx(), nz = flat ? 1u : terrain->nz();
+    vk::ImageDesc d;
+    d.format = VK_FORMAT_R32_SFLOAT;
+    d.width = nx;
+    d.height = nz;
+    d.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+    d.name = "terrain heights";
+    terrain_heights = vk::Image(ctx, d);
+    const float zero = 0.0f;
+    const auto* texels =
+        flat ? reinterpret_cast<const std::uint8_t*>(&zero) : reinterpret_cast<const std::uint8_t*>(terrain->heights().data());
+    vk::upload_image(ctx, terrain_heights, texels, std::size_t(nx) * nz * sizeof(float), sizeof(float));
+    frame.bind_terrain(terrain_heights.view(), terrain_sampler);
+    terrain_shown = terrain;
 }
 
 // The leaf kinds this frame's clouds wear, each a slot of kImpostorBlock impostor layers;

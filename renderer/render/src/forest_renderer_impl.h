@@ -49,6 +49,19 @@ struct ForestRenderer::Impl {
     VkSampler shadow_sampler = VK_NULL_HANDLE, ground_sampler = VK_NULL_HANDLE;
     ShadowMap shadow_map;
     GroundOcclusionMap ground_ao;
+    // The terrain's heights (R32F, a texel a sample; 1 × 1 of 0 for level ground), the terrain
+    // they are of, and the view's ground patches.
+    vk::Image terrain_heights;
+    std::shared_ptr<const model::Terrain> terrain_shown;
+    model::TerrainLod terrain_lod;
+    // The undergrowth: its card art (a layer a kind) and the view's cards.
+    vk::Image undergrowth_art;
+    std::vector<model::UndergrowthCard> undergrowth_cards;
+    VkSampler terrain_sampler = VK_NULL_HANDLE;
+    vk::Buffer terrain_indices;  // a patch's grid: two triangles a cell, split from (i, k) to (i + 1, k + 1)
+    // Uploads the frame's terrain's heights when it is not the one shown (a submission that
+    // waits: once a forest).
+    void ensure_terrain(const std::shared_ptr<const model::Terrain>& terrain);
     frame::ShadowCascades cascades;
     frame::ShadowCasters casters;
     frame::CloudOrder cloud_order;

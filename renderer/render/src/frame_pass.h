@@ -40,6 +40,9 @@ struct FrameContext {
     std::uint32_t cloud_exact = 0, cloud_flat = 0;  // impostors with their baked depth, and flat (frame::CloudOrder)
     bool tessellate = false;
     bool ground_occlusion = false;
+    std::uint32_t terrain_patches = 0;         // the ground's patches this view (model::TerrainLod)
+    std::uint32_t undergrowth = 0;             // undergrowth cards this view
+    VkBuffer ground_indices = VK_NULL_HANDLE;  // a terrain patch's index buffer
     bool bake = false;                         // the impostors are baked again this frame
     bool coverage = false;                     // per-tree coverage counted (ground truth, read back)
     std::span<const std::uint32_t> slot_leaf;  // leaf texture of each impostor slot this frame

@@ -7,10 +7,24 @@
 
 namespace sylva::render {
 
+namespace {
+// Grows a host-visible storage buffer to hold `count` records (at least one) by doubling
+// from 64 KiB, capped at cap_count records; false when it already held them.
+bool grow_storage(const vk::Context& ctx, vk::Buffer& buf, std::size_t count, std::size_t stride, std::size_t cap_count, const char* name) {
+    const VkDeviceSize need = std::max<std::size_t>(count, 1) * stride;
+    if (buf.get() && buf.size() >= need) return false;
+    VkDeviceSize cap = buf.get() ? buf.size() : 0;
+    while (cap < need) cap = std::max<VkDeviceSize>(cap * 2, 64 * 1024);
+    cap = std::min<VkDeviceSize>(cap, cap_count * stride);
+    buf = vk::Buffer(ctx, cap, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true, name);
+    return true;
+}
+}  // namespace
+
 FrameResources::FrameResources(const vk::Context& ctx, VkDescriptorSetLayout layout, const vk::Buffer& quads) : ctx_(ctx) {
     pool_ = vk::DescriptorPool(
         ctx, 1,
-        {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}, {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 13}, {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 4}},
+        {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}, {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 15}, {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 6}},
         "frame set");
     set_ = pool_.allocate(layout, "set 0: frame");
     uniforms_ = vk::Buffer(ctx, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true, "frame uniforms");
@@ -18,19 +32,15 @@ FrameResources::FrameResources(const vk::Context& ctx, VkDescriptorSetLayout lay
         vk::Buffer(ctx, 4 * (SYLVA_COVERAGE_SLOTS + 1), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::HostAccess::Readback, "tree coverage");
     vk::write_buffers(ctx, set_, {{SYLVA_BINDING_COVERAGE, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, coverage_.get(), VK_WHOLE_SIZE}});
     ensure(1024, 4096, 256, 16, 1024);
+    upload_terrain_patches({});
+    upload_undergrowth({});
     vk::write_buffers(ctx, set_, {{SYLVA_BINDING_QUADS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, quads.get(), VK_WHOLE_SIZE}});
 }
 
 void FrameResources::ensure(std::size_t instance_count, std::size_t joint_count, std::size_t cloud_count, std::size_t tree_count,
                             std::size_t caster_count, bool motion, std::size_t far_count) {
     auto grow = [&](vk::Buffer& buf, std::size_t count, std::size_t stride, std::size_t cap_count, const char* name) {
-        const VkDeviceSize need = std::max<std::size_t>(count, 1) * stride;
-        if (buf.get() && buf.size() >= need) return false;
-        VkDeviceSize cap = buf.get() ? buf.size() : 0;
-        while (cap < need) cap = std::max<VkDeviceSize>(cap * 2, 64 * 1024);
-        cap = std::min<VkDeviceSize>(cap, cap_count * stride);
-        buf = vk::Buffer(ctx_, cap, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true, name);
-        return true;
+        return grow_storage(ctx_, buf, count, stride, cap_count, name);
     };
     const bool a = grow(instances_, instance_count, sizeof(model::InstanceData), frame::kMaxInstancesPerFrame, "instances");
     const bool b = grow(palette_, joint_count, sizeof(model::JointPose), frame::kMaxJointsPerFrame, "joint palette");
@@ -108,6 +118,29 @@ void FrameResources::upload_previous(const model::FrameInstances& frame, const m
 void FrameResources::bind_far(const vk::Buffer& entries, VkImageView albedo, VkImageView surface, VkSampler sampler) {
     vk::write_buffers(ctx_, set_, {{SYLVA_BINDING_FAR_BAKES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, entries.get(), VK_WHOLE_SIZE}});
     vk::write_images(ctx_, set_, {{SYLVA_BINDING_FAR_ALBEDO, sampler, albedo}, {SYLVA_BINDING_FAR_SURFACE, sampler, surface}});
+}
+
+void FrameResources::upload_terrain_patches(const std::vector<model::TerrainPatch>& patches) {
+    const std::size_t n = std::min(patches.size(), kMaxTerrainPatches);
+    if (grow_storage(ctx_, terrain_patches_, n, sizeof(glm::ivec4), kMaxTerrainPatches, "terrain patches"))
+        vk::write_buffers(ctx_, set_,
+                          {{SYLVA_BINDING_TERRAIN_PATCHES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, terrain_patches_.get(), VK_WHOLE_SIZE}});
+    auto* out = static_cast<glm::ivec4*>(terrain_patches_.mapped());
+    for (std::size_t i = 0; i < n; ++i) out[i] = glm::ivec4(patches[i].origin, int(patches[i].level), int(patches[i].coarser));
+}
+
+void FrameResources::upload_undergrowth(const std::vector<model::UndergrowthCard>& cards) {
+    if (grow_storage(ctx_, undergrowth_, cards.size(), sizeof(model::UndergrowthCard), model::kMaxUndergrowthCards, "undergrowth"))
+        vk::write_buffers(ctx_, set_, {{SYLVA_BINDING_UNDERGROWTH, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, undergrowth_.get(), VK_WHOLE_SIZE}});
+    if (!cards.empty()) std::memcpy(undergrowth_.mapped(), cards.data(), cards.size() * sizeof(model::UndergrowthCard));
+}
+
+void FrameResources::bind_undergrowth_art(VkImageView art, VkSampler sampler) {
+    vk::write_images(ctx_, set_, {{SYLVA_BINDING_UNDERGROWTH_ART, sampler, art}});
+}
+
+void FrameResources::bind_terrain(VkImageView heights, VkSampler sampler) {
+    vk::write_images(ctx_, set_, {{SYLVA_BINDING_TERRAIN_HEIGHTS, sampler, heights}});
 }
 
 void FrameResources::bind_maps(VkImageView shadow_map, VkSampler shadow_sampler, VkImageView ground_ao, VkSampler ground_sampler) {
@@ -216,6 +249,8 @@ BakeKey FrameResources::write_uniforms(const frame::FrameParams& p, const Unifor
         glm::vec4(float(cascades), p.shadows.softness, 1.0f / float(std::max(p.shadows.resolution, 1u)), p.ambient_occlusion ? 1.0f : 0.0f);
     u.ground_ao = in.ground_ao;  // the ground map's rectangle when its pass ran (its occlusion only with ambient_occlusion)
     u.floor_params = glm::uvec4(in.needle_species, p.forest_floor ? 1u : 0u, 0u, 0u);
+    u.terrain_lattice = in.terrain_lattice;
+    u.terrain_grid = in.terrain_grid;
     const scene::CameraMatrices& pc = p.has_previous_camera ? p.previous_camera : p.camera;
     u.prev_view_proj = pc.proj * pc.view;
     auto projection = [](const scene::Lens& l) {

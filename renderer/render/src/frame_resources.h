@@ -9,6 +9,8 @@
 
 #include "gpu_types.h"
 #include "sylva/frame/frame_params.h"
+#include "sylva/model/terrain.h"
+#include "sylva/model/undergrowth.h"
 #include "sylva/vk/descriptors.h"
 #include "sylva/vk/resources.h"
 
@@ -57,6 +59,8 @@ struct UniformInputs {
     const std::vector<int>* exemplar_position = nullptr;  // exemplar → its set in the bound bark array
     std::uint32_t sun_layer = 0;                          // first impostor layer baked along the sun
     glm::vec4 ground_ao{0.0f};                            // the ground occlusion map's rectangle (zw 0: none)
+    glm::vec4 terrain_lattice{0.0f, 0.0f, 1.0f, 0.0f};    // the ground lattice's cell (0, 0) (xy) and cell size (z)
+    glm::ivec4 terrain_grid{1, 1, 0, 0};                  // the height texture's samples a side
 };
 
 // The frame uniforms (FrameUniforms), the host-visible instance, joint-palette, leaf-cloud,
@@ -80,6 +84,16 @@ public:
     void upload_previous(const model::FrameInstances& frame, const model::FrameInstances* previous);
     // Points set 0 at the whole-tree bakes (their entries and atlases; after they are re-made).
     void bind_far(const vk::Buffer& entries, VkImageView albedo, VkImageView surface, VkSampler sampler);
+    // The view's ground patches (model::TerrainLod::patches, at most kMaxTerrainPatches of
+    // them), grown like the other buffers.
+    static constexpr std::size_t kMaxTerrainPatches = std::size_t(1) << 16;
+    void upload_terrain_patches(const std::vector<model::TerrainPatch>& patches);
+    // The view's undergrowth cards (model::select_undergrowth), grown like the other buffers.
+    void upload_undergrowth(const std::vector<model::UndergrowthCard>& cards);
+    // Points set 0 at the terrain's height texture (after it is re-made).
+    void bind_terrain(VkImageView heights, VkSampler sampler);
+    // Points set 0 at the undergrowth's card art.
+    void bind_undergrowth_art(VkImageView art, VkSampler sampler);
     // Points set 0 at the shadow map and the ground occlusion map (after either is re-made).
     void bind_maps(VkImageView shadow_map, VkSampler shadow_sampler, VkImageView ground_ao, VkSampler ground_sampler);
     // Writes the frame uniforms; returns the bake key of this frame (the bake directions of the
@@ -102,6 +116,8 @@ private:
     vk::Buffer uniforms_, instances_, palette_, clouds_, cloud_order_, trees_, casters_, far_trees_;
     vk::Buffer prev_instances_, prev_palette_, prev_clouds_;  // the previous pose (motion; aux frames)
     vk::Buffer coverage_;                                     // per-tree coverage (FrameParams::coverage), host-visible
+    vk::Buffer terrain_patches_;                              // the view's ground patches
+    vk::Buffer undergrowth_;                                  // the view's undergrowth cards
     std::uint32_t coverage_words_ = 0;
 };
 

@@ -44,7 +44,7 @@ void ForestRenderer::Impl::set_up(FrameContext& f) {
     // Shadows: cascades fitted to the view of the forest (ground level included), casters
     // chosen per cascade.
     glm::vec3 lo = fi.rest_bounds_min(), hi = fi.rest_bounds_max();
-    lo.y = std::min(lo.y, 0.0f);
+    lo.y = std::min(lo.y, p.terrain ? p.terrain->range({lo.x, lo.z}, {hi.x, hi.z}).x : 0.0f);
     cascades = frame::fit_shadow_cascades(p.camera, p.light.sun_direction, lo, hi, p.shadows);
     if (fi.instances().empty() && clouds.empty() && fi.far_trees().empty()) cascades.count = 0;
     if (cascades.count) {
@@ -96,6 +96,42 @@ void ForestRenderer::Impl::set_up(FrameContext& f) {
     uniforms.sun_layer = view_layers;
     f.ground_occlusion = (p.ambient_occlusion || p.forest_floor) && !fi.tree_data().empty();
     uniforms.ground_ao = f.ground_occlusion ? ground_occlusion_rect(fi) : glm::vec4(0.0f);
+    // The ground: the terrain's patches for this view.
+    ensure_terrain(p.terrain);
+    static const model::Terrain kLevel;
+    const model::Terrain& land = p.terrain ? *p.terrain : kLevel;
+    const bool fisheye = p.camera.lens.projection == scene::Projection::Fisheye;
+    const model::LodView lv = frame::lod_view(p);
+    model::TerrainView tv;
+    tv.camera = p.camera.position;
+    tv.reach_m = p.far_m * 0.9f;
+    tv.fisheye = fisheye;
+    tv.view_proj = p.camera.proj * p.camera.view;
+    tv.cull = !fisheye;
+    tv.focal_px = lv.focal_px;
+    tv.ortho_px_per_m = lv.ortho_distance > 0.0f ? lv.focal_px / lv.ortho_distance : 0.0f;
+    model::select_terrain_patches(land, tv, terrain_lod);
+    frame.upload_terrain_patches(terrain_lod.patches);
+    f.terrain_patches = static_cast<std::uint32_t>(std::min(terrain_lod.patches.size(), FrameResources::kMaxTerrainPatches));
+    stats.ground_patches = f.terrain_patches;
+    f.ground_indices = terrain_indices.get();
+    uniforms.terrain_lattice = glm::vec4(terrain_lod.lattice_origin, terrain_lod.lattice_cell, 0.0f);
+    // The undergrowth near the camera.
+    {
+        model::UndergrowthView uv;
+        uv.camera = p.camera.position;
+        uv.frustum = lv.frustum;
+        for (int i = 0; i < 6; ++i) uv.planes[i] = lv.planes[i];
+        uv.wind = p.wind;
+        uv.time = p.time;
+        uv.previous_time = p.previous ? p.previous_time : p.time;
+        static const model::CanopyCover kOpen;
+        model::select_undergrowth(p.undergrowth, land, p.canopy ? *p.canopy : kOpen, uv, undergrowth_cards);
+        frame.upload_undergrowth(undergrowth_cards);
+        f.undergrowth = static_cast<std::uint32_t>(undergrowth_cards.size());
+        stats.undergrowth = undergrowth_cards.size();
+    }
+    uniforms.terrain_grid = land.flat() ? glm::ivec4(1, 1, 0, 0) : glm::ivec4(int(land.nx()), int(land.nz()), 0, 0);
     const BakeKey key = frame.write_uniforms(p, uniforms);
     f.bake = false;
     if (f.impostors) {

@@ -11,6 +11,7 @@
 
 #include "shaders/include/shared.h"
 #include "sylva/frame/shadow.h"
+#include "sylva/model/terrain.h"
 
 namespace sylva::render::gpu {
 
@@ -40,6 +41,8 @@ inline constexpr VkFormat kShadowFormat = VK_FORMAT_D32_SFLOAT;
 // r the sky a ground point sees; g, b what of it no needle-leaved, no broadleaved crown covers.
 inline constexpr VkFormat kGroundOcclusionFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 inline constexpr std::uint32_t kGroundOcclusionSize = SYLVA_GROUND_OCCLUSION_SIZE;
+
+static_assert(SYLVA_TERRAIN_PATCH_CELLS == model::TerrainLod::kPatchCells, "the ground pass draws model::TerrainLod's patches");
 
 // std140 mirror of shaders/include/frame.glsl.
 struct FrameUniforms {
@@ -74,9 +77,11 @@ struct FrameUniforms {
     glm::vec4 sky_params;        // x radiance scale (0: the gradient sky), y the gradient's exponent
     glm::vec4 horizon_sun;       // rgb the haze's colour toward the sun
     glm::uvec4 floor_params;     // x the needle-leaved species (a bit each), y 1: the forest floor
+    glm::vec4 terrain_lattice;   // xy world x, z of the ground lattice's cell (0, 0), z metres a cell
+    glm::ivec4 terrain_grid;     // the height texture's samples a side
 };
 static_assert(sizeof(FrameUniforms) == 2 * 64 + 6 * 16 + kMaxSpecies * 16 + 16 + kMaxSpecies * 16 + (kMaxImpostorDirections + 1) * 16 + 32 +
-                                           frame::kMaxShadowCascades * 80 + 32 + 64 + 32 + 64 + 16 + 9 * 16,
+                                           frame::kMaxShadowCascades * 80 + 32 + 64 + 32 + 64 + 16 + 11 * 16,
               "FrameUniforms must match frame.glsl's std140 layout");
 
 // Per quad of every element mesh (shaders/include/bark.glsl): edge identities S, E, N, W

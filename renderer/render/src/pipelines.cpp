@@ -143,6 +143,8 @@ const ForestPipelines& Pipelines::forest(gpu::Config c) {
     const auto sky_vs = SYLVA_CODE(kSkyVert), ground_vs = SYLVA_CODE(kGroundVert);
     p.sky = make("sky", {{sky_vs, sky_vs, sky_vs}, SYLVA_FRAGMENTS(kSkyFrag)}, Vertices::None, false);
     p.ground = make("ground", {{ground_vs, ground_vs, ground_vs}, SYLVA_FRAGMENTS(kGroundFrag)}, Vertices::None, true);
+    const auto under_vs = SYLVA_CODE(kUndergrowthVert);
+    p.undergrowth = make("undergrowth", {{under_vs, under_vs, under_vs}, SYLVA_FRAGMENTS(kUndergrowthFrag)}, Vertices::None, true);
     const Stages branch{{SYLVA_CODE(kBranchVert), SYLVA_CODE(kBranchVert), SYLVA_CODE(kBranchVertGt)}, SYLVA_FRAGMENTS(kBranchFrag)};
     p.branch = make("branches", branch, Vertices::Element, true);
     if (tessellation_) {

@@ -12,7 +12,7 @@ namespace sylva::render {
 
 struct ForestPipelines {
     VkRenderPass pass = VK_NULL_HANDLE;
-    vk::Unique<VkPipeline> sky, ground, branch, branch_tess, leaves, impostor, impostor_flat, far_tree, far_tree_flat;
+    vk::Unique<VkPipeline> sky, ground, undergrowth, branch, branch_tess, leaves, impostor, impostor_flat, far_tree, far_tree_flat;
 };
 
 // Per render-target configuration the forest pass's render pass and its pipelines (sky,

@@ -26,12 +26,36 @@ model::PoseInput pose_input(const Forest& forest, const SceneSpec& spec) {
     return input;
 }
 
+namespace {
+// On a slope the trunk base (its centre on the surface) sinks by its radius times the
+// slope's tangent, so that its downhill side meets the ground too.
+void sink_trunk(model::TreePlacement& p, const model::Tree& tree, const model::Terrain& terrain) {
+    if (terrain.flat()) return;
+    const glm::vec3 n = terrain.normal(p.position.x, p.position.z);
+    const float tangent = std::sqrt(std::max(0.0f, 1.0f - n.y * n.y)) / std::max(n.y, 0.05f);
+    p.position.y -= p.scale * tree.trunk_radius_m * tangent;
+}
+}  // namespace
+
 model::Range default_height_range(const model::RuleSet& rules) {
     // The middle 90 % of the reference range: rest pose and gravity may lower a tree by a
     // little, and it must still measure within the range.
     const model::Range r = rules.reference.height_m;
     const float margin = 0.05f * (r.max - r.min);
     return {r.min + margin, r.max - margin};
+}
+
+std::shared_ptr<const model::Terrain> build_terrain(const SceneSpec& spec) {
+    if (spec.terrain.map) return spec.terrain.map;
+    if (spec.terrain.level()) return std::make_shared<const model::Terrain>();
+    const float side = std::max(spec.forest.width_m, spec.forest.depth_m);
+    const float extent = spec.terrain.extent_m > 0.0f ? spec.terrain.extent_m : side + 2.0f * std::max(100.0f, 0.5f * side);
+    model::ReliefSpec r;
+    r.seed = spec.terrain.seed;
+    r.relief_m = spec.terrain.relief_m;
+    r.scale_m = spec.terrain.scale_m;
+    r.roughness = spec.terrain.roughness;
+    return std::make_shared<const model::Terrain>(model::procedural_terrain(r, extent));
 }
 
 Forest build_forest(const SceneSpec& spec, const model::ElementSet& elements, const model::SpeciesLibrary& species) {
@@ -51,7 +75,7 @@ Forest build_forest(const SceneSpec& spec, const model::ElementSet& elements, co
         }
         const auto& share = spec.forest.species[i];
         const auto& rules = species.species()[static_cast<std::size_t>(s)];
-        model::SpeciesShare out{s, share.weight, default_height_range(rules)};
+        model::SpeciesShare out{s, share.weight, default_height_range(rules), {share.elevation_min, share.elevation_max}};
         if (share.size_by == SpeciesShare::SizeBy::Height) {
             out.height_m = {share.size_min, share.size_max};
         } else if (share.size_by == SpeciesShare::SizeBy::Age) {
@@ -65,6 +89,9 @@ Forest build_forest(const SceneSpec& spec, const model::ElementSet& elements, co
     fs.clustering = spec.forest.clustering;
     fs.suppressed = spec.forest.suppressed;
     Forest f;
+    f.terrain = build_terrain(spec);
+    fs.terrain = f.terrain.get();
+    fs.max_slope_deg = spec.terrain.max_slope_deg;
     try {
         f.placements = model::plant_forest(fs);
     } catch (const model::ModelError& e) {
@@ -96,6 +123,7 @@ Forest build_forest(const SceneSpec& spec, const model::ElementSet& elements, co
             const auto& rules = species.species()[static_cast<std::size_t>(p.species)];
             f.trees[i] = model::grow_tree(elements, rules, p.species, p.seed);
             model::size_tree(p, f.trees[i]);
+            sink_trunk(p, f.trees[i], *f.terrain);
             f.rest[i] = model::make_rest_pose(elements, rules, f.trees[i]);
             if (rules.leaf_off(spec.forest.season)) model::shed_foliage(f.trees[i]);
         });
@@ -107,6 +135,7 @@ Forest build_forest(const SceneSpec& spec, const model::ElementSet& elements, co
         model::FrameInstances rest;
         rest.pose(elements, {f.trees, f.placements, f.rest, {}, 0.0f});
         f.rest_trees = rest.tree_data();
+        f.canopy = std::make_shared<const model::CanopyCover>(f.rest_trees);
         return f;
     }
     // A large forest: the representatives of its species, each tree one of them.
@@ -140,10 +169,12 @@ Forest build_forest(const SceneSpec& spec, const model::ElementSet& elements, co
         const std::uint32_t proto = slot * reps + f.representative[i];
         f.prototype[i] = proto;
         model::size_tree(p, f.trees[proto]);
+        sink_trunk(p, f.trees[proto], *f.terrain);
         f.rest_trees[i] = model::place_tree_data(local[proto], p, f.trees[proto]);
         f.elements += f.trees[proto].instances.size();
         f.joints += f.rest[proto].rotations.size();
     }
+    f.canopy = std::make_shared<const model::CanopyCover>(f.rest_trees);
     return f;
 }
 
@@ -180,7 +211,7 @@ Stand describe_stand(const SceneSpec& spec, const Forest& forest, const model::S
     return st;
 }
 
-CameraMatrices resolve_camera(const SceneSpec& spec, const glm::vec3& lo, const glm::vec3& hi) {
+CameraMatrices resolve_camera(const SceneSpec& spec, const glm::vec3& lo, const glm::vec3& hi, const model::Terrain& terrain) {
     CameraMatrices c;
     const float aspect = static_cast<float>(spec.image.width) / static_cast<float>(spec.image.height);
     // A fisheye or orthographic camera without position and target stands where the
@@ -199,9 +230,14 @@ CameraMatrices resolve_camera(const SceneSpec& spec, const glm::vec3& lo, const 
             glm::normalize(glm::vec3(-std::cos(elevation) * 0.70710678f, std::sin(elevation), -std::cos(elevation) * 0.70710678f));
         c.target = target;
         c.position = target + dir * (dist + footprint * 0.3f);
+        c.position.y = std::max(c.position.y, terrain.height(c.position.x, c.position.z) + 2.0f);
     } else {
         c.position = spec.camera.position;
         c.target = spec.camera.target;
+        if (spec.camera.above_ground) {
+            c.position.y += terrain.height(c.position.x, c.position.z);
+            c.target.y += terrain.height(c.target.x, c.target.z);
+        }
     }
     c.view = glm::lookAt(c.position, c.target, glm::normalize(spec.camera.up));
     c.lens = lens_of(spec.camera, spec.image.width, spec.image.height);

@@ -81,7 +81,20 @@ ForestKey forest_key(const SceneSpec& spec, const model::ElementSet& elements, c
         put(k.bytes, static_cast<std::uint32_t>(s.size_by));
         put(k.bytes, s.size_min);
         put(k.bytes, s.size_max);
+        put(k.bytes, s.elevation_min);
+        put(k.bytes, s.elevation_max);
     }
+    // The land: planting reads it (heights, slopes, bands).
+    const auto& t = spec.terrain;
+    put(k.bytes, t.relief_m);
+    put(k.bytes, t.scale_m);
+    put(k.bytes, t.roughness);
+    put(k.bytes, t.seed);
+    put(k.bytes, t.extent_m);
+    put(k.bytes, t.max_slope_deg);
+    put(k.bytes, t.map_hash);
+    put(k.bytes, t.map ? t.map->cell() : 0.0f);
+    put(k.bytes, t.map ? t.map->nx() : 0u);
     k.hash = XXH3_64bits(k.bytes.data(), k.bytes.size());
     return k;
 }

@@ -8,6 +8,7 @@
 #include <string>
 #include <utility>
 
+#include <xxhash.h>
 #include <glm/gtc/constants.hpp>
 
 #include "sylva/model/json_text.h"
@@ -15,6 +16,11 @@
 extern const unsigned char kSceneSchemaText[];
 
 namespace sylva::scene {
+
+// terrain_map.cpp
+std::string base64_decode(std::string_view in, const std::string& field);
+std::shared_ptr<const model::Terrain> height_map_asset(const std::string& name, float cell_m, const glm::vec2* range,
+                                                       const std::string& field);
 
 namespace {
 
@@ -256,6 +262,11 @@ SceneSpec parse_scene_json(const json& input) {
                 share.size_max = sp[key][1].get<float>();
                 if (share.size_min > share.size_max) issues.push_back({at + "/" + key, "must be [min, max] with min <= max"});
             }
+        if (sp.contains("elevation_m")) {
+            share.elevation_min = sp["elevation_m"][0].get<float>();
+            share.elevation_max = sp["elevation_m"][1].get<float>();
+            if (share.elevation_min > share.elevation_max) issues.push_back({at + "/elevation_m", "must be [min, max] with min <= max"});
+        }
         s.forest.species.push_back(share);
     }
 
@@ -303,6 +314,7 @@ SceneSpec parse_scene_json(const json& input) {
         cam.automatic = !has_pos;
         if (has_pos) cam.position = vec3(c["position"]);
         if (has_target) cam.target = vec3(c["target"]);
+        cam.above_ground = c["above_ground"].get<bool>();
         cam.up = vec3(c["up"]);
         cam.fov_deg = c["fov_deg"].get<float>();
         read_projection(c, at, cam);
@@ -434,6 +446,40 @@ SceneSpec parse_scene_json(const json& input) {
     if (sh.contains("softness")) s.shadows.softness = sh["softness"].get<float>();
     s.ambient_occlusion = j["quality"]["ambient_occlusion"].get<bool>();
     s.forest_floor = j["ground"]["floor"].get<bool>();
+    s.undergrowth.density = j["ground"]["undergrowth"]["density"].get<float>();
+    s.undergrowth.distance_m = j["ground"]["undergrowth"]["distance_m"].get<float>();
+    const auto& land = j["terrain"];
+    s.terrain.relief_m = land["relief_m"].get<float>();
+    s.terrain.scale_m = land["scale_m"].get<float>();
+    s.terrain.roughness = land["roughness"].get<float>();
+    s.terrain.seed = land.contains("seed") ? land["seed"].get<std::uint32_t>() : s.seed;
+    s.terrain.extent_m = land.contains("extent_m") ? land["extent_m"].get<float>() : 0.0f;
+    s.terrain.max_slope_deg = land["max_slope_deg"].get<float>();
+    if (land.contains("height_map")) {
+        const auto& m = land["height_map"];
+        if (s.terrain.relief_m > 0.0f) issues.push_back({"/terrain/relief_m", "give a relief or a height map, not both"});
+        const bool data = m.contains("data"), asset = m.contains("asset");
+        if (data == asset) {
+            issues.push_back({"/terrain/height_map", "give the map's data (base64) or an asset name: one of them"});
+        } else if (issues.empty()) {
+            glm::vec2 range(0.0f);
+            const bool has_range = m.contains("height_range_m");
+            if (has_range) range = glm::vec2(m["height_range_m"][0].get<float>(), m["height_range_m"][1].get<float>());
+            if (has_range && !(range.y > range.x))
+                throw SceneError("/terrain/height_map/height_range_m", "must be [low, high] with low < high");
+            const float cell = m["cell_m"].get<float>();
+            if (data) {
+                const std::string field = "/terrain/height_map/data";
+                s.terrain.map =
+                    decode_height_map(base64_decode(m["data"].get<std::string>(), field), cell, has_range ? &range : nullptr, field);
+            } else {
+                s.terrain.map =
+                    height_map_asset(m["asset"].get<std::string>(), cell, has_range ? &range : nullptr, "/terrain/height_map/asset");
+            }
+            const auto& hs = s.terrain.map->heights();
+            s.terrain.map_hash = XXH3_64bits(hs.data(), hs.size() * sizeof(float));
+        }
+    }
 
     const auto& bk = j["bark"];
     if (bk.contains("exemplar")) s.bark.exemplar = bk["exemplar"].get<std::string>();

@@ -351,7 +351,7 @@
     canvas.height = h;
     const ctx = canvas.getContext('2d');
     const out = ctx.createImageData(w, h);
-    const palette = [[120, 170, 230], [96, 120, 64], [120, 72, 40], [230, 160, 60], [60, 190, 70]];
+    const palette = [[120, 170, 230], [96, 120, 64], [120, 72, 40], [230, 160, 60], [60, 190, 70], [200, 230, 90]];
     const hashed = (v) => (v === 0 ? [0, 0, 0] : [(v * 97) % 200 + 55, (v * 57) % 200 + 55, (v * 151) % 200 + 55]);
     for (let y = 0; y < h; ++y)
       for (let x = 0; x < w; ++x) {

@@ -33,7 +33,8 @@ inline constexpr float kOrbitDegreesPerFrame = 0.5f;
 // What one variant changes against the default quality.
 struct Variant {
     std::string name =
-        "default";  // default, fixed_camera, per_element, instanced, no_lod, foliage_geometry, no_shadows, no_ambient_occlusion, no_floor
+        "default";  // default, fixed_camera, per_element, instanced, no_lod, foliage_geometry, no_shadows, no_ambient_occlusion,
+                    // no_floor, no_terrain, no_undergrowth
     scene::Batching batching = scene::Batching::Instanced;
     scene::FoliageMode foliage = scene::FoliageMode::Impostor;
     bool no_lod = false;                // every element tessellated at the device's maximum level
@@ -41,6 +42,8 @@ struct Variant {
     bool no_shadows = false;            // quality.shadows.enabled false
     bool no_ambient_occlusion = false;  // quality.ambient_occlusion false
     bool no_floor = false;              // ground.floor false
+    bool no_terrain = false;            // level ground instead of the rows' rolling land (terrain.relief_m 0)
+    bool no_undergrowth = false;        // ground.undergrowth.density 0
     bool elements_only = false;         // quality.lod.tree_px 0: every tree by its elements (no tree-level detail)
 };
 
@@ -54,7 +57,8 @@ struct Options {
     // fields above or the variant.
     nlohmann::json quality = nlohmann::json::object();
     bool fixed_camera = true;  // also run the fixed_camera variant (reported beside the default)
-    bool ablations = false;    // also run per_element, instanced, no_lod, foliage_geometry, no_shadows, no_ambient_occlusion, no_floor
+    bool ablations = false;    // also run per_element, instanced, no_lod, foliage_geometry, no_shadows, no_ambient_occlusion, no_floor,
+                               // no_terrain, no_undergrowth
     // no_lod rows (and the SSIM check against them) only up to this many trees; on
     // lavapipe a no-LOD frame of a big forest takes minutes. 0: the device's default
     // (10 on CPU devices, 1000 on GPUs).
@@ -67,7 +71,8 @@ struct Options {
 
 // One tree count of a variant. The forest of a row (a fixed, documented rule so runs
 // compare): `trees` trees of the default species mix planted at least 5 m apart (Poisson
-// disk) in a square of max(20, 1.6·√trees·5) m a side from seed 1, wind 4 m/s with gusts,
+// disk) in a square of max(20, 1.6·√trees·5) m a side from seed 1, on rolling land (a
+// procedural relief of 20 m, hills 400 m across, the default undergrowth and floor), wind 4 m/s with gusts,
 // frames at t = i / 30 s. The camera starts as the automatic camera (the forest's centre
 // from the south-west, 15° above the horizon, the whole forest in view) and orbits the
 // forest's centre at kOrbitDegreesPerFrame, so every frame, warm-up and timed, sees a new

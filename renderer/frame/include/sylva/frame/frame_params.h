@@ -2,6 +2,7 @@
 // What one frame is asked to draw (FrameParams), the documented limits every renderer
 // enforces, and the level-of-detail view a frame's culling uses. No Vulkan.
 #include <cstdint>
+#include <memory>
 
 #include <glm/glm.hpp>
 
@@ -10,6 +11,7 @@
 #include "sylva/frame/shadow.h"
 #include "sylva/model/frame_instances.h"
 #include "sylva/model/tessellation.h"
+#include "sylva/model/undergrowth.h"
 #include "sylva/scene/forest_builder.h"
 #include "sylva/scene/scene.h"
 
@@ -98,6 +100,15 @@ struct FrameParams {
     const model::FrameInstances* previous = nullptr;
     bool has_previous_camera = false;
     scene::CameraMatrices previous_camera;
+    // The land (scene::Forest::terrain; null: level ground at y 0).
+    std::shared_ptr<const model::Terrain> terrain;
+    // The undergrowth (ground.undergrowth), the canopy over it (scene::Forest::canopy; null:
+    // open ground), and the wind and time its sway reads (the motion channel's frame before
+    // at previous_time).
+    model::UndergrowthSpec undergrowth{0.0f};  // none unless frame_params() reads the scene's
+    std::shared_ptr<const model::CanopyCover> canopy;
+    model::Wind wind;
+    float time = 0.0f, previous_time = 0.0f;
     // A whole-tree bake (render::FarTreeBakes): every surface writes its unlit albedo.
     bool albedo_bake = false;
 };

@@ -21,12 +21,13 @@
 namespace sylva::frame {
 
 // The id target's bits (shaders: branch.frag, leaves.frag, impostor.frag).
-inline constexpr std::uint32_t kIdTreeMask = 0x7fffffu;      // tree index + 1 (0: ground, sky)
-inline constexpr std::uint32_t kIdFoliageBit = 0x80000000u;  // leaves, leaf clouds
-inline constexpr std::uint32_t kIdTrunkBit = 0x40000000u;    // the trunk's elements (branch order 0)
+inline constexpr std::uint32_t kIdTreeMask = 0x7fffffu;          // tree index + 1 (0: ground, sky)
+inline constexpr std::uint32_t kIdFoliageBit = 0x80000000u;      // leaves, leaf clouds
+inline constexpr std::uint32_t kIdTrunkBit = 0x40000000u;        // the trunk's elements (branch order 0)
+inline constexpr std::uint32_t kIdUndergrowthBit = 0x20000000u;  // undergrowth (no tree: shaders/undergrowth.frag)
 
-enum class SemanticClass : std::uint8_t { Sky = 0, Ground = 1, Trunk = 2, Branch = 3, Foliage = 4 };
-inline constexpr const char* kSemanticNames[] = {"sky", "ground", "trunk", "branch", "foliage"};
+enum class SemanticClass : std::uint8_t { Sky = 0, Ground = 1, Trunk = 2, Branch = 3, Foliage = 4, Undergrowth = 5 };
+inline constexpr const char* kSemanticNames[] = {"sky", "ground", "trunk", "branch", "foliage", "undergrowth"};
 SemanticClass semantic_class(std::uint32_t id, float depth);
 
 // A camera in both conventions, OpenCV (K, R, t) and OpenGL (view, projection).

@@ -7,6 +7,7 @@
 #include <glm/glm.hpp>
 
 #include "sylva/model/growth.h"
+#include "sylva/model/terrain.h"
 
 namespace sylva::model {
 
@@ -16,6 +17,10 @@ struct SpeciesShare {
     int species = 0;               // index into the SpeciesLibrary
     float weight = 1.0f;           // relative share, > 0
     Range height_m{20.0f, 25.0f};  // heights of its canopy trees, metres
+    // Where on the terrain it grows: trunk bases between these heights (metres). A tree
+    // stands where it is drawn and takes a species whose band holds its base, by weight;
+    // where no band does, the species of the nearest band.
+    Range elevation_m{-1e9f, 1e9f};
 };
 
 struct ForestSpec {
@@ -30,10 +35,15 @@ struct ForestSpec {
     // species' height) and allowed under the canopy at half the spacing.
     float clustering = 0.0f;
     float suppressed = 0.0f;
+    // The land (null or flat: level ground at y 0). Trees stand on it, none where it is
+    // steeper than max_slope_deg, and fewer the steeper it is: a candidate at slope s is kept
+    // with probability 1 − (s / max_slope_deg)².
+    const Terrain* terrain = nullptr;
+    float max_slope_deg = 35.0f;
 };
 
 struct TreePlacement {
-    glm::vec3 position{0.0f};  // trunk base, metres (y = 0)
+    glm::vec3 position{0.0f};  // trunk base, metres (y: the terrain's height there)
     float yaw = 0.0f;          // radians about +Y
     float height_m = 20.0f;    // the height drawn for it; the tree is scaled to it when grown
     float scale = 1.0f;        // tree-space units to metres ÷ trunk radius (set by size_tree)

@@ -1,5 +1,6 @@
 #pragma once
 // From a SceneSpec to a grown forest and a camera: planting, growing every tree, framing.
+#include <memory>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -10,6 +11,7 @@
 #include "sylva/model/frame_instances.h"
 #include "sylva/model/growth.h"
 #include "sylva/model/rule_set.h"
+#include "sylva/model/undergrowth.h"
 #include "sylva/scene/camera.h"
 #include "sylva/scene/scene.h"
 
@@ -20,6 +22,8 @@ namespace sylva::scene {
 // representatives only (model::kRepresentativesPerSpecies each, far_trees.h) and every
 // tree is one of them, scaled to its own height and turned to its own yaw (prototype[i]).
 struct Forest {
+    std::shared_ptr<const model::Terrain> terrain;     // the land (never null: flat without a terrain)
+    std::shared_ptr<const model::CanopyCover> canopy;  // the crowns' cover over the ground (the undergrowth)
     std::vector<model::TreePlacement> placements;
     std::vector<model::Tree> trees;
     std::vector<model::RestPose> rest;          // one per tree in `trees`
@@ -61,6 +65,10 @@ struct Stand {
 };
 Stand describe_stand(const SceneSpec& spec, const Forest& forest, const model::SpeciesLibrary& species);
 
+// The scene's land: its height map, its procedural relief over the forest's area and a
+// margin (terrain.extent_m), or flat.
+std::shared_ptr<const model::Terrain> build_terrain(const SceneSpec& spec);
+
 // Refuses unknown species (field /forest/species/i/name) and areas too small for the trees
 // (field /forest/trees) with SceneError.
 Forest build_forest(const SceneSpec& spec, const model::ElementSet& elements, const model::SpeciesLibrary& species);
@@ -78,6 +86,9 @@ struct CameraMatrices {
 // enough that the footprint's half diagonal fits the horizontal field of view and 3/4 of
 // the height fits the vertical one, plus 30 % of the half diagonal (a fisheye or an
 // orthographic camera is framed where a perspective one of 45° would be).
-CameraMatrices resolve_camera(const SceneSpec& spec, const glm::vec3& bounds_min, const glm::vec3& bounds_max);
+// With camera.above_ground, a given position's and target's heights are over the terrain
+// under each; a framed camera stays at least 2 m above the ground.
+CameraMatrices resolve_camera(const SceneSpec& spec, const glm::vec3& bounds_min, const glm::vec3& bounds_max,
+                              const model::Terrain& terrain = model::Terrain());
 
 }  // namespace sylva::scene

@@ -1,6 +1,8 @@
 #pragma once
 // SceneSpec: a validated scene request (schema/scene.schema.json) with its defaults applied.
 #include <cstdint>
+#include <filesystem>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -11,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sylva/model/rule_set.h"
+#include "sylva/model/terrain.h"
 #include "sylva/scene/daylight.h"
 #include "sylva/scene/json_schema.h"
 #include "sylva/scene/output_format.h"
@@ -86,6 +89,7 @@ struct SpeciesShare {
     enum class SizeBy : std::uint8_t { Default, Height, Age } size_by = SizeBy::Default;
     float size_min = 0.0f;
     float size_max = 0.0f;
+    float elevation_min = -1e9f, elevation_max = 1e9f;  // forest.species[].elevation_m (absent: everywhere)
 };
 
 struct SceneSpec {
@@ -114,6 +118,7 @@ struct SceneSpec {
         glm::vec3 position{0.0f};
         glm::vec3 target{0.0f};
         glm::vec3 up{0.0f, 1.0f, 0.0f};
+        bool above_ground = true;  // position.y and target.y over the terrain under each (resolve_camera)
         Projection projection = Projection::Perspective;
         float fov_deg = 45.0f;        // perspective: vertical; fisheye: across the image circle (180 by default)
         float ortho_height_m = 0.0f;  // orthographic: the view's height, metres
@@ -178,8 +183,24 @@ struct SceneSpec {
         int resolution = 0;
         float softness = -1.0f;
     } shadows;
+    // terrain: a procedural relief (relief_m > 0), a decoded height map (map), or level ground.
+    struct Terrain {
+        float relief_m = 0.0f;
+        float scale_m = 400.0f;
+        float roughness = 0.5f;
+        std::uint32_t seed = 1;  // the scene's unless given
+        float extent_m = 0.0f;   // 0: from the forest's area
+        float max_slope_deg = 35.0f;
+        std::shared_ptr<const model::Terrain> map;  // height_map, decoded (its cells and heights in metres)
+        std::uint64_t map_hash = 0;                 // XXH3 of the map's samples (the forest cache's key)
+        bool level() const { return relief_m <= 0.0f && !map; }
+    } terrain;
     bool ambient_occlusion = true;
-    bool forest_floor = true;   // ground.floor: litter, needles, moss and grass by the canopy
+    bool forest_floor = true;  // ground.floor: litter, needles, moss and grass by the canopy
+    struct Undergrowth {       // ground.undergrowth
+        float density = 1.2f;  // plants a square metre in the open (0: none)
+        float distance_m = 30.0f;
+    } undergrowth;
     bool ground_truth = false;  // quality.preset ground_truth (already applied to foliage and lod)
 
     struct Bark {              // empty / 0: each species' own exemplar, the default tiles
@@ -220,5 +241,15 @@ nlohmann::json parse_json(std::string_view json_text);
 // parse_json, then parse_scene_json. Throws SceneError.
 SceneSpec parse_scene(std::string_view json_text);
 SceneSpec parse_scene_json(const nlohmann::json& doc);
+
+// Height maps by name (terrain.height_map.asset): the folder parse_scene looks in for
+// NAME.png, .tif, .tiff or .exr, set once at start-up from the asset set (empty: none; a
+// named map is then refused). Maps read are kept, by name.
+void set_height_map_dir(const std::filesystem::path& dir);
+// A height map file's bytes decoded (OpenImageIO): an integer map's black and white at
+// `range` (required), a float map's samples as metres (or 0 → range.x, 1 → range.y when
+// given). Throws SceneError at `field` naming what is wrong.
+std::shared_ptr<const model::Terrain> decode_height_map(std::string_view bytes, float cell_m, const glm::vec2* range,
+                                                        const std::string& field);
 
 }  // namespace sylva::scene
