@@ -46,7 +46,7 @@ TEST_F(RenderTest, BenchmarkReportValidatesAndItsCountsAgree) {
     EXPECT_EQ(json["format"], "sylva-benchmark/1");
     EXPECT_EQ(report.device, test::env().ctx->info().name);
     EXPECT_EQ(report.width, 320u);
-    ASSERT_EQ(report.variants.size(), 9u);  // default (orbit), fixed_camera, seven ablations
+    ASSERT_EQ(report.variants.size(), 11u);  // default (orbit), fixed_camera, nine ablations
     const std::size_t meshes = test::env().elements.size();
     for (const auto& v : report.variants) {
         SCOPED_TRACE(v.variant.name);

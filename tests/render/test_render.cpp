@@ -4,6 +4,7 @@
 #include <set>
 
 #include "render_support.h"
+#include "sylva/frame/ground_truth.h"
 #include "sylva/image/encode.h"
 
 using namespace sylva;
@@ -82,7 +83,7 @@ TEST_F(RenderTest, TreePixelsLookLikeBark) {
     std::size_t n = 0, m = 0, redder = 0;
     for (std::size_t i = 0; i < r.image().id.size(); ++i) {
         const std::uint8_t* px = &rgb.pixels[4 * i];
-        if (r.image().id[i] && !(r.image().id[i] & 0x80000000u)) {  // wood, not leaves
+        if ((r.image().id[i] & frame::kIdTreeMask) && !(r.image().id[i] & frame::kIdFoliageBit)) {  // wood, not leaves
             for (int c = 0; c < 3; ++c) tree[c] += px[c];
             redder += px[0] > px[1];
             ++n;

@@ -79,7 +79,8 @@ TEST_F(RenderTest, TheGroundIsTheHeightMapAndTrunksStandOnIt) {
     const Map map = hill_map();
     const Seen s = render_seen(hill_scene(map, true, 960, 640));
     test::write_artifact("terrain-hills", test::to_rgba8(s.img));
-    // Ground pixels within 60 m: their points lie on the map's surface.
+    // Ground pixels within 60 m: their points lie on the map's surface, within the ground's
+    // level of detail.
     double sum = 0.0, worst = 0.0;
     std::size_t n = 0;
     const glm::vec3 eye(8.0f, 16.0f + map.terrain.height(8.0f, -48.0f), -48.0f);
@@ -92,8 +93,10 @@ TEST_F(RenderTest, TheGroundIsTheHeightMapAndTrunksStandOnIt) {
     }
     ASSERT_GT(n, 80000u) << "the ground fills the lower frame";
     std::printf("ground: %zu px within 60 m, off the map's surface by %.4f m on average, %.4f m at most\n", n, sum / double(n), worst);
-    EXPECT_LT(sum / double(n), 0.01);
-    EXPECT_LT(worst, 0.05);
+    // The ground's level of detail misplaces it by at most TerrainLod::kErrorPx (2 pixels:
+    // 14 cm at 60 m here); its finest patches are the map's own triangles.
+    EXPECT_LT(sum / double(n), 0.02);
+    EXPECT_LT(worst, 0.15);
     // Each tree's lowest pixel (foliage none: its trunk's foot) is where the trunk meets the
     // ground, when the ground just below it in the image is as far away (no hill in front):
     // its point lies on the surface within a pixel's footprint there and 3 cm.

@@ -44,7 +44,7 @@ CostEstimate estimate_cost(const model::ElementSet& elements, const model::Frame
     c.frame_bytes = frame.instances().size() * sizeof(model::InstanceData) + frame.palette().size() * sizeof(model::JointPose) +
                     frame.foliage().size() * sizeof(model::FoliageData) + frame.tree_data().size() * sizeof(model::TreeData);
     // Shadows: one D32 layer a cascade, the caster lists (at most every record and cloud in
-    // every cascade); the ground occlusion map (R16F).
+    // every cascade); the ground occlusion map (RGBA16F).
     const std::uint64_t cascades = p.shadows.enabled ? p.shadows.cascades : 0u;
     // The bundle's per-tree coverage, host-visible: a bit a tree a pixel up to 64 MiB, else 6
     // tree ids a pixel (render::FrameResources::clear_coverage).
@@ -52,7 +52,10 @@ CostEstimate estimate_cost(const model::ElementSet& elements, const model::Frame
         const std::uint64_t bits = px * ((frame.trees() + 31) / 32) * 4;
         c.target_bytes += bits <= (64ull << 20) ? bits : px * 6 * 4;
     }
-    c.target_bytes += cascades * std::uint64_t(p.shadows.resolution) * p.shadows.resolution * 4 + 512u * 512u * 2u;
+    c.target_bytes += cascades * std::uint64_t(p.shadows.resolution) * p.shadows.resolution * 4 + 512u * 512u * 8u;
+    // The terrain's heights (R32F, a texel a sample) and the undergrowth's cards at most.
+    if (p.terrain && !p.terrain->flat()) c.frame_bytes += std::uint64_t(p.terrain->nx()) * p.terrain->nz() * 4;
+    if (p.undergrowth.density > 0.0f) c.frame_bytes += std::uint64_t(model::kMaxUndergrowthCards) * sizeof(model::UndergrowthCard);
     c.frame_bytes += cascades * (frame.instances().size() + frame.foliage().size()) * sizeof(std::uint32_t);
     // Trees drawn whole: a record each, and the bakes of their species (8 representatives ×
     // two 512 × 384 RGBA8 atlases, kept by the renderer).

@@ -48,7 +48,7 @@ struct FrameStats {
     std::uint64_t instances = 0;
     std::uint64_t undergrowth = 0;     // undergrowth cards drawn
     std::uint64_t ground_patches = 0;  // terrain patches drawn (model::TerrainLod; 128 triangles each)
-    std::uint64_t triangles = 0;    // of the plain pipeline (CPU count) + tessellated primitives
+    std::uint64_t triangles = 0;       // of the plain pipeline (CPU count) + tessellated primitives
     std::uint64_t tessellated_instances = 0;
     std::uint64_t patches = 0;         // quads sent through the tessellation pipeline
     std::uint64_t primitives = 0;      // primitives the element draws produced

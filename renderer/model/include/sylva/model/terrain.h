@@ -9,7 +9,6 @@
 
 #include <glm/glm.hpp>
 
-
 namespace sylva::model {
 
 // Samples: nx × nz heights in metres, row-major (x fastest), sample (i, k) at
