@@ -55,7 +55,11 @@ CostEstimate estimate_cost(const model::ElementSet& elements, const model::Frame
     c.target_bytes += cascades * std::uint64_t(p.shadows.resolution) * p.shadows.resolution * 4 + 512u * 512u * 8u;
     // The terrain's heights (R32F, a texel a sample) and the undergrowth's cards at most.
     if (p.terrain && !p.terrain->flat()) c.frame_bytes += std::uint64_t(p.terrain->nx()) * p.terrain->nz() * 4;
-    if (p.undergrowth.density > 0.0f) c.frame_bytes += std::uint64_t(model::kMaxUndergrowthCards) * sizeof(model::UndergrowthCard);
+    if (p.undergrowth.density > 0.0f) {
+        const double cards = std::min(double(model::kMaxUndergrowthCards), double(p.undergrowth.density) * 3.14159265 *
+                                                                               double(p.undergrowth.distance_m) * p.undergrowth.distance_m);
+        c.frame_bytes += std::uint64_t(cards) * sizeof(model::UndergrowthCard);
+    }
     c.frame_bytes += cascades * (frame.instances().size() + frame.foliage().size()) * sizeof(std::uint32_t);
     // Trees drawn whole: a record each, and the bakes of their species (8 representatives ×
     // two 512 × 384 RGBA8 atlases, kept by the renderer).
