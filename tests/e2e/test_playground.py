@@ -245,12 +245,20 @@ def run_browser(server, chromium, chromedriver, shots):
         check(request_json()["forest"]["trees"] == 10, "#request has forest.trees = 10")
         check(counter("requests") - requests <= 2, f"typing '10' sent at most 2 requests ({counter('requests') - requests})")
 
+        # 3b. The land: a terrain relief goes into the request and renders.
+        renders, src = counter("renders"), frame()["src"]
+        type_into("relief", "30")
+        wait(rendered_after(renders, src), "a new frame after a terrain relief of 30 m")
+        check(request_json().get("terrain") == {"relief_m": 30}, f"#request has terrain.relief_m = 30 ({request_json().get('terrain')})")
+        type_into("relief", "0")  # level ground again: the next request leaves terrain out (checked in 4)
+
         # 4. A new size: the frame has it.
         renders, src = counter("renders"), frame()["src"]
         type_into("width", "480")
         type_into("height", "270")
         f = wait(lambda: rendered_after(renders, src)() and frame()["h"] == 270 and frame(), "a 480x270 frame")
         check((f["w"], f["h"]) == (480, 270), f"the frame is the requested 480x270 ({f['w']}x{f['h']})")
+        check("terrain" not in request_json(), "level ground leaves terrain out of the request")
         shot("03-resized.png")
 
         # 5. Invalid values: the service's message and field appear in #error.

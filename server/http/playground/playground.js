@@ -97,6 +97,22 @@
     setIf(scene.quality.shadows, 'softness', num('shadow-softness'));
     scene.quality.ambient_occlusion = $('occlusion').checked;
 
+    // The land and the sky, each only when it is not the default.
+    const relief = num('relief');
+    if (relief !== undefined && relief > 0) {
+      scene.terrain = { relief_m: relief };
+      setIf(scene.terrain, 'scale_m', num('relief-scale'));
+    }
+    const ground = {};
+    if (!$('floor').checked) ground.floor = false;
+    const undergrowth = num('undergrowth');
+    if (undergrowth !== undefined) ground.undergrowth = { density: undergrowth };
+    if (Object.keys(ground).length) scene.ground = ground;
+    const light = {};
+    if ($('sky').value !== 'physical') light.sky = $('sky').value;
+    setIf(light, 'visibility_km', num('visibility'));
+    if (Object.keys(light).length) scene.light = light;
+
     if ($('ground-truth').checked) {
       scene.quality.preset = 'ground_truth';
       delete scene.quality.foliage;  // the preset draws the leaf-cloud mesh
@@ -215,7 +231,8 @@
     '/camera/position': 'orbit-height', '/image/width': 'width', '/image/height': 'height', '/image/msaa': 'msaa',
     '/quality/tessellation/max_level': 'tess', '/quality/foliage': 'foliage',
     '/quality/shadows/enabled': 'shadows', '/quality/shadows/softness': 'shadow-softness', '/quality/ambient_occlusion': 'occlusion', '/output/format': 'format', '/output/quality': 'quality', '/output/masks': 'channel', '/quality/preset': 'ground-truth',
-    '/output/frames': 'frames', '/output/fps': 'fps',
+    '/output/frames': 'frames', '/output/fps': 'fps', '/terrain/relief_m': 'relief', '/terrain/scale_m': 'relief-scale',
+    '/ground/floor': 'floor', '/ground/undergrowth/density': 'undergrowth', '/light/sky': 'sky', '/light/visibility_km': 'visibility',
   };
 
   function markField(field) {
