@@ -1,6 +1,7 @@
 add_subdirectory(model)
 add_subdirectory(scene)
 add_subdirectory(texture)
+add_subdirectory(lidar)
 add_subdirectory(frame)
 add_subdirectory(vk)
 add_subdirectory(render)

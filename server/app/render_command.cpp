@@ -1,6 +1,7 @@
 // `sylva render`: a scene file to PNG, JPEG, WebP, EXR, GIF or a numbered sequence.
 #include "render_command.h"
 
+#include <chrono>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -75,6 +76,24 @@ int cmd_render(const Assets& assets, const RenderOptions& opt, std::ostream& out
     const frame::SceneResult r = frame::render_plan(
         renderer, assets.elements, frame::plan_scene(frame::profile_of(renderer), assets.elements, assets.species, spec, po));
     std::size_t total = 0;
+    if (r.scan) {
+        // A LiDAR scan: LAS, PLY, or the tar of the scan, its truth and rasters.
+        const auto t0 = std::chrono::steady_clock::now();
+        const auto bytes = image::encode(delivery, r, spec, assets.elements, assets.species);
+        const double encode_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        write_file(opt.output, bytes);
+        const auto& st = r.scan->stats;
+        out << std::fixed << std::setprecision(1) << "wrote " << name << " (" << st.points << " points, " << bytes.size() << " bytes)\n"
+            << "scanner     " << scene::name_of(spec.lidar->scanner) << ", " << st.pulses << " pulses of " << st.sub_rays << " rays, "
+            << st.ground_pulses << " with a ground return, " << 100.0 * st.ground_energy << " % of the beam on the ground\n"
+            << "trees       " << r.trees << ", elements " << r.elements << "\n"
+            << "geometry    " << st.geometry.wood_triangles << " wood triangles, " << st.geometry.clouds << " leaf clouds of "
+            << st.geometry.cloud_triangles << " triangles, " << st.geometry.ground_triangles << " ground triangles\n"
+            << "time        grow " << r.timings.grow_ms << " ms, pose " << r.timings.pose_ms << " ms, skin " << st.geometry.skin_ms
+            << " ms, build " << st.geometry.build_ms << " ms, cast " << st.cast_ms << " ms, scan " << r.scan_ms << " ms in all, encode "
+            << encode_ms << " ms\n";
+        return 0;
+    }
     if (by_name->value == scene::OutputFormat::Tar) {
         // The training-data bundle: every frame of every camera, with its channels and metadata.
         const auto bytes = image::encode(delivery, r, spec, assets.elements, assets.species);

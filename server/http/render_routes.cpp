@@ -41,10 +41,11 @@ void render_scene(const RouteContext& ctx, const Request& req, Response& res) {
     // The representation: output.format, else the Accept header; then the delivery,
     // refused (422) for a scene the format cannot hold.
     const bool animated = std::uint64_t(spec.frames) * spec.cameras.size() > 1;
-    const auto rep = api::negotiate(spec.format, req.get_header_value("Accept"), animated);
+    const bool scan = spec.lidar.has_value();
+    const auto rep = api::negotiate(spec.format, req.get_header_value("Accept"), animated, scan);
     if (!rep) {
         send_error(res, {406, "not_acceptable",
-                         "Accept allows none of " + api::acceptable_types(animated) + ": '" +
+                         "Accept allows none of " + api::acceptable_types(animated, scan) + ": '" +
                              model::printable(req.get_header_value("Accept")) + "'",
                          ""});
         return;
@@ -94,6 +95,19 @@ void render_scene(const RouteContext& ctx, const Request& req, Response& res) {
         return;
     }
     const double encode_ms = ms(t_enc, Clock::now());
+    if (r.scan) {
+        // A LiDAR scan: its phases (the scan: skinning, Embree's build, casting, rasters).
+        const auto& st = r.scan->stats;
+        res.set_header("Server-Timing", "parse;dur=" + fmt_ms(ms(t0, t_parsed)) + ", queue;dur=" + fmt_ms(out.queue_ms) +
+                                            ", grow;dur=" + fmt_ms(r.timings.grow_ms) + grow_desc(r.tree_cache) +
+                                            ", pose;dur=" + fmt_ms(r.timings.pose_ms) + ", scan;dur=" + fmt_ms(r.scan_ms) +
+                                            ", encode;dur=" + fmt_ms(encode_ms));
+        res.set_header("X-Sylva-Points", std::to_string(st.points));
+        res.set_header("X-Sylva-Pulses", std::to_string(st.pulses));
+        res.set_header("X-Sylva-Rays", std::to_string(st.rays));
+        res.set_content(std::string(reinterpret_cast<const char*>(bytes.data()), bytes.size()), std::string(delivery.media_type()));
+        return;
+    }
     const double frame_ms = r.timings.frame_ms;
     ctx.metrics.frame(r.stats.gpu_ms / 1000.0);
     const std::string timing =

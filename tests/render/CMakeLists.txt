@@ -1,7 +1,7 @@
 # Render tests: lavapipe (or the device in $SYLVA_DEVICE), Vulkan validation layers on; any
 # validation warning or error fails the test. Label "render".
-add_executable(sylva_render_tests render_support.cpp test_render.cpp test_exr.cpp test_batching.cpp test_animation_render.cpp test_tessellation_render.cpp test_bark_render.cpp test_foliage_render.cpp test_lighting_render.cpp test_benchmark.cpp test_ground_truth.cpp test_forest_scale.cpp test_projection_render.cpp test_crown_render.cpp test_season_render.cpp test_terrain_render.cpp)
-target_link_libraries(sylva_render_tests PRIVATE sylva::render sylva::bench sylva::image sylva::scene sylva::api GTest::gtest_main)
+add_executable(sylva_render_tests render_support.cpp test_render.cpp test_exr.cpp test_batching.cpp test_animation_render.cpp test_tessellation_render.cpp test_bark_render.cpp test_foliage_render.cpp test_lighting_render.cpp test_benchmark.cpp test_ground_truth.cpp test_forest_scale.cpp test_projection_render.cpp test_crown_render.cpp test_season_render.cpp test_terrain_render.cpp test_lidar.cpp)
+target_link_libraries(sylva_render_tests PRIVATE sylva::render sylva::bench sylva::image sylva::scene sylva::lidar sylva::api GTest::gtest_main)
 pkg_check_modules(OIIO_TEST REQUIRED IMPORTED_TARGET OpenImageIO)
 target_link_libraries(sylva_render_tests PRIVATE PkgConfig::OIIO_TEST)
 target_compile_definitions(sylva_render_tests PRIVATE SYLVA_TEST_ASSETS="${SYLVA_ASSETS_DIR}"

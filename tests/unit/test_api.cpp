@@ -61,6 +61,16 @@ TEST(Negotiate, NothingAcceptable) {
     EXPECT_FALSE(api::negotiate(OutputFormat::Unset, "text/html, image/*;q=0"));
 }
 
+TEST(Negotiate, AScanAnswersItsOwnFormats) {
+    EXPECT_EQ(api::acceptable_types(false, true), "application/vnd.las, application/x-ply, application/x-tar");
+    EXPECT_EQ(api::negotiate(OutputFormat::Unset, "", false, true)->format, OutputFormat::Las);
+    EXPECT_EQ(api::negotiate(OutputFormat::Unset, "*/*", false, true)->format, OutputFormat::Las);
+    EXPECT_EQ(api::negotiate(OutputFormat::Unset, "application/x-ply", false, true)->format, OutputFormat::Ply);
+    EXPECT_EQ(api::negotiate(OutputFormat::Unset, "application/x-tar", false, true)->format, OutputFormat::Tar);
+    EXPECT_FALSE(api::negotiate(OutputFormat::Unset, "image/png", false, true)) << "a scan is no picture";
+    EXPECT_FALSE(api::negotiate(OutputFormat::Unset, "application/vnd.las")) << "a picture is no scan";
+}
+
 TEST(Etag, DependsOnWhatDeterminesTheBytesOnly) {
     const auto a = api::make_etag("{}", Representation::Png, "llvmpipe", "0.1.0", 42);
     EXPECT_EQ(a, api::make_etag("{}", Representation::Png, "llvmpipe", "0.1.0", 42));

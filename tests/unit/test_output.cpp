@@ -55,7 +55,7 @@ TEST(OutputTable, ExtensionsNameTheirFormat) {
     EXPECT_EQ(scene::output_format_by_extension(".jp"), nullptr);
     EXPECT_EQ(scene::output_format_by_extension(".PNG"), nullptr);
     EXPECT_EQ(scene::output_format_by_extension(""), nullptr);
-    EXPECT_EQ(scene::output_extensions_list(), ".png, .jpg, .jpeg, .webp, .exr, .gif or .tar");
+    EXPECT_EQ(scene::output_extensions_list(), ".png, .jpg, .jpeg, .webp, .exr, .gif, .tar, .las or .ply");
 }
 
 TEST(OutputTable, LimitsNameTheirField) {

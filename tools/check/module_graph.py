@@ -39,6 +39,7 @@ TARGET_FOLDERS = {
     "model": "renderer/model",
     "texture": "renderer/texture",
     "scene": "renderer/scene",
+    "lidar": "renderer/lidar",
     "frame": "renderer/frame",
     "image": "renderer/image",
     "vk": "renderer/vk",

@@ -21,6 +21,37 @@ model::PoseInput pose_input(const scene::Forest& forest, const scene::SceneSpec&
     input.posed = posed;
     return input;
 }
+// A LiDAR scan's pulses, area and cost: its sub-rays and skinned triangles on the CPU.
+void plan_scan(ScenePlan& plan, const model::ElementSet& elements, const CostBudget& rates) {
+    const scene::SceneSpec& spec = plan.spec;
+    const auto& L = *spec.lidar;
+    const glm::vec2 half(0.5f * spec.forest.width_m, 0.5f * spec.forest.depth_m);
+    plan.scan_min = -half;
+    plan.scan_max = half;
+    if (L.scanner != scene::Scanner::Terrestrial && L.area_width_m > 0.0f) {
+        plan.scan_max = 0.5f * glm::vec2(L.area_width_m, L.area_depth_m);
+        plan.scan_min = -plan.scan_max;
+    }
+    plan.pulses = std::make_shared<const lidar::PulsePattern>(L, *plan.forest->terrain, plan.scan_min, plan.scan_max);
+    CostEstimate& c = plan.cost;
+    c = {};
+    c.frames = 0;
+    c.wood_triangles = lidar::ScanGeometry::wood_triangles(elements, plan.first_frame);
+    if (c.wood_triangles > lidar::kMaxWoodTriangles)
+        throw scene::SceneError("/forest/trees", "a LiDAR scan of these trees skins " + std::to_string(c.wood_triangles) +
+                                                     " element triangles, more than the " + std::to_string(lidar::kMaxWoodTriangles) +
+                                                     " one scan holds; scan fewer trees");
+    c.rays = plan.pulses->size() * (L.divergence_mrad > 0.0f ? lidar::kSubRays : 1u);
+    if (plan.rasters) {
+        const glm::vec2 cells = glm::ceil((plan.scan_max - plan.scan_min) / L.raster_cell_m);
+        if (cells.x > float(lidar::kMaxRasterSide) || cells.y > float(lidar::kMaxRasterSide))
+            throw scene::SceneError("/lidar/raster_cell_m", "the rasters would be " + std::to_string(int(cells.x)) + " × " +
+                                                                std::to_string(int(cells.y)) + " cells, more than " +
+                                                                std::to_string(lidar::kMaxRasterSide) + " a side; use larger cells");
+        c.rays += 4ull * std::uint64_t(cells.x) * std::uint64_t(cells.y);
+    }
+    c.cpu_ms = double(c.rays) * rates.ms_per_ray + double(c.wood_triangles) * rates.ms_per_wood_triangle;
+}
 }  // namespace
 
 DeviceProfile profile_of(const Renderer& renderer) { return {renderer.caps(), renderer.bark(), renderer.leaf_triangles()}; }
@@ -47,6 +78,7 @@ ScenePlan plan_scene(const DeviceProfile& device, const model::ElementSet& eleme
     plan.params.terrain = forest.terrain;
     plan.params.canopy = forest.canopy;
     plan.tree_boxes = readback.tree_boxes;
+    plan.rasters = readback.rasters;
     // The first frame: posed, the camera framing its forest (it stays put for the later
     // frames), culled, and its cost estimated before anything is drawn.
     // A forest of unique trees is framed by the bounds of its elements posed (all of them:
@@ -76,6 +108,12 @@ ScenePlan plan_scene(const DeviceProfile& device, const model::ElementSet& eleme
         lods.push_back(lod_view(q));
     }
     model::element_trees(forest.rest_trees, forest.placements, lods, plan.posed);
+    // A LiDAR scan sees every tree by its elements.
+    const bool scan = spec.lidar.has_value();
+    if (scan) {
+        plan.posed.resize(forest.placements.size());
+        for (std::uint32_t t = 0; t < plan.posed.size(); ++t) plan.posed[t] = t;
+    }
     // What the element path would hold, refused before it is posed.
     std::size_t posed_elements = 0, posed_joints = 0;
     for (const std::uint32_t t : plan.posed) {
@@ -83,6 +121,11 @@ ScenePlan plan_scene(const DeviceProfile& device, const model::ElementSet& eleme
         const model::RestPose* r = forest.rest_at(t);
         posed_joints += r ? r->rotations.size() : 0;
     }
+    if (scan && (posed_elements > kMaxInstancesPerFrame || posed_joints > kMaxJointsPerFrame))
+        throw scene::SceneError("/forest/trees", "a LiDAR scan poses every tree by its elements: these " +
+                                                     std::to_string(plan.posed.size()) + " trees have " + std::to_string(posed_elements) +
+                                                     " elements, more than the " + std::to_string(kMaxInstancesPerFrame) +
+                                                     " one pose holds; scan fewer trees");
     if (posed_elements > kMaxInstancesPerFrame || posed_joints > kMaxJointsPerFrame)
         throw scene::SceneError(
             "/forest/trees", std::to_string(plan.posed.size()) + " trees drawn by their elements have " + std::to_string(posed_elements) +
@@ -101,7 +144,12 @@ ScenePlan plan_scene(const DeviceProfile& device, const model::ElementSet& eleme
     const CostBudget rates = budget ? *budget : default_budget(device.caps, 60.0);
     // Every view costs about what the first does (the pose is shared: counted once a view here).
     const auto views = static_cast<std::uint32_t>(plan.cameras.size());
-    plan.cost = estimate_cost(elements, plan.first_frame, plan.params, spec.frames * views, device.leaf_triangles, rates);
+    plan.species = &species;
+    if (scan) {
+        plan_scan(plan, elements, rates);
+    } else {
+        plan.cost = estimate_cost(elements, plan.first_frame, plan.params, spec.frames * views, device.leaf_triangles, rates);
+    }
     if (budget) admit(plan.cost, *budget, device.caps.name);
     return plan;
 }
@@ -113,6 +161,24 @@ SceneResult render_plan(Renderer& renderer, const model::ElementSet& elements, S
     out.tree_cache = plan.tree_cache;
     out.cost = plan.cost;
     out.cloud_radius = renderer.cloud_radius();
+    if (spec.lidar) {
+        // The scan instead of frames: on the CPU, through the posed first frame.
+        if (!plan.species) throw std::invalid_argument("a LiDAR plan needs its species library");
+        const auto t0 = Clock::now();
+        const model::Terrain& terrain = *plan.forest->terrain;
+        const lidar::ScanGeometry geometry(elements, *plan.species, renderer.foliage(), plan.first_frame, terrain);
+        out.scan = std::make_shared<const lidar::Scan>(lidar::scan(geometry, terrain, *plan.pulses, *spec.lidar));
+        if (plan.rasters)
+            out.rasters = std::make_shared<const lidar::CanopyRasters>(
+                lidar::canopy_rasters(geometry, terrain, plan.scan_min, plan.scan_max, spec.lidar->raster_cell_m));
+        out.scan_ms = ms_since(t0);
+        out.timings.pose_ms = plan.first_pose_ms;
+        out.trees = plan.first_frame.trees();
+        out.elements = plan.forest->elements;
+        out.forest = plan.forest;
+        out.cameras = plan.cameras;
+        return out;
+    }
     model::PoseInput input = pose_input(*plan.forest, spec, plan.posed, plan.params.lod.tree_px > 0.0f);
     model::FrameInstances& frame = plan.first_frame;
     // The motion channel: each frame's previous pose, 1 / fps before it.

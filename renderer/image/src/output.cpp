@@ -5,16 +5,23 @@
 
 #include "sylva/image/bundle.h"
 #include "sylva/image/encode.h"
+#include "sylva/image/scan_files.h"
 
 namespace sylva::image {
 
 scene::OutputFormat default_format(const scene::SceneSpec& spec) {
+    if (spec.lidar) return scene::OutputFormat::Las;
     return std::uint64_t(spec.frames) * spec.cameras.size() > 1 ? scene::OutputFormat::Gif : scene::OutputFormat::Png;
 }
 
 frame::Readback readback_of(scene::OutputFormat format, const scene::SceneSpec& spec) {
     frame::Readback r;  // the 8-bit frame tone-mapped on the device alone
     r.linear = r.aux = false;
+    if (spec.lidar) {  // a scan: no frame; its tar has the canopy rasters
+        r.colour8 = false;
+        r.rasters = format == scene::OutputFormat::Tar;
+        return r;
+    }
     switch (format) {
         case scene::OutputFormat::Exr:  // the linear colour, depth, id, and the targets its channels derive from
             r.colour8 = false;
@@ -40,6 +47,7 @@ Delivery deliver(const scene::SceneSpec& spec, scene::OutputFormat format, bool 
 
 std::vector<unsigned char> encode(const Delivery& d, const frame::SceneResult& r, const scene::SceneSpec& spec,
                                   const model::ElementSet& elements, const model::SpeciesLibrary& species, std::size_t view) {
+    if (r.scan) return encode_scan(d.format, r, spec, elements, species);
     if (view >= r.frames.size()) throw std::invalid_argument("no view " + std::to_string(view) + " to encode");
     const frame::RenderedImage& one = r.frames[view];
     switch (d.format) {
@@ -49,6 +57,8 @@ std::vector<unsigned char> encode(const Delivery& d, const frame::SceneResult& r
         case scene::OutputFormat::Exr: return encode_exr_view(r, view, spec);
         case scene::OutputFormat::Gif: return encode_gif(r.frames, spec.image.exposure, spec.fps);
         case scene::OutputFormat::Tar: return encode_bundle(r, spec, elements, species);
+        case scene::OutputFormat::Las:
+        case scene::OutputFormat::Ply:
         case scene::OutputFormat::Unset: break;
     }
     throw std::invalid_argument("no output format chosen");

@@ -16,6 +16,7 @@ public:
     const frame::BarkCatalogue& bark() const override { return inner_->bark(); }
     std::uint32_t leaf_triangles() const override { return inner_->leaf_triangles(); }
     float cloud_radius() const override { return inner_->cloud_radius(); }
+    const model::Foliage* foliage() const override { return inner_->foliage(); }
     frame::RenderedImage render(const model::FrameInstances& frame, const frame::FrameParams& params, frame::FrameStats& stats) override {
         return inner_->render(frame, params, stats);
     }

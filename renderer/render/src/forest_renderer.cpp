@@ -89,6 +89,7 @@ ForestRenderer::Impl::Impl(vk::Context& c, const model::ElementSet& elements, co
     : ctx(c),
       element_set(elements),
       species_lib(species),
+      foliage_assets(f),
       caps(device_caps(required_features(c.info()))),
       layouts(c),
       samplers(c),
@@ -255,6 +256,7 @@ const frame::DeviceCaps& ForestRenderer::caps() const { return impl_->caps; }
 const frame::BarkCatalogue& ForestRenderer::bark() const { return impl_->bark.catalogue(); }
 std::uint32_t ForestRenderer::leaf_triangles() const { return impl_->foliage.index_count / 3; }
 float ForestRenderer::cloud_radius() const { return impl_->foliage.cloud_radius; }
+const model::Foliage* ForestRenderer::foliage() const { return impl_->foliage_assets; }
 const StartupStats& ForestRenderer::startup() const { return impl_->startup; }
 
 frame::RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const frame::FrameParams& params,

@@ -29,6 +29,7 @@ struct ForestRenderer::Impl {
     vk::Context& ctx;
     const model::ElementSet& element_set;
     const model::SpeciesLibrary& species_lib;
+    const model::Foliage* foliage_assets = nullptr;
     frame::DeviceCaps caps;
     Layouts layouts;
     vk::SamplerCache samplers;

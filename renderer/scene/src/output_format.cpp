@@ -48,6 +48,11 @@ std::vector<SchemaIssue> delivery_issues(const SceneSpec& spec, OutputFormat f, 
     std::vector<SchemaIssue> issues;
     const OutputFormatInfo& info = output_format_info(f);
     const std::string name(info.name);
+    if (spec.lidar) {
+        if (!info.scan) issues.push_back({"/output/format", "a scene with lidar answers its scan: las, ply or tar, not " + name});
+        return issues;
+    }
+    if (!info.picture) issues.push_back({"/lidar", name + " output is a LiDAR scan: give the scene a lidar block"});
     if (info.one_sample && spec.image.msaa != 1)
         issues.push_back({"/image/msaa", "must be 1 for " + name + " output (its depth, id and other channels need one sample per pixel)"});
     if (!info.bundle && spec.coco) issues.push_back({"/output/coco", "COCO annotations come in the tar bundle: set output.format to tar"});

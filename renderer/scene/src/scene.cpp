@@ -2,6 +2,7 @@
 #include "sylva/scene/scene.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -200,6 +201,55 @@ void resolve_sky(SceneSpec::Light& light) {
     const float up = std::sin(glm::radians(6.0f)), across = std::cos(glm::radians(6.0f));
     light.horizon_sun_colour = kSkyScale * sky_radiance(light.clear, {toward.x * across, up, toward.y * across});
     light.horizon_colour = kSkyScale * sky_radiance(light.clear, {-toward.x * across, up, -toward.y * across});
+}
+// lidar, each field's default by its scanner (the schema's descriptions list them).
+void read_lidar(const json& L, SceneSpec& s, std::vector<SchemaIssue>& issues) {
+    SceneSpec::Lidar l;
+    l.scanner = value_of<Scanner>(L["scanner"].get<std::string>()).value_or(Scanner::Airborne);
+    const bool flight = l.scanner != Scanner::Terrestrial;
+    const std::size_t k = l.scanner == Scanner::Airborne ? 0 : l.scanner == Scanner::Drone ? 1 : 2;
+    const std::string scanner(name_of(l.scanner));
+    const auto num = [&](const char* key, std::array<float, 3> by_scanner) {
+        return L.contains(key) ? L[key].get<float>() : by_scanner[k];
+    };
+    for (const char* key : {"altitude_m", "speed_mps", "scan_angle_deg", "scan_rate_hz", "line_spacing_m", "area"})
+        if (!flight && L.contains(key))
+            issues.push_back({std::string("/lidar/") + key, "is for airborne and drone scanners, not terrestrial"});
+    for (const char* key : {"positions", "horizontal_step_deg", "vertical_step_deg", "elevation_deg"})
+        if (flight && L.contains(key)) issues.push_back({std::string("/lidar/") + key, "is for the terrestrial scanner, not " + scanner});
+    l.altitude_m = num("altitude_m", {300.0f, 60.0f, 0.0f});
+    l.speed_mps = num("speed_mps", {50.0f, 6.0f, 0.0f});
+    l.scan_angle_deg = num("scan_angle_deg", {20.0f, 35.0f, 0.0f});
+    l.pulse_rate_hz = num("pulse_rate_hz", {300000.0f, 100000.0f, 500000.0f});
+    l.scan_rate_hz = num("scan_rate_hz", {0.0f, 0.0f, 0.0f});
+    l.line_spacing_m = num("line_spacing_m", {0.0f, 0.0f, 0.0f});
+    l.heading_deg = L["heading_deg"].get<float>();
+    if (L.contains("area")) {
+        l.area_width_m = L["area"]["width"].get<float>();
+        l.area_depth_m = L["area"]["depth"].get<float>();
+    }
+    if (L.contains("positions"))
+        for (const auto& p : L["positions"]) l.positions.push_back(vec3(p));
+    else if (!flight) l.positions.push_back({0.0f, 1.5f, 0.0f});
+    l.horizontal_step_deg = num("horizontal_step_deg", {0.0f, 0.0f, 0.2f});
+    l.vertical_step_deg = num("vertical_step_deg", {0.0f, 0.0f, 0.2f});
+    l.min_elevation_deg = L.contains("elevation_deg") ? L["elevation_deg"][0].get<float>() : -45.0f;
+    l.max_elevation_deg = L.contains("elevation_deg") ? L["elevation_deg"][1].get<float>() : 90.0f;
+    if (!flight && !(l.max_elevation_deg > l.min_elevation_deg))
+        issues.push_back({"/lidar/elevation_deg", "must be [lowest, highest] with lowest < highest"});
+    l.max_range_m = num("max_range_m", {1500.0f, 300.0f, 150.0f});
+    l.divergence_mrad = num("divergence_mrad", {0.5f, 1.0f, 0.35f});
+    l.range_noise_m = num("range_noise_m", {0.02f, 0.015f, 0.005f});
+    l.return_separation_m = num("return_separation_m", {1.0f, 0.6f, 0.3f});
+    l.max_returns = L["max_returns"].get<std::uint32_t>();
+    l.returns = value_of<Returns>(L["returns"].get<std::string>()).value_or(Returns::All);
+    l.classification = value_of<PointClasses>(L["classification"].get<std::string>()).value_or(PointClasses::Asprs);
+    l.seed = L.contains("seed") ? L["seed"].get<std::uint32_t>() : s.seed;
+    l.raster_cell_m = L["raster_cell_m"].get<float>();
+    if (flight && l.altitude_m >= l.max_range_m)
+        issues.push_back(
+            {"/lidar/max_range_m", "must exceed the altitude (" + std::to_string(int(l.altitude_m)) + " m): no pulse would come back"});
+    s.lidar = std::move(l);
 }
 }  // namespace
 
@@ -480,6 +530,8 @@ SceneSpec parse_scene_json(const json& input) {
             s.terrain.map_hash = XXH3_64bits(hs.data(), hs.size() * sizeof(float));
         }
     }
+
+    if (j.contains("lidar")) read_lidar(j["lidar"], s, issues);
 
     const auto& bk = j["bark"];
     if (bk.contains("exemplar")) s.bark.exemplar = bk["exemplar"].get<std::string>();

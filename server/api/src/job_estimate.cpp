@@ -37,6 +37,8 @@ json estimate_scene_json(const RenderService::Estimate& e, const frame::CostBudg
             {"cpu_s", c.cpu_ms / 1000.0},
             {"triangles", c.primitives},
             {"pixels", c.pixels},
+            {"rays", c.rays},
+            {"wood_triangles", c.wood_triangles},
             {"admitted", !e.refusal.has_value()},
             {"refusal", e.refusal ? error_json(*e.refusal) : json(nullptr)},
             {"budget", {{"device_bytes", b.device_bytes}, {"work_s", b.work_ms / 1000.0}}}};

@@ -66,14 +66,22 @@ double quality(const std::vector<Range>& ranges, std::string_view type) {
 }
 
 // In order of preference when the client is indifferent: the table's still formats, JSON,
-// then the animated ones; an animation only those that hold every view, JSON after the first.
-std::vector<Representation> candidates(bool animated) {
+// then the animated ones; an animation only those that hold every view, JSON after the first;
+// a LiDAR scan its own formats (las first).
+std::vector<Representation> candidates(bool animated, bool scan) {
     std::vector<Representation> out;
+    if (scan) {
+        for (const auto& f : scene::kOutputFormats)
+            if (f.scan && !f.picture) out.push_back({f.value, false});
+        for (const auto& f : scene::kOutputFormats)
+            if (f.scan && f.picture) out.push_back({f.value, false});
+        return out;
+    }
     for (const auto& f : scene::kOutputFormats)
-        if (!f.every_view && !animated) out.push_back({f.value, false});
+        if (!f.every_view && !animated && f.picture) out.push_back({f.value, false});
     if (!animated) out.push_back({scene::OutputFormat::Png, true});
     for (const auto& f : scene::kOutputFormats)
-        if (f.every_view) {
+        if (f.every_view && f.picture) {
             out.push_back({f.value, false});
             if (animated && out.size() == 1) out.push_back({f.value, true});
         }
@@ -82,15 +90,15 @@ std::vector<Representation> candidates(bool animated) {
 
 }  // namespace
 
-std::string acceptable_types(bool animated) {
+std::string acceptable_types(bool animated, bool scan) {
     std::string out;
-    for (const auto& r : candidates(animated)) out += (out.empty() ? "" : ", ") + std::string(r.media_type());
+    for (const auto& r : candidates(animated, scan)) out += (out.empty() ? "" : ", ") + std::string(r.media_type());
     return out;
 }
 
-std::optional<Representation> negotiate(scene::OutputFormat explicit_format, std::string_view accept, bool animated) {
+std::optional<Representation> negotiate(scene::OutputFormat explicit_format, std::string_view accept, bool animated, bool scan) {
     if (explicit_format != scene::OutputFormat::Unset) return Representation{explicit_format, false};
-    const std::vector<Representation> order = candidates(animated);
+    const std::vector<Representation> order = candidates(animated, scan);
     if (trim(accept).empty()) return order.front();
     const auto ranges = parse_accept(accept);
     std::optional<Representation> best;

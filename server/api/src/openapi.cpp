@@ -191,7 +191,9 @@ json openapi_document(const scene::JsonSchema& scene_schema, std::string_view ve
                                            {"in", "header"},
                                            {"schema", {{"type", "string"}}},
                                            {"description", "when output.format is absent, one of " + acceptable_types(false) +
-                                                               " (application/x-tar: the ground-truth bundle, docs/training-data.md)"}},
+                                                               " (application/x-tar: the ground-truth bundle, docs/training-data.md); "
+                                                               "a scene with lidar, one of " +
+                                                               acceptable_types(false, true) + " (docs/lidar.md)"}},
                                           {{"name", "If-None-Match"}, {"in", "header"}, {"schema", {{"type", "string"}}}},
                                           {{"name", "X-Request-ID"}, {"in", "header"}, {"schema", {{"type", "string"}}}}})},
               {"requestBody",
@@ -200,7 +202,10 @@ json openapi_document(const scene::JsonSchema& scene_schema, std::string_view ve
                {{"200",
                  {{"description",
                    "The frame. Server-Timing holds parse, queue, grow (desc: tree cache hit, miss or shared), pose, upload, "
-                   "render, readback, encode; X-Sylva-Frame-Ms and X-Sylva-FPS the frame time."},
+                   "render, readback, encode; X-Sylva-Frame-Ms and X-Sylva-FPS the frame time. A scene with lidar: its scan "
+                   "(LAS 1.4, PLY or the tar of 000000.las, 000000.json with every tree's truth and the canopy rasters 000000.chm.tif, "
+                   ".dsm.tif, .dtm.tif), Server-Timing parse, queue, grow, "
+                   "pose, scan, encode, and X-Sylva-Points, X-Sylva-Pulses and X-Sylva-Rays."},
                   {"content", render_content()}}},
                 {"304", {{"description", "Not modified (If-None-Match matched the ETag)"}}}}}}}}},
           {"/healthz", {{"get", {{"summary", "Liveness"}, {"operationId", "healthz"}, {"responses", {{"200", text_ok}}}}}}},

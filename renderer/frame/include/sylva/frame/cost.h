@@ -20,20 +20,24 @@ struct CostEstimate {
     std::uint64_t primitives = 0;  // a frame, after LOD (of the first frame; tessellated quads at the maximum level)
     std::uint64_t pixels = 0;      // width × height × samples, a frame
     std::uint32_t frames = 1;
-    double geometry_ms = 0.0;  // estimated device time of all frames' geometry
-    double fill_ms = 0.0;      // and of their shading
-    double cpu_ms = 0.0;       // and of posing and encoding them on the CPU
+    std::uint64_t rays = 0;            // a LiDAR scan's sub-rays (and its rasters' rays)
+    std::uint64_t wood_triangles = 0;  // a LiDAR scan's skinned element triangles
+    double geometry_ms = 0.0;          // estimated device time of all frames' geometry
+    double fill_ms = 0.0;              // and of their shading
+    double cpu_ms = 0.0;               // and of posing and encoding them on the CPU
     double work_ms() const { return geometry_ms + fill_ms + cpu_ms; }
 };
 
 struct CostBudget {
-    std::uint64_t device_bytes = 0;        // per request
-    double work_ms = 0.0;                  // estimated device time a request may take
-    double primitives_per_ms = 0.0;        // the device's rates the estimate uses
-    double pixels_per_ms = 0.0;            // shaded pixels (about three layers a pixel)
-    double pose_ms_per_element = 0.0005;   // CPU: FrameInstances::pose + cull
-    double select_ms_per_tree = 0.0001;    // CPU: FrameInstances::select_trees (the tree switch, far-tree records)
-    double encode_ms_per_pixel = 0.00025;  // CPU: PNG / GIF encoding
+    std::uint64_t device_bytes = 0;         // per request
+    double work_ms = 0.0;                   // estimated device time a request may take
+    double primitives_per_ms = 0.0;         // the device's rates the estimate uses
+    double pixels_per_ms = 0.0;             // shaded pixels (about three layers a pixel)
+    double pose_ms_per_element = 0.0005;    // CPU: FrameInstances::pose + cull
+    double select_ms_per_tree = 0.0001;     // CPU: FrameInstances::select_trees (the tree switch, far-tree records)
+    double encode_ms_per_pixel = 0.00025;   // CPU: PNG / GIF encoding
+    double ms_per_ray = 0.0004;             // CPU: a LiDAR sub-ray cast and merged (Embree, 2 cores)
+    double ms_per_wood_triangle = 0.00015;  // CPU: skinning and Embree's BVH build
 };
 
 // The device's budget: three quarters of its largest device heap (the renderer's meshes,

@@ -11,6 +11,7 @@
 #include "sylva/frame/device_caps.h"
 #include "sylva/frame/frame_params.h"
 #include "sylva/frame/rendered_image.h"
+#include "sylva/model/leaf_cloud.h"
 
 namespace sylva::frame {
 
@@ -40,6 +41,8 @@ public:
     virtual std::uint32_t leaf_triangles() const = 0;
     // The leaf cloud's radius in model units (a cloud of radius w metres reaches w · this).
     virtual float cloud_radius() const { return 1.0f; }
+    // The leaf cloud and its textures the renderer draws (null: none), for the LiDAR scan.
+    virtual const model::Foliage* foliage() const { return nullptr; }
     // Draws one frame (and reads it back unless params.readback is false). Throws
     // DeviceError, or std::invalid_argument for frames over the documented limits.
     virtual RenderedImage render(const model::FrameInstances& frame, const FrameParams& params, FrameStats& stats) = 0;

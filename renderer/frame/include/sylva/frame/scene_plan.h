@@ -11,6 +11,8 @@
 #include "sylva/frame/ground_truth.h"
 #include "sylva/frame/readback.h"
 #include "sylva/frame/renderer.h"
+#include "sylva/lidar/point_files.h"
+#include "sylva/lidar/scan.h"
 #include "sylva/model/element_set.h"
 #include "sylva/model/rule_set.h"
 #include "sylva/scene/forest_builder.h"
@@ -46,7 +48,12 @@ struct SceneResult {
     SceneTimings timings;
     std::uint32_t trees = 0;
     std::uint64_t elements = 0;
-    CostEstimate cost;                                          // estimated after the first frame's pose and LOD, before drawing
+    CostEstimate cost;  // estimated after the first frame's pose and LOD, before drawing
+    // A scene with lidar: its scan instead of frames, and with Readback::rasters its canopy
+    // rasters over the scanned area.
+    std::shared_ptr<const lidar::Scan> scan;
+    std::shared_ptr<const lidar::CanopyRasters> rasters;
+    double scan_ms = 0.0;                                       // geometry, casting and rasters
     scene::CacheOutcome tree_cache = scene::CacheOutcome::Off;  // how the forest was found
 };
 
@@ -59,12 +66,17 @@ struct ScenePlan {
     scene::CacheOutcome tree_cache = scene::CacheOutcome::Off;
     FrameParams params;                          // its camera the first view's; what it reads back from the delivery
     bool tree_boxes = false;                     // each frame's tree boxes measured (Readback::tree_boxes)
+    bool rasters = false;                        // a LiDAR scan's canopy rasters (Readback::rasters)
     std::vector<scene::CameraMatrices> cameras;  // every view (spec.cameras), framed on the first frame's bounds
     model::FrameInstances first_frame;
     std::vector<std::uint32_t> posed;  // the trees drawn by their elements in some view (the rest whole, as impostors)
     CostEstimate cost;
     double grow_ms = 0.0;
     double first_pose_ms = 0.0;
+    const model::SpeciesLibrary* species = nullptr;  // the library it was planned with (the LiDAR scan's leaf layers)
+    // lidar: the pulses (and the area a flight and the rasters cover)
+    std::shared_ptr<const lidar::PulsePattern> pulses;
+    glm::vec2 scan_min{0.0f}, scan_max{0.0f};
 };
 
 // frame_params() of a renderer's profile.

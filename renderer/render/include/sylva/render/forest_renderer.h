@@ -45,6 +45,7 @@ public:
     const frame::BarkCatalogue& bark() const override;
     std::uint32_t leaf_triangles() const override;
     float cloud_radius() const override;
+    const model::Foliage* foliage() const override;
     // Throws DeviceError (device lost included) or std::invalid_argument for frames over
     // the documented limits.
     frame::RenderedImage render(const model::FrameInstances& frame, const frame::FrameParams& params, frame::FrameStats& stats) override;

@@ -12,7 +12,7 @@
 
 namespace sylva::scene {
 
-enum class OutputFormat : std::uint8_t { Unset, Png, Jpeg, Webp, Exr, Gif, Tar };
+enum class OutputFormat : std::uint8_t { Unset, Png, Jpeg, Webp, Exr, Gif, Tar, Las, Ply };
 
 struct OutputFormatInfo {
     OutputFormat value;
@@ -22,12 +22,19 @@ struct OutputFormatInfo {
     bool every_view = false;      // one file holds every frame of every camera (else one view a file)
     bool one_sample = false;      // its channels need one sample per pixel (image.msaa 1)
     bool bundle = false;          // carries the masks and COCO annotations (output.masks, output.coco)
+    bool scan = false;            // a LiDAR scan's file (lidar; tar carries one too)
+    bool picture = true;          // a rendered picture's file
 };
 
 inline constexpr OutputFormatInfo kOutputFormats[] = {
-    {OutputFormat::Png, "png", "image/png", ".png"},       {OutputFormat::Jpeg, "jpeg", "image/jpeg", ".jpg .jpeg"},
-    {OutputFormat::Webp, "webp", "image/webp", ".webp"},   {OutputFormat::Exr, "exr", "image/x-exr", ".exr", false, true},
-    {OutputFormat::Gif, "gif", "image/gif", ".gif", true}, {OutputFormat::Tar, "tar", "application/x-tar", ".tar", true, true, true},
+    {OutputFormat::Png, "png", "image/png", ".png"},
+    {OutputFormat::Jpeg, "jpeg", "image/jpeg", ".jpg .jpeg"},
+    {OutputFormat::Webp, "webp", "image/webp", ".webp"},
+    {OutputFormat::Exr, "exr", "image/x-exr", ".exr", false, true},
+    {OutputFormat::Gif, "gif", "image/gif", ".gif", true},
+    {OutputFormat::Tar, "tar", "application/x-tar", ".tar", true, true, true, true},
+    {OutputFormat::Las, "las", "application/vnd.las", ".las", true, false, false, true, false},
+    {OutputFormat::Ply, "ply", "application/x-ply", ".ply", true, false, false, true, false},
 };
 constexpr const auto& names_of(OutputFormat) { return kOutputFormats; }
 
@@ -39,7 +46,8 @@ const OutputFormatInfo* output_format_by_extension(std::string_view extension);
 std::string output_extensions_list();
 
 struct SceneSpec;
-// Why `spec` cannot be delivered as `f` (empty: it can): image.msaa for a format that
+// Why `spec` cannot be delivered as `f` (empty: it can): a LiDAR scan (lidar) in a format
+// that is not a scan's (las, ply, tar), a scan's format without one, image.msaa for a format that
 // needs one sample, masks and COCO annotations outside the bundle, an animation (frames ×
 // cameras > 1) in a one-view format unless `sequence` (one file a view, the CLI's
 // numbered files).

@@ -44,6 +44,10 @@ enum class Projection : std::uint8_t { Perspective, Fisheye, Orthographic };
 // The sky (daylight.h): Preetham's clear sky for the sun, a two-colour gradient, or the CIE
 // overcast sky (no sun).
 enum class Sky : std::uint8_t { Physical, Gradient, Overcast };
+// LiDAR (lidar.scanner, lidar.returns, lidar.classification; sylva/lidar/scan.h).
+enum class Scanner : std::uint8_t { Airborne, Drone, Terrestrial };
+enum class Returns : std::uint8_t { All, First, Last };
+enum class PointClasses : std::uint8_t { Asprs, Sylva };
 
 // The schema's names of the enumerations, each table written once (OutputFormat's is the
 // table of output formats, output_format.h): name_of(value) and value_of<E>(name) (nullopt
@@ -63,6 +67,13 @@ inline constexpr EnumName<Projection> kProjectionNames[] = {
 inline constexpr EnumName<Season> kSeasonNames[] = {
     {Season::Spring, "spring"}, {Season::Summer, "summer"}, {Season::Autumn, "autumn"}, {Season::Winter, "winter"}};
 inline constexpr EnumName<Sky> kSkyNames[] = {{Sky::Physical, "physical"}, {Sky::Gradient, "gradient"}, {Sky::Overcast, "overcast"}};
+inline constexpr EnumName<Scanner> kScannerNames[] = {
+    {Scanner::Airborne, "airborne"}, {Scanner::Drone, "drone"}, {Scanner::Terrestrial, "terrestrial"}};
+inline constexpr EnumName<Returns> kReturnsNames[] = {{Returns::All, "all"}, {Returns::First, "first"}, {Returns::Last, "last"}};
+inline constexpr EnumName<PointClasses> kPointClassesNames[] = {{PointClasses::Asprs, "asprs"}, {PointClasses::Sylva, "sylva"}};
+constexpr const auto& names_of(Scanner) { return kScannerNames; }
+constexpr const auto& names_of(Returns) { return kReturnsNames; }
+constexpr const auto& names_of(PointClasses) { return kPointClassesNames; }
 constexpr const auto& names_of(Sky) { return kSkyNames; }
 constexpr const auto& names_of(Batching) { return kBatchingNames; }
 constexpr const auto& names_of(Season) { return kSeasonNames; }
@@ -201,6 +212,41 @@ struct SceneSpec {
         float density = 1.2f;  // plants a square metre in the open (0: none)
         float distance_m = 30.0f;
     } undergrowth;
+    // lidar: a scan of the forest instead of a picture (sylva/lidar/scan.h). Every field has
+    // its scanner's default applied (the schema's descriptions list them).
+    struct Lidar {
+        Scanner scanner = Scanner::Airborne;
+        // airborne and drone: a flight over `area` (0: the forest's planting rectangle) in
+        // parallel lines along `heading_deg` (0: north, 90: east), `line_spacing_m` apart (0:
+        // the swath less 30 % overlap), the mirror sweeping ±scan_angle_deg across the track
+        // scan_rate_hz times a second (0: as many as make the along- and across-track spacing
+        // equal).
+        float altitude_m = 0.0f;  // over the ground's highest point under the flight
+        float speed_mps = 0.0f;
+        float scan_angle_deg = 0.0f;
+        float pulse_rate_hz = 0.0f;
+        float scan_rate_hz = 0.0f;
+        float line_spacing_m = 0.0f;
+        float heading_deg = 0.0f;
+        float area_width_m = 0.0f, area_depth_m = 0.0f;
+        // terrestrial: scanner positions (x, z; y over the ground under it), a full turn in
+        // horizontal_step_deg steps, elevations from min to max in vertical_step_deg steps.
+        std::vector<glm::vec3> positions;
+        float horizontal_step_deg = 0.0f;
+        float vertical_step_deg = 0.0f;
+        float min_elevation_deg = 0.0f, max_elevation_deg = 0.0f;
+        // every scanner
+        float max_range_m = 0.0f;
+        float divergence_mrad = 0.0f;      // full beam divergence (1/e²)
+        float range_noise_m = 0.0f;        // standard deviation of the measured range
+        float return_separation_m = 0.0f;  // nearer surfaces than this along a pulse merge into one return
+        std::uint32_t max_returns = 5;
+        Returns returns = Returns::All;
+        PointClasses classification = PointClasses::Asprs;
+        std::uint32_t seed = 1;      // the scene's unless given
+        float raster_cell_m = 0.0f;  // the tar's CHM, DSM and DTM (0: 0.5 m)
+    };
+    std::optional<Lidar> lidar;
     bool ground_truth = false;  // quality.preset ground_truth (already applied to foliage and lod)
 
     struct Bark {              // empty / 0: each species' own exemplar, the default tiles

@@ -22,9 +22,10 @@ struct Representation {
 // media types (scene::kOutputFormats) and application/json (q-values, wildcards; PNG first
 // when the client is indifferent).
 // nullopt: nothing the client accepts can be produced (406). An animation can only be a GIF,
-// JSON (with the GIF inside) or the tar bundle.
-std::optional<Representation> negotiate(scene::OutputFormat explicit_format, std::string_view accept, bool animated = false);
+// JSON (with the GIF inside) or the tar bundle; a LiDAR scan (`scan`) LAS, PLY or its tar.
+std::optional<Representation> negotiate(scene::OutputFormat explicit_format, std::string_view accept, bool animated = false,
+                                        bool scan = false);
 // The media types negotiate() chooses among, for a 406's message.
-std::string acceptable_types(bool animated);
+std::string acceptable_types(bool animated, bool scan = false);
 
 }  // namespace sylva::api
