@@ -24,8 +24,26 @@ for entry in "${wanted[@]}"; do
   for p in "${alternatives[@]}"; do installed "$p" && { ok=1; break; }; done
   [ $ok -eq 1 ] || missing+=("${alternatives[0]}")
 done
+# node and npm that came with the machine (not Debian's) serve as well.
+if command -v node >/dev/null && command -v npm >/dev/null; then
+  kept=()
+  for p in ${missing[@]+"${missing[@]}"}; do case "$p" in nodejs|npm) ;; *) kept+=("$p") ;; esac; done
+  missing=(${kept[@]+"${kept[@]}"})
+fi
+# The npm packages of the tests (build + test set-up only), when their lock file is newer
+# than what is installed.
+npm_install() {
+  [ -n "${1:-}" ] && return 0
+  local dir="$here/../tests/lidar/reader"
+  [ -f "$dir/package-lock.json" ] || return 0  # a container's build stage has no tests/
+  if [ ! -f "$dir/node_modules/.package-lock.json" ] || [ "$dir/package-lock.json" -nt "$dir/node_modules/.package-lock.json" ]; then
+    echo "setup: npm ci in tests/lidar/reader"
+    (cd "$dir" && npm ci --no-audit --no-fund --loglevel=error)
+  fi
+}
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all ${#wanted[@]} packages are installed"
+  npm_install "${1:-}"
   exit 0
 fi
 
@@ -37,3 +55,4 @@ fi
 echo "setup: installing ${missing[*]}"
 $SUDO env DEBIAN_FRONTEND=noninteractive apt-get update -qq
 $SUDO env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
+npm_install "${1:-}"

@@ -46,3 +46,10 @@ set_tests_properties(bundle_decodes_with_independent_readers PROPERTIES LABELS r
 add_test(NAME batch_shards_resume_and_parts
   COMMAND ${SYLVA_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_batch.py $<TARGET_FILE:sylva> ${CMAKE_CURRENT_BINARY_DIR}/batch)
 set_tests_properties(batch_shards_resume_and_parts PROPERTIES LABELS render TIMEOUT 600)
+
+# A LiDAR scan's LAS and PLY files decoded by readers we did not write: copc.js and three.js's
+# PLYLoader from npm (tests/lidar/reader, installed by deploy/setup.sh), compared point by point.
+find_program(SYLVA_NODE node REQUIRED)
+add_test(NAME lidar_files_open_in_independent_readers
+  COMMAND ${SYLVA_DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tests/lidar/check_scan_files.py $<TARGET_FILE:sylva> ${CMAKE_CURRENT_BINARY_DIR}/lidar)
+set_tests_properties(lidar_files_open_in_independent_readers PROPERTIES LABELS render TIMEOUT 300)

@@ -14,6 +14,7 @@ add_executable(sylva_unit_tests
   test_scene.cpp
   test_daylight.cpp
   test_terrain.cpp
+  test_lidar.cpp
   test_undergrowth.cpp
   test_camera.cpp
   test_output.cpp

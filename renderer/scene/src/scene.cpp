@@ -456,9 +456,6 @@ SceneSpec parse_scene_json(const json& input) {
                               (many ? std::to_string(views) + " × " : std::string()) + std::to_string(s.frames) + " × " +
                               std::to_string(s.image.width) + " × " + std::to_string(s.image.height)});
     }
-    // An explicit format's limits (a still format's animation may still be a CLI sequence).
-    if (s.format != OutputFormat::Unset)
-        for (auto& i : delivery_issues(s, s.format, true)) issues.push_back(std::move(i));
 
     s.batching = value_of<Batching>(j["quality"]["batching"].get<std::string>()).value_or(Batching::Instanced);
     const auto& q = j["quality"];
@@ -532,6 +529,9 @@ SceneSpec parse_scene_json(const json& input) {
     }
 
     if (j.contains("lidar")) read_lidar(j["lidar"], s, issues);
+    // An explicit format's limits (a still format's animation may still be a CLI sequence).
+    if (s.format != OutputFormat::Unset)
+        for (auto& i : delivery_issues(s, s.format, true)) issues.push_back(std::move(i));
 
     const auto& bk = j["bark"];
     if (bk.contains("exemplar")) s.bark.exemplar = bk["exemplar"].get<std::string>();
