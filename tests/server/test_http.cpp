@@ -1,5 +1,6 @@
 // The service end to end: renders, representations, ETags, metrics, probes.
 #include <algorithm>
+#include <cstring>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -462,6 +463,45 @@ TEST(Http, TarBundleByFormatOrByAcceptAndBadFieldsNamed) {
         EXPECT_EQ(r->status, 422) << body << ": " << r->body;
         EXPECT_EQ(nlohmann::json::parse(r->body)["error"]["field"], field) << body;
     }
+}
+
+// A scene with lidar answers its scan: LAS by default, PLY or the tar by Accept or format;
+// refused as a picture; its rays in the estimate.
+TEST(Http, LidarAnswersAScan) {
+    auto c = test::shared_server().client();
+    const std::string scene = R"({"forest": {"trees": 6, "density": 300}, "wind": {"strength": 0},
+        "lidar": {"scanner": "drone", "altitude_m": 40, "speed_mps": 8, "pulse_rate_hz": 10000}})";
+    auto las = test::post_scene(c, scene);
+    ASSERT_TRUE(las);
+    ASSERT_EQ(las->status, 200) << las->body;
+    EXPECT_EQ(las->get_header_value("Content-Type"), "application/vnd.las");
+    ASSERT_GT(las->body.size(), 375u);
+    EXPECT_EQ(las->body.substr(0, 4), "LASF");
+    EXPECT_EQ(las->body[24], 1);
+    EXPECT_EQ(las->body[25], 4);
+    const auto points = std::stoull(las->get_header_value("X-Sylva-Points"));
+    EXPECT_GT(points, 1000u);
+    std::uint64_t in_header = 0;
+    std::memcpy(&in_header, las->body.data() + 247, 8);
+    EXPECT_EQ(in_header, points);
+    EXPECT_NE(las->get_header_value("Server-Timing").find("scan;dur="), std::string::npos);
+    auto ply = test::post_scene(c, scene, {{"Accept", "application/x-ply"}});
+    ASSERT_EQ(ply->status, 200) << ply->body;
+    EXPECT_EQ(ply->body.substr(0, 4), "ply\n");
+    auto tar = test::post_scene(c, scene, {{"Accept", "application/x-tar"}});
+    ASSERT_EQ(tar->status, 200) << tar->body;
+    for (const char* name : {"000000.las", "000000.json", "000000.chm.tif", "000000.dsm.tif", "000000.dtm.tif"})
+        EXPECT_NE(tar->body.find(name), std::string::npos) << name;
+    auto picture = test::post_scene(c, scene, {{"Accept", "image/png"}});
+    EXPECT_EQ(picture->status, 406) << picture->body;
+    auto png = test::post_scene(c, R"({"forest": {"trees": 6}, "lidar": {}, "output": {"format": "png"}})");
+    EXPECT_EQ(png->status, 422);
+    EXPECT_EQ(nlohmann::json::parse(png->body)["error"]["field"], "/output/format");
+    auto est = c.Post("/v1/estimate", scene, "application/json");
+    ASSERT_EQ(est->status, 200) << est->body;
+    const auto e = nlohmann::json::parse(est->body);
+    EXPECT_EQ(e["rays"].get<std::uint64_t>(), std::stoull(las->get_header_value("X-Sylva-Rays")));
+    EXPECT_GT(e["wood_triangles"].get<std::uint64_t>(), 0u);
 }
 
 namespace {
