@@ -1,9 +1,9 @@
 // The service end to end: renders, representations, ETags, metrics, probes.
 #include <algorithm>
-#include <cstring>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <regex>
 #include <set>

@@ -33,14 +33,16 @@ def cloud_view(v, width, height):
     colour = np.stack([v["red"], v["green"], v["blue"]], axis=1).astype(np.float64)
     light = np.array([-0.4, -0.5, 0.77])
     shade = 0.45 + 0.55 * np.clip(n @ (light / np.linalg.norm(light)), 0, 1)
-    a, t = np.radians(35.0), np.radians(58.0)  # turn about z, then tilt the view down
+    a, e = np.radians(35.0), np.radians(38.0)  # turn about z, then look down at e from the south
     rz = np.array([[np.cos(a), -np.sin(a), 0], [np.sin(a), np.cos(a), 0], [0, 0, 1]])
-    rx = np.array([[1, 0, 0], [0, np.cos(t), -np.sin(t)], [0, np.sin(t), np.cos(t)]])
-    q = (p - p.mean(axis=0)) @ rz.T @ rx.T
-    s = 0.92 * min(width / np.ptp(q[:, 0]), height / np.ptp(q[:, 1]))
-    x = (width / 2 + s * q[:, 0]).astype(int)
-    y = (height / 2 - s * q[:, 1]).astype(int)
-    order = np.argsort(q[:, 2])  # far first (z toward the viewer after the tilt)
+    r = (p - p.mean(axis=0)) @ rz.T
+    right = r[:, 0]
+    up = r[:, 1] * np.sin(e) + r[:, 2] * np.cos(e)
+    toward = -r[:, 1] * np.cos(e) + r[:, 2] * np.sin(e)
+    s = 0.92 * min(width / np.ptp(right), height / np.ptp(up))
+    x = (width / 2 + s * right).astype(int)
+    y = (height / 2 - s * up).astype(int)
+    order = np.argsort(toward)  # far first, the nearest drawn last
     img = np.full((height, width, 3), 250.0)
     for dx in (0, 1):
         for dy in (0, 1):
