@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""A LiDAR scan written by the CLI as LAS and as PLY, decoded by readers we did not write.
+"""A LiDAR scan written by the CLI as LAS and as PLY, decoded by readers we did not write;
+its tar's GeoTIFF rasters read by Pillow; a batch job sweeping the flight's heading.
 
 LAS 1.4 by copc.js (npm `copc`), PLY by three.js's PLYLoader (tests/lidar/reader/read_scan.mjs).
 The two files come from one scan, so the two readers must find the same points: the same
@@ -87,6 +88,21 @@ def main():
     tallest = max(t["height_m"] for t in truth["trees"])
     check(abs(float(chm.max()) - tallest) < 1.0, "the CHM's top %.2f m against the tallest tree's %.2f m" % (chm.max(), tallest))
     print("tar: %s; CHM %dx%d up to %.2f m (tallest tree %.2f m)" % (names, chm.shape[1], chm.shape[0], chm.max(), tallest))
+
+    # A batch job sweeping the flight's heading: each frame's sample is its scan's members.
+    job = {"scene": SCENE, "sweeps": [{"field": "/lidar/heading_deg", "values": [0, 90]}], "shard_size": 10}
+    job_file, job_dir = os.path.join(out, "job.json"), os.path.join(out, "job")
+    with open(job_file, "w") as f:
+        json.dump(job, f)
+    subprocess.run(["rm", "-rf", job_dir], check=True)
+    subprocess.run([sylva, "batch", job_file, "-o", job_dir], check=True, stdout=subprocess.DEVNULL)
+    with tarfile.open(os.path.join(job_dir, "shard-000000.tar")) as t:
+        members = t.getnames()
+        las0, las1 = t.extractfile("00000000_000000.las").read(), t.extractfile("00000001_000000.las").read()
+    want = ["%08d_000000.%s" % (k, m) for k in (0, 1) for m in ("las", "json", "chm.tif", "dsm.tif", "dtm.tif")]
+    check(members == want, "the job's shard members: %s" % members)
+    check(las0[:4] == b"LASF" and las1[:4] == b"LASF" and las0 != las1, "two flights, two scans")
+    print("batch: %d members in the shard, headings 0 and 90 give %d and %d bytes of LAS" % (len(members), len(las0), len(las1)))
     print("LAS (%s): %d points, classes %s, returns %s; PLY (%s): %d points; %d points compared field by field" %
           (las["reader"], las["count"], las["classification_counts"], las["return_counts"], ply["reader"], ply["count"], n))
     for f in fails:
