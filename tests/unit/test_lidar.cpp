@@ -1,8 +1,6 @@
 // The lidar block's defaults and refusals, the scanners' pulse patterns, the LAS 1.4 bytes and
-// the GeoTIFF rasters' pixels read back by OpenImageIO.
+// the GeoTIFF's header.
 #include <gtest/gtest.h>
-
-#include <OpenImageIO/imageio.h>
 
 #include <cmath>
 #include <cstring>
@@ -166,7 +164,7 @@ TEST(LidarFiles, LasHeaderAndRecordsFollowTheSpecification) {
     EXPECT_EQ(std::string(reinterpret_cast<const char*>(b.data()) + 375 + 54 + 4), "tree_id");
 }
 
-TEST(LidarFiles, GeoTiffHoldsItsRaster) {
+TEST(LidarFiles, GeoTiffIsALittleEndianTiff) {
     lidar::Raster r;
     r.width = 5;
     r.height = 3;
@@ -174,20 +172,11 @@ TEST(LidarFiles, GeoTiffHoldsItsRaster) {
     r.origin = {-10.0f, -20.0f};
     for (int i = 0; i < 15; ++i) r.values.push_back(float(i) * 0.25f);
     const auto bytes = lidar::write_geotiff(r, "test");
-    const auto file = std::filesystem::temp_directory_path() / "sylva-test-raster.tif";
-    std::ofstream(file, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
-    auto in = OIIO::ImageInput::open(file.string());
-    ASSERT_TRUE(in);
-    const OIIO::ImageSpec& spec = in->spec();
-    EXPECT_EQ(spec.width, 5);
-    EXPECT_EQ(spec.height, 3);
-    EXPECT_EQ(spec.format, OIIO::TypeDesc::FLOAT);
-    std::vector<float> px(15);
-    ASSERT_TRUE(in->read_image(0, 0, 0, 1, OIIO::TypeDesc::FLOAT, px.data()));
-    EXPECT_EQ(px, r.values);
-    // Its GeoTIFF tags are read by Pillow in tests/lidar/check_scan_files.py.
-    in->close();
-    std::filesystem::remove(file);
+    ASSERT_GT(bytes.size(), 8u);
+    EXPECT_EQ(std::string(bytes.begin(), bytes.begin() + 4), std::string("II*\0", 4));
+    // Its pixels and GeoTIFF tags are read by Pillow in tests/lidar/check_scan_files.py (CHM = DSM − DTM, the
+    // cell size, the tie point, the GeoKeys): an independent reader, and no OpenImageIO here, whose
+    // process-wide tables ThreadSanitizer cannot see synchronised.
 }
 
 }  // namespace
