@@ -34,12 +34,15 @@ fi
 # than what is installed.
 npm_install() {
   [ -n "${1:-}" ] && return 0
-  local dir="$here/../tests/lidar/reader"
-  [ -f "$dir/package-lock.json" ] || return 0  # a container's build stage has no tests/
-  if [ ! -f "$dir/node_modules/.package-lock.json" ] || [ "$dir/package-lock.json" -nt "$dir/node_modules/.package-lock.json" ]; then
-    echo "setup: npm ci in tests/lidar/reader"
-    (cd "$dir" && npm ci --no-audit --no-fund --loglevel=error)
-  fi
+  local sub dir
+  for sub in tests/lidar/reader tests/gltf/reader; do
+    dir="$here/../$sub"
+    [ -f "$dir/package-lock.json" ] || continue  # a container's build stage has no tests/
+    if [ ! -f "$dir/node_modules/.package-lock.json" ] || [ "$dir/package-lock.json" -nt "$dir/node_modules/.package-lock.json" ]; then
+      echo "setup: npm ci in $sub"
+      (cd "$dir" && npm ci --no-audit --no-fund --loglevel=error)
+    fi
+  done
 }
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all ${#wanted[@]} packages are installed"

@@ -7,5 +7,5 @@ add_library(sylva_frame STATIC src/device_policy.cpp src/frame_params.cpp src/fr
   src/renderer.cpp src/scene_plan.cpp src/shadow.cpp src/ground_truth.cpp src/crown_silhouette.cpp src/cloud_order.cpp)
 add_library(sylva::frame ALIAS sylva_frame)
 target_include_directories(sylva_frame PUBLIC include)
-target_link_libraries(sylva_frame PUBLIC sylva::model sylva::scene sylva::texture sylva::lidar glm::glm PRIVATE OpenMP::OpenMP_CXX)
+target_link_libraries(sylva_frame PUBLIC sylva::model sylva::scene sylva::texture sylva::lidar sylva::gltf glm::glm PRIVATE OpenMP::OpenMP_CXX)
 sylva_target_defaults(sylva_frame)

@@ -36,9 +36,15 @@ int main(int argc, char** argv) {
     CLI::App* grow_cmd = app.add_subcommand("grow", "grow one tree and print its statistics");
     add_tree_options(grow_cmd);
     grow_cmd->add_flag("--json", grow.json, "print the statistics as JSON");
-    CLI::App* export_cmd = app.add_subcommand("export", "grow one tree and write it as glTF binary (.glb)");
+    CLI::App* export_cmd =
+        app.add_subcommand("export", "write a scene's forest as glTF binary (.glb; without a scene: grow one tree and write it)");
+    sylva::app::RenderOptions export_opt;
+    export_opt.output = "";
     add_tree_options(export_cmd);
-    export_cmd->add_option("-o,--output", out_file, "output file")->capture_default_str();
+    export_cmd->add_option("scene", export_opt.scene, "scene file (JSON, schema/scene.schema.json), or - for standard input");
+    export_cmd->add_option("-o,--output", out_file, "output file (default forest.glb with a scene, else tree.glb)");
+    export_cmd->add_flag("--flat", export_opt.flat, "every tree its own node, no EXT_mesh_gpu_instancing (output.gltf.flat)");
+    export_cmd->add_option("--device", export_opt.device, "Vulkan device (its leaf and bark assets; nothing is drawn)");
     CLI::App* species_cmd = app.add_subcommand("species", "list the species with their reference sizes");
     sylva::app::SpeciesOptions species_opt;
     species_cmd->add_option("--measure", species_opt.measure, "grow this many seeds of each species and measure them")
@@ -202,6 +208,12 @@ int main(int argc, char** argv) {
     try {
         const auto assets = sylva::app::load_assets(sylva::app::resolve_assets_dir(assets_flag));
         if (grow_cmd->parsed()) return sylva::app::cmd_grow(assets, grow, std::cout);
+        if (export_cmd->parsed() && !export_opt.scene.empty()) {
+            export_opt.output = export_cmd->count("--output") ? out_file : "forest.glb";
+            if (export_opt.output.extension() != ".glb")
+                throw std::invalid_argument("sylva export writes .glb, got '" + export_opt.output.string() + "'");
+            return sylva::app::cmd_render(assets, export_opt, std::cout);
+        }
         if (export_cmd->parsed()) return sylva::app::cmd_export(assets, grow, out_file, std::cout);
         if (species_cmd->parsed()) return sylva::app::cmd_species(assets, species_opt, std::cout);
         if (render_cmd->parsed()) return sylva::app::cmd_render(assets, render, std::cout);

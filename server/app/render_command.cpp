@@ -61,7 +61,8 @@ void write_file(const std::filesystem::path& p, const std::vector<unsigned char>
 }  // namespace
 
 int cmd_render(const Assets& assets, const RenderOptions& opt, std::ostream& out) {
-    const scene::SceneSpec spec = scene::parse_scene(read_input(opt.scene));
+    scene::SceneSpec spec = scene::parse_scene(read_input(opt.scene));
+    if (opt.flat) spec.gltf.flat = true;
     const std::string name = opt.output.string();
     const std::string ext = opt.output.extension().string();
     const scene::OutputFormatInfo* by_name = scene::output_format_by_extension(ext);
@@ -76,6 +77,21 @@ int cmd_render(const Assets& assets, const RenderOptions& opt, std::ostream& out
     const frame::SceneResult r = frame::render_plan(
         renderer, assets.elements, frame::plan_scene(frame::profile_of(renderer), assets.elements, assets.species, spec, po));
     std::size_t total = 0;
+    if (r.model) {
+        // The forest itself as glTF binary.
+        const auto bytes = image::encode(delivery, r, spec, assets.elements, assets.species);
+        write_file(opt.output, bytes);
+        const auto& st = r.model->stats;
+        out << std::fixed << std::setprecision(1) << "wrote " << name << " (" << st.trees << " trees, " << bytes.size() << " bytes, "
+            << (st.instanced ? "instanced" : "flat") << ")\n"
+            << "meshes      " << st.tree_meshes << " tree meshes, " << st.tree_instances << " tree instances, " << st.cloud_instances
+            << " leaf-cloud instances, " << st.cloud_nodes << " leaf-cloud nodes, " << st.triangles << " triangles stored, " << st.nodes
+            << " nodes\n"
+            << "animation   " << st.animated_trees << " trees skinned, " << st.joints << " joints, " << st.frames << " frames\n"
+            << "time        grow " << r.timings.grow_ms << " ms, pose " << st.pose_ms << " ms, build " << st.build_ms << " ms, write "
+            << st.write_ms << " ms\n";
+        return 0;
+    }
     if (r.scan) {
         // A LiDAR scan: LAS, PLY, or the tar of the scan, its truth and rasters.
         const auto t0 = std::chrono::steady_clock::now();

@@ -14,6 +14,7 @@ struct RenderOptions {
     std::filesystem::path output = "frame.png";
     std::string device;       // name substring or index; empty: $SYLVA_DEVICE or auto
     bool validation = false;  // Vulkan validation layers; any warning fails the run
+    bool flat = false;        // glb: output.gltf.flat (`sylva export --flat`)
 };
 
 // The validation layers' problems of a run, one line each: 3 when there were any, else 0.

@@ -27,12 +27,18 @@ std::string grow_desc(scene::CacheOutcome o) {
 
 }  // namespace
 
-void render_scene(const RouteContext& ctx, const Request& req, Response& res) {
+namespace {
+
+// POST /v1/render and /v1/export: the scene answered in the negotiated format (export: glb).
+void answer_scene(const RouteContext& ctx, const Request& req, Response& res, bool export_route) {
     const auto t0 = Clock::now();
     const auto deadline = request_start() + std::chrono::seconds(ctx.config.request_timeout_s);
     scene::SceneSpec spec;
     try {
         spec = scene::parse_scene(req.body);
+        if (export_route && spec.format == scene::OutputFormat::Unset) spec.format = scene::OutputFormat::Glb;
+        if (export_route && spec.format != scene::OutputFormat::Glb)
+            throw scene::SceneError("/output/format", "POST /v1/export answers glb; leave output.format out or set it to glb");
     } catch (const scene::SceneError& e) {
         send_error(res, api::request_error(e));
         return;
@@ -95,6 +101,18 @@ void render_scene(const RouteContext& ctx, const Request& req, Response& res) {
         return;
     }
     const double encode_ms = ms(t_enc, Clock::now());
+    if (r.model) {
+        // The forest as glTF: its phases (the export's posing and building, the container).
+        const auto& st = r.model->stats;
+        res.set_header("Server-Timing", "parse;dur=" + fmt_ms(ms(t0, t_parsed)) + ", queue;dur=" + fmt_ms(out.queue_ms) + ", grow;dur=" +
+                                            fmt_ms(r.timings.grow_ms) + grow_desc(r.tree_cache) + ", pose;dur=" + fmt_ms(st.pose_ms) +
+                                            ", build;dur=" + fmt_ms(st.build_ms) + ", encode;dur=" + fmt_ms(st.write_ms + encode_ms));
+        res.set_header("X-Sylva-Trees", std::to_string(st.trees));
+        res.set_header("X-Sylva-Nodes", std::to_string(st.nodes));
+        res.set_header("X-Sylva-Animated-Trees", std::to_string(st.animated_trees));
+        res.set_content(std::string(reinterpret_cast<const char*>(bytes.data()), bytes.size()), std::string(delivery.media_type()));
+        return;
+    }
     if (r.scan) {
         // A LiDAR scan: its phases (the scan: skinning, Embree's build, casting, rasters).
         const auto& st = r.scan->stats;
@@ -177,5 +195,10 @@ void render_scene(const RouteContext& ctx, const Request& req, Response& res) {
         res.set_content(std::string(reinterpret_cast<const char*>(bytes.data()), bytes.size()), std::string(delivery.media_type()));
     }
 }
+
+}  // namespace
+
+void render_scene(const RouteContext& ctx, const Request& req, Response& res) { answer_scene(ctx, req, res, false); }
+void export_forest(const RouteContext& ctx, const Request& req, Response& res) { answer_scene(ctx, req, res, true); }
 
 }  // namespace sylva::http

@@ -56,6 +56,7 @@ bool refuse_post(const RouteContext& ctx, const httplib::Request& req, httplib::
 using Request = httplib::Request;
 using Response = httplib::Response;
 void render_scene(const RouteContext&, const Request&, Response&);   // render_routes.cpp
+void export_forest(const RouteContext&, const Request&, Response&);  // render_routes.cpp
 void run_benchmark(const RouteContext&, const Request&, Response&);  // bench_routes.cpp
 void submit_job(const RouteContext&, const Request&, Response&);     // job_routes.cpp
 void get_job(const RouteContext&, const Request&, Response&);

@@ -27,6 +27,7 @@ constexpr bool kBody = true, kQueued = true, kMetricsPort = true, no = false;
 constexpr Route kRoutes[] = {
     // method, pattern, OpenAPI path, metric label, JSON body, queued, metrics port, handler
     {"POST", "/v1/render", "/v1/render", "/v1/render", kBody, kQueued, no, render_scene},
+    {"POST", "/v1/export", "/v1/export", "/v1/export", kBody, kQueued, no, export_forest},
     {"POST", "/v1/benchmark", "/v1/benchmark", "/v1/benchmark", kBody, kQueued, no, run_benchmark},
     {"POST", "/v1/jobs", "/v1/jobs", "/v1/jobs", kBody, no, no, submit_job},
     {"GET", R"(/v1/jobs/([a-z0-9]+))", "/v1/jobs/{id}", "/v1/jobs/{id}", no, no, no, get_job},

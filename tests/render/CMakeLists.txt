@@ -53,3 +53,14 @@ find_program(SYLVA_NODE node REQUIRED)
 add_test(NAME lidar_files_open_in_independent_readers
   COMMAND ${SYLVA_DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tests/lidar/check_scan_files.py $<TARGET_FILE:sylva> ${CMAKE_CURRENT_BINARY_DIR}/lidar)
 set_tests_properties(lidar_files_open_in_independent_readers PROPERTIES LABELS render TIMEOUT 300)
+
+# The whole-forest glTF export (1, 100 and 10 000 trees; instanced and flat, still and
+# animated) opened by tools we did not write: the Khronos glTF validator and three.js's
+# GLTFLoader in headless Chromium (npm, tests/gltf/reader, installed by deploy/setup.sh), its
+# tree silhouette against Sylva's own frame (IoU), and Blender's glTF importer in batch mode
+# (tests/gltf/check_export.py). Skipped (77) when Chromium, chromedriver, Selenium, Blender or
+# the npm packages are missing, except with SYLVA_REQUIRE_TOOLS.
+add_test(NAME gltf_export_opens_in_independent_tools
+  COMMAND ${SYLVA_DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tests/gltf/check_export.py $<TARGET_FILE:sylva> ${CMAKE_CURRENT_BINARY_DIR}/gltf)
+set_tests_properties(gltf_export_opens_in_independent_tools PROPERTIES LABELS render TIMEOUT 600)
+sylva_tool_test(gltf_export_opens_in_independent_tools)

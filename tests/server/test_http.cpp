@@ -504,6 +504,44 @@ TEST(Http, LidarAnswersAScan) {
     EXPECT_GT(e["wood_triangles"].get<std::uint64_t>(), 0u);
 }
 
+TEST(Http, ExportAnswersTheForestAsGlb) {
+    auto c = test::shared_server().client();
+    const std::string scene = R"({"forest": {"trees": 3, "species": [{"name": "birch"}]}, "image": {"width": 320, "height": 180}})";
+    auto glb = c.Post("/v1/export", scene, "application/json");
+    ASSERT_TRUE(glb);
+    ASSERT_EQ(glb->status, 200) << glb->body;
+    EXPECT_EQ(glb->get_header_value("Content-Type"), "model/gltf-binary");
+    ASSERT_GT(glb->body.size(), 20u);
+    EXPECT_EQ(glb->body.substr(0, 4), "glTF");
+    std::uint32_t version = 0, length = 0;
+    std::memcpy(&version, glb->body.data() + 4, 4);
+    std::memcpy(&length, glb->body.data() + 8, 4);
+    EXPECT_EQ(version, 2u);
+    EXPECT_EQ(length, glb->body.size());
+    EXPECT_EQ(glb->get_header_value("X-Sylva-Trees"), "3");
+    EXPECT_NE(glb->get_header_value("Server-Timing").find("build;dur="), std::string::npos);
+    // The render route answers the same file when asked for it, and the ETag names it.
+    auto asked = test::post_scene(c, scene, {{"Accept", "model/gltf-binary"}});
+    ASSERT_EQ(asked->status, 200) << asked->body;
+    EXPECT_EQ(asked->body, glb->body);
+    EXPECT_EQ(asked->get_header_value("ETag"), glb->get_header_value("ETag"));
+    // Refusals name their field.
+    auto png = c.Post("/v1/export", R"({"forest": {"trees": 3}, "output": {"format": "png"}})", "application/json");
+    EXPECT_EQ(png->status, 422);
+    EXPECT_EQ(nlohmann::json::parse(png->body)["error"]["field"], "/output/format");
+    auto big = c.Post("/v1/export", R"({"forest": {"trees": 40}, "output": {"gltf": {"max_mb": 1}}})", "application/json");
+    EXPECT_EQ(big->status, 422);
+    EXPECT_EQ(nlohmann::json::parse(big->body)["error"]["field"], "/output/gltf/max_mb");
+    auto bad = c.Post("/v1/export", R"({"output": {"gltf": {"flat": 3}}})", "application/json");
+    EXPECT_EQ(bad->status, 422);
+    EXPECT_EQ(nlohmann::json::parse(bad->body)["error"]["field"], "/output/gltf/flat");
+    auto est = c.Post("/v1/estimate", R"({"forest": {"trees": 3, "species": [{"name": "birch"}]}, "output": {"format": "glb"}})",
+                      "application/json");
+    ASSERT_EQ(est->status, 200) << est->body;
+    const double estimated = nlohmann::json::parse(est->body)["gltf_bytes"].get<double>();
+    EXPECT_NEAR(estimated / double(glb->body.size()), 1.0, 0.25);
+}
+
 namespace {
 
 // This process's resident memory (the test server runs in it), MiB.

@@ -15,6 +15,7 @@ add_executable(sylva_unit_tests
   test_daylight.cpp
   test_terrain.cpp
   test_lidar.cpp
+  test_gltf_export.cpp
   test_undergrowth.cpp
   test_camera.cpp
   test_output.cpp
@@ -37,6 +38,10 @@ target_link_libraries(sylva_unit_tests PRIVATE sylva::model sylva::scene sylva::
 pkg_check_modules(OIIO_UNIT_TEST REQUIRED IMPORTED_TARGET OpenImageIO)
 target_link_libraries(sylva_unit_tests PRIVATE PkgConfig::OIIO_UNIT_TEST)  # test_terrain.cpp writes height maps
 target_compile_definitions(sylva_unit_tests PRIVATE SYLVA_TEST_ASSETS="${SYLVA_ASSETS_DIR}")
+# test_gltf_export.cpp reads the files back with TinyGLTF's loader (its images through stb).
+find_package(TinyGLTF REQUIRED)
+target_link_libraries(sylva_unit_tests PRIVATE sylva::gltf TinyGLTF::TinyGLTF)
+target_include_directories(sylva_unit_tests PRIVATE ${STB_IMAGE_WRITE_DIR})
 sylva_target_defaults(sylva_unit_tests)
 sylva_gtest(sylva_unit_tests fast)
 

@@ -55,8 +55,8 @@ TEST(Negotiate, NothingAcceptable) {
     EXPECT_EQ(api::negotiate(OutputFormat::Unset, "application/x-tar", true), Representation::Tar);
     EXPECT_EQ(api::negotiate(OutputFormat::Unset, "application/x-tar"), Representation::Tar);
     EXPECT_EQ(api::acceptable_types(false),
-              "image/png, image/jpeg, image/webp, image/x-exr, application/json, image/gif, application/x-tar");
-    EXPECT_EQ(api::acceptable_types(true), "image/gif, application/json, application/x-tar");
+              "image/png, image/jpeg, image/webp, image/x-exr, application/json, image/gif, application/x-tar, model/gltf-binary");
+    EXPECT_EQ(api::acceptable_types(true), "image/gif, application/json, application/x-tar, model/gltf-binary");
     EXPECT_FALSE(api::negotiate(OutputFormat::Unset, "image/png;q=0"));
     EXPECT_FALSE(api::negotiate(OutputFormat::Unset, "text/html, image/*;q=0"));
 }

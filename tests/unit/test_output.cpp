@@ -55,7 +55,7 @@ TEST(OutputTable, ExtensionsNameTheirFormat) {
     EXPECT_EQ(scene::output_format_by_extension(".jp"), nullptr);
     EXPECT_EQ(scene::output_format_by_extension(".PNG"), nullptr);
     EXPECT_EQ(scene::output_format_by_extension(""), nullptr);
-    EXPECT_EQ(scene::output_extensions_list(), ".png, .jpg, .jpeg, .webp, .exr, .gif, .tar, .las or .ply");
+    EXPECT_EQ(scene::output_extensions_list(), ".png, .jpg, .jpeg, .webp, .exr, .gif, .tar, .las, .ply or .glb");
 }
 
 TEST(OutputTable, LimitsNameTheirField) {

@@ -40,6 +40,7 @@ TARGET_FOLDERS = {
     "texture": "renderer/texture",
     "scene": "renderer/scene",
     "lidar": "renderer/lidar",
+    "gltf": "renderer/gltf",
     "frame": "renderer/frame",
     "image": "renderer/image",
     "vk": "renderer/vk",

@@ -86,6 +86,7 @@ Readback read_everything(const scene::SceneSpec& spec) {
     r.ground_truth = spec.format == scene::OutputFormat::Tar || (spec.channels & (scene::kNormal | scene::kMotion));
     r.tree_boxes = spec.format == scene::OutputFormat::Tar;
     r.rasters = spec.lidar && spec.format == scene::OutputFormat::Tar;
+    r.model = spec.format == scene::OutputFormat::Glb;
     return r;
 }
 

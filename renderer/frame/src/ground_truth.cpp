@@ -208,6 +208,24 @@ std::vector<Box3> tree_boxes(const model::FrameInstances& frame, const model::El
     return out;
 }
 
+nlohmann::json tree_truth(const scene::Forest& forest, std::size_t t, const model::SpeciesLibrary& species, const model::TreeDimensions* d,
+                          const glm::vec3& position) {
+    const auto& p = forest.placements[t];
+    nlohmann::json tree{{"id", t + 1},
+                        {"species", species.species()[std::size_t(p.species)].name},
+                        {"species_index", p.species + 1},
+                        {"position", {position.x, position.y, position.z}},
+                        {"suppressed", p.suppressed}};
+    if (d) {
+        tree["height_m"] = d->height_m;
+        tree["crown_base_m"] = d->crown_base_m;
+        tree["crown_width_m"] = d->crown_width_m;
+        tree["dbh_m"] = d->dbh_m;
+        tree["leaf_area_m2"] = d->leaf_area_m2;
+    }
+    return tree;
+}
+
 json view_metadata(const ViewContext& v, const std::vector<TreeInView>& in_view) {
     const scene::SceneSpec& spec = *v.spec;
     const scene::SceneSpec::Camera& cam = spec.cameras[v.view];
@@ -278,21 +296,8 @@ json view_metadata(const ViewContext& v, const std::vector<TreeInView>& in_view)
     json trees = json::array();
     const scene::Forest& f = *v.forest;
     for (std::size_t t = 0; t < f.placements.size(); ++t) {
-        const auto& p = f.placements[t];
-        json tree;
-        tree["id"] = t + 1;
-        tree["species"] = v.species->species()[std::size_t(p.species)].name;
-        tree["species_index"] = p.species + 1;
-        tree["position"] = vec(p.position);
-        tree["suppressed"] = p.suppressed;
-        if (v.dimensions && t < v.dimensions->size()) {
-            const auto& d = (*v.dimensions)[t];
-            tree["height_m"] = d.height_m;
-            tree["crown_base_m"] = d.crown_base_m;
-            tree["crown_width_m"] = d.crown_width_m;
-            tree["dbh_m"] = d.dbh_m;
-            tree["leaf_area_m2"] = d.leaf_area_m2;
-        }
+        json tree = tree_truth(f, t, *v.species, v.dimensions && t < v.dimensions->size() ? &(*v.dimensions)[t] : nullptr,
+                               f.placements[t].position);
         if (v.boxes && t < v.boxes->size()) tree["box3d"] = {{"min", vec((*v.boxes)[t].min)}, {"max", vec((*v.boxes)[t].max)}};
         const TreeInView& iv = in_view[t];
         tree["pixels"] = iv.pixels;
@@ -304,7 +309,7 @@ json view_metadata(const ViewContext& v, const std::vector<TreeInView>& in_view)
         }
         tree["box2d"] = iv.pixels ? json{iv.box[0], iv.box[1], iv.box[2], iv.box[3]} : json(nullptr);
         double depth = 0.0;
-        const glm::dvec2 base = v.camera.project(glm::dvec3(p.position), &depth);
+        const glm::dvec2 base = v.camera.project(glm::dvec3(f.placements[t].position), &depth);
         tree["base_pixel"] = depth > 0.0 ? json{base.x, base.y} : json(nullptr);
         trees.push_back(std::move(tree));
     }

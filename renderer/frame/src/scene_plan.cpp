@@ -79,6 +79,7 @@ ScenePlan plan_scene(const DeviceProfile& device, const model::ElementSet& eleme
     plan.params.canopy = forest.canopy;
     plan.tree_boxes = readback.tree_boxes;
     plan.rasters = readback.rasters;
+    plan.model = readback.model && !spec.lidar;
     // The first frame: posed, the camera framing its forest (it stays put for the later
     // frames), culled, and its cost estimated before anything is drawn.
     // A forest of unique trees is framed by the bounds of its elements posed (all of them:
@@ -147,6 +148,17 @@ ScenePlan plan_scene(const DeviceProfile& device, const model::ElementSet& eleme
     plan.species = &species;
     if (scan) {
         plan_scan(plan, elements, rates);
+    } else if (plan.model) {
+        // An export draws nothing; its bound is the file's size.
+        plan.model_bytes = gltf::estimate_bytes(elements, forest, spec, plan.cameras.front(), 2 * device.leaf_triangles,
+                                                device.leaf_triangles);  // (a cloud's cards: about two vertices a triangle)
+        plan.cost.model_bytes = plan.model_bytes;
+        const std::uint64_t bound = std::uint64_t(spec.gltf.max_mb) << 20;
+        if (plan.model_bytes > bound)
+            throw scene::SceneError("/output/gltf/max_mb", "this forest's glTF would be about " + std::to_string(plan.model_bytes >> 20) +
+                                                               " MiB, more than the " + std::to_string(spec.gltf.max_mb) +
+                                                               " MiB bound: raise output.gltf.max_mb (up to 2048), plant fewer "
+                                                               "trees, or plant more than 500 (they then share 8 meshes a species)");
     } else {
         plan.cost = estimate_cost(elements, plan.first_frame, plan.params, spec.frames * views, device.leaf_triangles, rates);
     }
@@ -161,6 +173,28 @@ SceneResult render_plan(Renderer& renderer, const model::ElementSet& elements, S
     out.tree_cache = plan.tree_cache;
     out.cost = plan.cost;
     out.cloud_radius = renderer.cloud_radius();
+    if (plan.model) {
+        // The forest itself instead of frames, on the CPU.
+        if (!plan.species) throw std::invalid_argument("an export plan needs its species library");
+        const auto dims = measure_forest(*plan.forest, elements, *plan.species, out.cloud_radius);
+        std::vector<nlohmann::json> truth;
+        truth.reserve(dims.size());
+        for (std::size_t t = 0; t < dims.size(); ++t)
+            truth.push_back(tree_truth(*plan.forest, t, *plan.species, &dims[t], plan.forest->placements[t].position));
+        gltf::ForestSource source{elements, *plan.species, *plan.forest, spec, plan.cameras.front()};
+        source.foliage = renderer.foliage();
+        source.bark = renderer.bark_library();
+        source.bark_config = plan.params.bark_config;
+        source.bark_exemplar = plan.params.bark_exemplar;
+        source.truth = truth;
+        out.model = std::make_shared<const gltf::ExportedForest>(gltf::export_forest(source));
+        out.timings.pose_ms = plan.first_pose_ms + out.model->stats.pose_ms;
+        out.trees = static_cast<std::uint32_t>(plan.forest->placements.size());
+        out.elements = plan.forest->elements;
+        out.forest = plan.forest;
+        out.cameras = plan.cameras;
+        return out;
+    }
     if (spec.lidar) {
         // The scan instead of frames: on the CPU, through the posed first frame.
         if (!plan.species) throw std::invalid_argument("a LiDAR plan needs its species library");

@@ -17,6 +17,11 @@ scene::OutputFormat default_format(const scene::SceneSpec& spec) {
 frame::Readback readback_of(scene::OutputFormat format, const scene::SceneSpec& spec) {
     frame::Readback r;  // the 8-bit frame tone-mapped on the device alone
     r.linear = r.aux = false;
+    if (format == scene::OutputFormat::Glb) {  // the forest itself: no frame
+        r.colour8 = false;
+        r.model = true;
+        return r;
+    }
     if (spec.lidar) {  // a scan: no frame; its tar has the canopy rasters
         r.colour8 = false;
         r.rasters = format == scene::OutputFormat::Tar;
@@ -48,6 +53,10 @@ Delivery deliver(const scene::SceneSpec& spec, scene::OutputFormat format, bool 
 std::vector<unsigned char> encode(const Delivery& d, const frame::SceneResult& r, const scene::SceneSpec& spec,
                                   const model::ElementSet& elements, const model::SpeciesLibrary& species, std::size_t view) {
     if (r.scan) return encode_scan(d.format, r, spec, elements, species);
+    if (d.format == scene::OutputFormat::Glb) {
+        if (!r.model) throw std::invalid_argument("no forest model to encode (the plan did not export one)");
+        return {r.model->glb.begin(), r.model->glb.end()};
+    }
     if (view >= r.frames.size()) throw std::invalid_argument("no view " + std::to_string(view) + " to encode");
     const frame::RenderedImage& one = r.frames[view];
     switch (d.format) {
@@ -59,6 +68,7 @@ std::vector<unsigned char> encode(const Delivery& d, const frame::SceneResult& r
         case scene::OutputFormat::Tar: return encode_bundle(r, spec, elements, species);
         case scene::OutputFormat::Las:
         case scene::OutputFormat::Ply:
+        case scene::OutputFormat::Glb:
         case scene::OutputFormat::Unset: break;
     }
     throw std::invalid_argument("no output format chosen");

@@ -40,18 +40,8 @@ std::string scan_truth_json(const frame::SceneResult& r, const scene::SceneSpec&
     const auto dims = frame::measure_forest(*r.forest, elements, species, r.cloud_radius);
     json trees = json::array();
     for (std::size_t t = 0; t < r.forest->placements.size(); ++t) {
-        const auto& p = r.forest->placements[t];
-        const auto& d = dims[t];
-        trees.push_back({{"id", t + 1},
-                         {"species", species.species()[std::size_t(p.species)].name},
-                         {"species_index", p.species + 1},
-                         {"position", {p.position.x, -p.position.z, p.position.y}},
-                         {"suppressed", p.suppressed},
-                         {"height_m", d.height_m},
-                         {"dbh_m", d.dbh_m},
-                         {"crown_width_m", d.crown_width_m},
-                         {"crown_base_m", d.crown_base_m},
-                         {"leaf_area_m2", d.leaf_area_m2}});
+        const glm::vec3 p = r.forest->placements[t].position;
+        trees.push_back(frame::tree_truth(*r.forest, t, species, &dims[t], {p.x, -p.z, p.y}));
     }
     j["trees"] = std::move(trees);
     return j.dump(1);

@@ -17,6 +17,7 @@ public:
     std::uint32_t leaf_triangles() const override { return inner_->leaf_triangles(); }
     float cloud_radius() const override { return inner_->cloud_radius(); }
     const model::Foliage* foliage() const override { return inner_->foliage(); }
+    const texture::BarkLibrary* bark_library() const override { return inner_->bark_library(); }
     frame::RenderedImage render(const model::FrameInstances& frame, const frame::FrameParams& params, frame::FrameStats& stats) override {
         return inner_->render(frame, params, stats);
     }

@@ -90,6 +90,7 @@ ForestRenderer::Impl::Impl(vk::Context& c, const model::ElementSet& elements, co
       element_set(elements),
       species_lib(species),
       foliage_assets(f),
+      bark_library(lib),
       caps(device_caps(required_features(c.info()))),
       layouts(c),
       samplers(c),
@@ -257,6 +258,7 @@ const frame::BarkCatalogue& ForestRenderer::bark() const { return impl_->bark.ca
 std::uint32_t ForestRenderer::leaf_triangles() const { return impl_->foliage.index_count / 3; }
 float ForestRenderer::cloud_radius() const { return impl_->foliage.cloud_radius; }
 const model::Foliage* ForestRenderer::foliage() const { return impl_->foliage_assets; }
+const texture::BarkLibrary* ForestRenderer::bark_library() const { return impl_->bark_library; }
 const StartupStats& ForestRenderer::startup() const { return impl_->startup; }
 
 frame::RenderedImage ForestRenderer::render(const model::FrameInstances& frame, const frame::FrameParams& params,

@@ -30,6 +30,7 @@ struct ForestRenderer::Impl {
     const model::ElementSet& element_set;
     const model::SpeciesLibrary& species_lib;
     const model::Foliage* foliage_assets = nullptr;
+    const texture::BarkLibrary* bark_library = nullptr;
     frame::DeviceCaps caps;
     Layouts layouts;
     vk::SamplerCache samplers;

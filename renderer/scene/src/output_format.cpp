@@ -52,6 +52,7 @@ std::vector<SchemaIssue> delivery_issues(const SceneSpec& spec, OutputFormat f, 
         if (!info.scan) issues.push_back({"/output/format", "a scene with lidar answers its scan: las, ply or tar, not " + name});
         return issues;
     }
+    if (info.model) return issues;  // the forest itself: every frame of every view (the first camera's in the file)
     if (!info.picture) issues.push_back({"/lidar", name + " output is a LiDAR scan: give the scene a lidar block"});
     if (info.one_sample && spec.image.msaa != 1)
         issues.push_back({"/image/msaa", "must be 1 for " + name + " output (its depth, id and other channels need one sample per pixel)"});

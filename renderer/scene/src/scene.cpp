@@ -445,6 +445,9 @@ SceneSpec parse_scene_json(const json& input) {
     s.coco = o["coco"].get<bool>();
     s.quality = o["quality"].get<int>();
     s.exr_compression = o["exr_compression"].get<std::string>();
+    s.gltf.flat = o["gltf"]["flat"].get<bool>();
+    s.gltf.animation = o["gltf"]["animation"].get<bool>();
+    s.gltf.max_mb = o["gltf"]["max_mb"].get<std::uint32_t>();
     s.frames = o["frames"].get<std::uint32_t>();
     s.fps = o["fps"].get<float>();
     const std::uint64_t views = s.cameras.size();

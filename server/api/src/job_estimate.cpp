@@ -39,6 +39,7 @@ json estimate_scene_json(const RenderService::Estimate& e, const frame::CostBudg
             {"pixels", c.pixels},
             {"rays", c.rays},
             {"wood_triangles", c.wood_triangles},
+            {"gltf_bytes", c.model_bytes},
             {"admitted", !e.refusal.has_value()},
             {"refusal", e.refusal ? error_json(*e.refusal) : json(nullptr)},
             {"budget", {{"device_bytes", b.device_bytes}, {"work_s", b.work_ms / 1000.0}}}};

@@ -85,6 +85,8 @@ std::vector<Representation> candidates(bool animated, bool scan) {
             out.push_back({f.value, false});
             if (animated && out.size() == 1) out.push_back({f.value, true});
         }
+    for (const auto& f : scene::kOutputFormats)  // the forest itself, only when asked for
+        if (f.model) out.push_back({f.value, false});
     return out;
 }
 

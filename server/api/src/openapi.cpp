@@ -253,6 +253,25 @@ json openapi_document(const scene::JsonSchema& scene_schema, std::string_view ve
                 {"metrics", {{"type", "object"}}}}}}}}},
           {"securitySchemes", {{"bearer", {{"type", "http"}, {"scheme", "bearer"}}}}}}}};
     doc["paths"]["/v1/render"]["post"]["responses"].update(with_post_errors("Valid JSON, invalid scene: the field and what is allowed"));
+    doc["paths"]["/v1/export"]["post"] = {
+        {"summary", "Export a scene's forest as glTF 2.0 binary"},
+        {"operationId", "export"},
+        {"description",
+         "The scene's forest as glTF 2.0 (output.format glb, output.gltf; docs/gltf.md): trees that share growth and the leaf "
+         "clouds placed with EXT_mesh_gpu_instancing (output.gltf.flat: a node a tree instead), bark and leaf textures, PBR "
+         "materials, the terrain, the first camera and the sun (KHR_lights_punctual); with output.frames > 1 the wind as skins "
+         "and animation channels for the trees nearest the camera. Per-tree truth in the nodes' extras. A file estimated over "
+         "output.gltf.max_mb is refused before it is made."},
+        {"security", json::array({json::object(), {{"bearer", json::array()}}})},
+        {"requestBody", {{"required", true}, {"content", {{"application/json", {{"schema", {{"$ref", "#/components/schemas/Scene"}}}}}}}}},
+        {"responses",
+         {{"200",
+           {{"description",
+             "The forest. Server-Timing holds parse, queue, grow, pose, build, encode; X-Sylva-Trees, X-Sylva-Nodes and "
+             "X-Sylva-Animated-Trees what it holds."},
+            {"content", {{"model/gltf-binary", {{"schema", {{"type", "string"}, {"format", "binary"}}}}}}}}},
+          {"304", {{"description", "Not modified (If-None-Match matched the ETag)"}}}}}};
+    doc["paths"]["/v1/export"]["post"]["responses"].update(with_post_errors("Valid JSON, invalid scene: the field and what is allowed"));
     if (!benchmark_request.is_null() && !benchmark_report.is_null()) {
         auto strip = [](json j) {
             j.erase("$schema");

@@ -22,6 +22,7 @@ struct CostEstimate {
     std::uint32_t frames = 1;
     std::uint64_t rays = 0;            // a LiDAR scan's sub-rays (and its rasters' rays)
     std::uint64_t wood_triangles = 0;  // a LiDAR scan's skinned element triangles
+    std::uint64_t model_bytes = 0;     // a glTF export: its file's estimated size (gltf::estimate_bytes)
     double geometry_ms = 0.0;          // estimated device time of all frames' geometry
     double fill_ms = 0.0;              // and of their shading
     double cpu_ms = 0.0;               // and of posing and encoding them on the CPU

@@ -104,6 +104,13 @@ struct ViewContext {
     std::uint64_t coverage_overflow = 0;
 };
 // The view's JSON metadata (docs/training-data.md): camera, light, level of detail, and per tree.
+// One tree's truth as every output writes it — the bundle's metadata, the scan's truth, the
+// glTF nodes' extras: id (its index + 1, as the id channel), species and its index + 1,
+// trunk-base position (in the output's axes), suppressed, and with `d` its measured height,
+// dbh, crown width and base, and leaf area.
+nlohmann::json tree_truth(const scene::Forest& forest, std::size_t t, const model::SpeciesLibrary& species, const model::TreeDimensions* d,
+                          const glm::vec3& position);
+
 nlohmann::json view_metadata(const ViewContext& view, const std::vector<TreeInView>& in_view);
 // COCO instance annotations of the view: one image, one annotation per visible tree (its
 // species as category, mask as uncompressed column-major RLE, bbox [x, y, w, h], area).

@@ -12,6 +12,7 @@ struct Readback {
     bool ground_truth = false;  // with aux: the normal and motion targets and per-tree coverage
     bool tree_boxes = false;    // each frame's posed tree boxes (the bundle's metadata)
     bool rasters = false;       // a LiDAR scan's canopy rasters (the scan's tar)
+    bool model = false;         // no frame: the forest itself as glTF (output.format glb)
 };
 
 // Everything, for tools and tests that read whatever a frame has: both colours and the aux

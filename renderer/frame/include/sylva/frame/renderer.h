@@ -12,6 +12,7 @@
 #include "sylva/frame/frame_params.h"
 #include "sylva/frame/rendered_image.h"
 #include "sylva/model/leaf_cloud.h"
+#include "sylva/texture/bark_library.h"
 
 namespace sylva::frame {
 
@@ -43,6 +44,8 @@ public:
     virtual float cloud_radius() const { return 1.0f; }
     // The leaf cloud and its textures the renderer draws (null: none), for the LiDAR scan.
     virtual const model::Foliage* foliage() const { return nullptr; }
+    // The bark tiles it was made with (null: none), for the glTF export's bark textures.
+    virtual const texture::BarkLibrary* bark_library() const { return nullptr; }
     // Draws one frame (and reads it back unless params.readback is false). Throws
     // DeviceError, or std::invalid_argument for frames over the documented limits.
     virtual RenderedImage render(const model::FrameInstances& frame, const FrameParams& params, FrameStats& stats) = 0;

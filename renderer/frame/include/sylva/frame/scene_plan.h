@@ -11,6 +11,7 @@
 #include "sylva/frame/ground_truth.h"
 #include "sylva/frame/readback.h"
 #include "sylva/frame/renderer.h"
+#include "sylva/gltf/forest_export.h"
 #include "sylva/lidar/point_files.h"
 #include "sylva/lidar/scan.h"
 #include "sylva/model/element_set.h"
@@ -53,7 +54,9 @@ struct SceneResult {
     // rasters over the scanned area.
     std::shared_ptr<const lidar::Scan> scan;
     std::shared_ptr<const lidar::CanopyRasters> rasters;
-    double scan_ms = 0.0;                                       // geometry, casting and rasters
+    double scan_ms = 0.0;  // geometry, casting and rasters
+    // Readback::model (output.format glb): the forest itself as glTF instead of frames.
+    std::shared_ptr<const gltf::ExportedForest> model;
     scene::CacheOutcome tree_cache = scene::CacheOutcome::Off;  // how the forest was found
 };
 
@@ -67,6 +70,8 @@ struct ScenePlan {
     FrameParams params;                          // its camera the first view's; what it reads back from the delivery
     bool tree_boxes = false;                     // each frame's tree boxes measured (Readback::tree_boxes)
     bool rasters = false;                        // a LiDAR scan's canopy rasters (Readback::rasters)
+    bool model = false;                          // the forest exported as glTF instead of drawn (Readback::model)
+    std::uint64_t model_bytes = 0;               // the export's estimated size (gltf::estimate_bytes)
     std::vector<scene::CameraMatrices> cameras;  // every view (spec.cameras), framed on the first frame's bounds
     model::FrameInstances first_frame;
     std::vector<std::uint32_t> posed;  // the trees drawn by their elements in some view (the rest whole, as impostors)

@@ -46,6 +46,7 @@ public:
     std::uint32_t leaf_triangles() const override;
     float cloud_radius() const override;
     const model::Foliage* foliage() const override;
+    const texture::BarkLibrary* bark_library() const override;
     // Throws DeviceError (device lost included) or std::invalid_argument for frames over
     // the documented limits.
     frame::RenderedImage render(const model::FrameInstances& frame, const frame::FrameParams& params, frame::FrameStats& stats) override;

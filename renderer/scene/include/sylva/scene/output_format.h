@@ -12,7 +12,7 @@
 
 namespace sylva::scene {
 
-enum class OutputFormat : std::uint8_t { Unset, Png, Jpeg, Webp, Exr, Gif, Tar, Las, Ply };
+enum class OutputFormat : std::uint8_t { Unset, Png, Jpeg, Webp, Exr, Gif, Tar, Las, Ply, Glb };
 
 struct OutputFormatInfo {
     OutputFormat value;
@@ -24,6 +24,7 @@ struct OutputFormatInfo {
     bool bundle = false;          // carries the masks and COCO annotations (output.masks, output.coco)
     bool scan = false;            // a LiDAR scan's file (lidar; tar carries one too)
     bool picture = true;          // a rendered picture's file
+    bool model = false;           // the forest itself as a 3D model (glTF binary; gltf::export_forest)
 };
 
 inline constexpr OutputFormatInfo kOutputFormats[] = {
@@ -35,6 +36,7 @@ inline constexpr OutputFormatInfo kOutputFormats[] = {
     {OutputFormat::Tar, "tar", "application/x-tar", ".tar", true, true, true, true},
     {OutputFormat::Las, "las", "application/vnd.las", ".las", true, false, false, true, false},
     {OutputFormat::Ply, "ply", "application/x-ply", ".ply", true, false, false, true, false},
+    {OutputFormat::Glb, "glb", "model/gltf-binary", ".glb", true, false, false, false, false, true},
 };
 constexpr const auto& names_of(OutputFormat) { return kOutputFormats; }
 

@@ -170,6 +170,11 @@ struct SceneSpec {
     std::uint32_t channels = kColour | kZ | kId;  // of exr output
     std::uint32_t masks = 0;                      // PNG masks in the tar bundle
     bool coco = false;                            // COCO annotations in the tar bundle
+    struct Gltf {                                 // glb output (output.gltf)
+        bool flat = false;                        // every tree its own node, no EXT_mesh_gpu_instancing
+        bool animation = true;                    // frames > 1: the wind as skins and animation channels
+        std::uint32_t max_mb = 512;               // the file's bound, MiB (refused over it, before it is made)
+    } gltf;
     std::uint32_t frames = 1;
     float fps = 12.0f;
     Batching batching = Batching::Instanced;
