@@ -74,7 +74,7 @@ Exported export_scene(const std::string& json) {
     std::vector<nlohmann::json> truth;
     for (std::size_t t = 0; t < dims.size(); ++t)
         truth.push_back(frame::tree_truth(*e.plan.forest, t, test::default_species(), &dims[t], e.plan.forest->placements[t].position));
-    gltf::ForestSource src{test::default_elements(), test::default_species(), *e.plan.forest, e.plan.spec, e.plan.cameras.front()};
+    gltf::ForestSource src{test::default_elements(), test::default_species(), *e.plan.forest, e.plan.spec, e.plan.cameras};
     src.foliage = &foliage();
     src.bark = &bark();
     src.bark_config = 0;

@@ -181,7 +181,7 @@ SceneResult render_plan(Renderer& renderer, const model::ElementSet& elements, S
         truth.reserve(dims.size());
         for (std::size_t t = 0; t < dims.size(); ++t)
             truth.push_back(tree_truth(*plan.forest, t, *plan.species, &dims[t], plan.forest->placements[t].position));
-        gltf::ForestSource source{elements, *plan.species, *plan.forest, spec, plan.cameras.front()};
+        gltf::ForestSource source{elements, *plan.species, *plan.forest, spec, plan.cameras};
         source.foliage = renderer.foliage();
         source.bark = renderer.bark_library();
         source.bark_config = plan.params.bark_config;

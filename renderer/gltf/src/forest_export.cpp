@@ -39,6 +39,25 @@ constexpr int kPatch = 6;
 // per node and accessor otherwise: what estimate_bytes adds to the binary data.
 constexpr std::uint64_t kJsonPerJoint = 620, kJsonPerNode = 90, kJsonPerTree = 420;
 
+// A stream that appends to a byte vector (the GLB is written once, without a string copy).
+class VectorStream final : public std::streambuf {
+public:
+    VectorStream(std::vector<std::uint8_t>& out, std::size_t reserve) : out_(out) { out_.reserve(reserve); }
+
+protected:
+    int_type overflow(int_type c) override {
+        if (c != traits_type::eof()) out_.push_back(static_cast<std::uint8_t>(c));
+        return c;
+    }
+    std::streamsize xsputn(const char* s, std::streamsize n) override {
+        out_.insert(out_.end(), reinterpret_cast<const std::uint8_t*>(s), reinterpret_cast<const std::uint8_t*>(s) + n);
+        return n;
+    }
+
+private:
+    std::vector<std::uint8_t>& out_;
+};
+
 // One mesh's vertex streams before they go into the buffer.
 struct MeshData {
     std::vector<glm::vec3> positions, normals;
@@ -418,13 +437,14 @@ std::uint64_t estimate_bytes(const model::ElementSet& elements, const scene::For
 }
 
 ExportedForest export_forest(const ForestSource& src) {
+    if (src.cameras.empty()) throw std::invalid_argument("a forest's export needs its camera");
     const auto t_start = Clock::now();
     ExportedForest result;
     ExportStats& st = result.stats;
     const scene::Forest& forest = src.forest;
     const scene::SceneSpec& spec = src.spec;
     const model::ElementSet& elements = src.elements;
-    const Layout l = layout(elements, forest, spec, src.camera);
+    const Layout l = layout(elements, forest, spec, src.cameras.front());
     const bool flat = spec.gltf.flat;
     st.instanced = !flat;
     st.trees = static_cast<std::uint32_t>(forest.placements.size());
@@ -743,7 +763,7 @@ ExportedForest export_forest(const ForestSource& src) {
         const model::Terrain& terrain = *forest.terrain;
         if (terrain.flat()) {
             // Out to the camera's far plane, as the renderer's ground runs to the horizon.
-            float r = std::max(10.0f, src.camera.lens.far_m);
+            float r = std::max(10.0f, src.cameras.front().lens.far_m);
             for (const auto& p : forest.placements) r = std::max(r, std::max(std::abs(p.position.x), std::abs(p.position.z)) + 15.0f);
             for (const glm::vec2 c : {glm::vec2(-r, -r), glm::vec2(r, -r), glm::vec2(r, r), glm::vec2(-r, r)}) {
                 g.positions.push_back({c.x, 0.0f, c.y});
@@ -776,38 +796,42 @@ ExportedForest export_forest(const ForestSource& src) {
         w.node(std::move(n));
     }
 
-    // The camera (the first view's) and the sun.
+    // The cameras (every view, the first the scene's default) and the sun.
     {
-        const scene::Lens& lens = src.camera.lens;
-        tinygltf::Camera cam;
-        cam.name = "camera";
-        if (lens.projection == scene::Projection::Orthographic) {
-            cam.type = "orthographic";
-            cam.orthographic.ymag = 0.5 * lens.ortho_height_m;
-            cam.orthographic.xmag = 0.5 * lens.ortho_height_m * lens.aspect();
-            cam.orthographic.znear = lens.near_m;
-            cam.orthographic.zfar = lens.far_m;
-        } else {
-            // A fisheye is written as the perspective camera of its field, capped below 180°.
-            cam.type = "perspective";
-            cam.perspective.yfov = std::min(lens.fov_rad, 2.9f);
-            cam.perspective.aspectRatio = lens.aspect();
-            cam.perspective.znear = lens.near_m;
-            cam.perspective.zfar = lens.far_m;
+        for (std::size_t c = 0; c < src.cameras.size(); ++c) {
+            const scene::CameraMatrices& view = src.cameras[c];
+            const scene::Lens& lens = view.lens;
+            const std::string name = c == 0 ? "camera" : "camera " + std::to_string(c + 1);
+            tinygltf::Camera cam;
+            cam.name = name;
+            if (lens.projection == scene::Projection::Orthographic) {
+                cam.type = "orthographic";
+                cam.orthographic.ymag = 0.5 * lens.ortho_height_m;
+                cam.orthographic.xmag = 0.5 * lens.ortho_height_m * lens.aspect();
+                cam.orthographic.znear = lens.near_m;
+                cam.orthographic.zfar = lens.far_m;
+            } else {
+                // A fisheye is written as the perspective camera of its field, capped below 180°.
+                cam.type = "perspective";
+                cam.perspective.yfov = std::min(lens.fov_rad, 2.9f);
+                cam.perspective.aspectRatio = lens.aspect();
+                cam.perspective.znear = lens.near_m;
+                cam.perspective.zfar = lens.far_m;
+            }
+            w.m.cameras.push_back(cam);
+            const glm::mat4 inv = glm::inverse(view.view);
+            tinygltf::Node n;
+            n.name = name;
+            n.camera = int(w.m.cameras.size()) - 1;
+            const glm::quat q = glm::normalize(glm::quat_cast(glm::mat3(inv)));
+            n.translation = {inv[3].x, inv[3].y, inv[3].z};
+            n.rotation = {q.x, q.y, q.z, q.w};
+            n.extras = to_value(nlohmann::json{{"projection", lens.projection == scene::Projection::Fisheye ? "fisheye" : cam.type},
+                                               {"fov_rad", lens.fov_rad},
+                                               {"width", lens.width},
+                                               {"height", lens.height}});
+            w.node(std::move(n));
         }
-        w.m.cameras.push_back(cam);
-        const glm::mat4 inv = glm::inverse(src.camera.view);
-        tinygltf::Node n;
-        n.name = "camera";
-        n.camera = 0;
-        const glm::quat q = glm::normalize(glm::quat_cast(glm::mat3(inv)));
-        n.translation = {inv[3].x, inv[3].y, inv[3].z};
-        n.rotation = {q.x, q.y, q.z, q.w};
-        n.extras = to_value(nlohmann::json{{"projection", lens.projection == scene::Projection::Fisheye ? "fisheye" : cam.type},
-                                           {"fov_rad", lens.fov_rad},
-                                           {"width", lens.width},
-                                           {"height", lens.height}});
-        w.node(std::move(n));
 
         tinygltf::Light sun;
         sun.name = "sun";
@@ -842,11 +866,11 @@ ExportedForest export_forest(const ForestSource& src) {
     st.nodes = static_cast<std::uint32_t>(w.m.nodes.size());
 
     t0 = Clock::now();
-    std::ostringstream out;
+    VectorStream sink(result.glb, w.data().size() + (8u << 20));
+    std::ostream out(&sink);
     tinygltf::TinyGLTF writer;
-    if (!writer.WriteGltfSceneToStream(&w.m, out, false, true)) throw std::runtime_error("glTF: the container could not be written");
-    const std::string bytes = out.str();
-    result.glb.assign(bytes.begin(), bytes.end());
+    if (!writer.WriteGltfSceneToStream(&w.m, out, false, true) || !out)
+        throw std::runtime_error("glTF: the container could not be written");
     st.write_ms = ms_since(t0);
     st.bytes = result.glb.size();
     (void)t_start;

@@ -45,11 +45,11 @@ struct ForestSource {
     const model::SpeciesLibrary& species;
     const scene::Forest& forest;
     const scene::SceneSpec& spec;
-    const scene::CameraMatrices& camera;         // the first view's (the file's camera)
-    const model::Foliage* foliage = nullptr;     // null: no leaves
-    const texture::BarkLibrary* bark = nullptr;  // null or empty: bark of the species' colour
-    int bark_config = 0;                         // the tile configuration (BarkLibrary::configs)
-    int bark_exemplar = -1;                      // ≥ 0: every species wears this exemplar
+    std::span<const scene::CameraMatrices> cameras;  // every view (the first is the file's default camera); not empty
+    const model::Foliage* foliage = nullptr;         // null: no leaves
+    const texture::BarkLibrary* bark = nullptr;      // null or empty: bark of the species' colour
+    int bark_config = 0;                             // the tile configuration (BarkLibrary::configs)
+    int bark_exemplar = -1;                          // ≥ 0: every species wears this exemplar
     // Per placement, the tree's truth for its node's extras (frame::tree_truth); may be empty.
     std::span<const nlohmann::json> truth{};
 };
