@@ -11,15 +11,42 @@ function(sylva_tool_test)
   endforeach()
 endfunction()
 
-# sylva_gtest(<target> <label>): a GoogleTest binary's tests in ctest. Release and debug
-# trees register each test (a process a test, run in parallel, named in a failure); with
-# SYLVA_TEST_PER_SUITE (the sanitizer trees) the binary is one ctest test, label "suite"
-# too: under ASan or TSan a process's start-up (the sanitizer runtime, OpenImageIO's and the
-# Vulkan loader's libraries) costs more than most unit tests, and one process runs them all.
+# sylva_gtest(<target> <label> [SHARDS n [ALONE test...]]): a GoogleTest binary's tests in
+# ctest. Release and debug trees register each test (a process a test, run in parallel, named
+# in a failure); with SYLVA_TEST_PER_SUITE (the sanitizer trees) the binary is one ctest test,
+# label "suite" too: under ASan or TSan a process's start-up (the sanitizer runtime,
+# OpenImageIO's and the Vulkan loader's libraries) costs more than most unit tests, and one
+# process runs them all.
+# SHARDS n (every tree): n ctest tests <target>_shard_<k>, each one process running every
+# n-th test (GoogleTest's GTEST_TOTAL_SHARDS / GTEST_SHARD_INDEX), label "shard" too. For
+# binaries whose tests share one costly environment made once a process — the render tests'
+# Vulkan context with validation layers and renderer, the server tests' server — most of a
+# test's time when it runs alone (3.5–4.5 s), so it is made n times instead of once a test.
+# A failure's output names the test; one test alone: the binary with --gtest_filter. The
+# ALONE tests are left out of the shards and registered one a process (a test that measures
+# wall time, made RUN_SERIAL by the directory's test include file).
 include(GoogleTest)
 option(SYLVA_TEST_PER_SUITE "One ctest test a GoogleTest binary (sanitizer trees)" OFF)
 function(sylva_gtest target label)
-  if(SYLVA_TEST_PER_SUITE)
+  cmake_parse_arguments(SYLVA_GTEST "" "SHARDS" "ALONE" ${ARGN})
+  if(SYLVA_GTEST_SHARDS)
+    set(labels "${label};shard")
+    if(SYLVA_TEST_PER_SUITE)
+      list(APPEND labels suite)
+    endif()
+    set(filter "")
+    if(SYLVA_GTEST_ALONE)
+      list(JOIN SYLVA_GTEST_ALONE ":" alone)
+      set(filter "--gtest_filter=-${alone}")
+      gtest_discover_tests(${target} TEST_FILTER ${alone} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+    endif()
+    math(EXPR last "${SYLVA_GTEST_SHARDS} - 1")
+    foreach(k RANGE ${last})
+      add_test(NAME ${target}_shard_${k} COMMAND ${target} --gtest_brief=1 ${filter})
+      set_tests_properties(${target}_shard_${k} PROPERTIES LABELS "${labels}"
+        ENVIRONMENT "GTEST_TOTAL_SHARDS=${SYLVA_GTEST_SHARDS};GTEST_SHARD_INDEX=${k}")
+    endforeach()
+  elseif(SYLVA_TEST_PER_SUITE)
     add_test(NAME ${target} COMMAND ${target} --gtest_brief=1)
     set_tests_properties(${target} PROPERTIES LABELS "${label};suite")
   else()

@@ -93,7 +93,6 @@ VARIANTS = {
     "one_flat_anim": ("one", True, True, 3, "block"),
     "one_inst_frames_still": ("one", False, False, 3, "block"),  # frames 3 with animation false: the scene's time, still
     "stand_inst": ("stand", False, False, None, "block"),
-    "stand_flat": ("stand", True, False, None, "block"),
     "big_inst": ("big", False, False, None, "block"),
 }
 # Over output.gltf.max_mb (1 MiB here): refused before the file is made, naming the estimate.
@@ -107,6 +106,7 @@ if os.environ.get("SYLVA_GLTF_FULL") == "1":
 IN_BROWSER = [n for n in VARIANTS if n in ("one_inst", "one_flat", "one_inst_anim", "stand_inst", "stand_inst_anim")]
 IN_BLENDER = ["one_flat", "one_flat_anim"]
 if os.environ.get("SYLVA_GLTF_FULL") == "1":
+    VARIANTS["stand_flat"] = ("stand", True, False, None, "block")  # the flat path: one_flat here, 600 trees in the unit tests
     IN_BLENDER.insert(0, "stand_flat")  # 35 139 objects: 25 s of import alone, 60 s beside the rest
 
 

@@ -7,7 +7,7 @@ target_link_libraries(sylva_render_tests PRIVATE PkgConfig::OIIO_TEST)
 target_compile_definitions(sylva_render_tests PRIVATE SYLVA_TEST_ASSETS="${SYLVA_ASSETS_DIR}"
   SYLVA_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden" SYLVA_RENDER_OUT="${CMAKE_CURRENT_BINARY_DIR}/out")
 sylva_target_defaults(sylva_render_tests)
-sylva_gtest(sylva_render_tests render)
+sylva_gtest(sylva_render_tests render SHARDS 4)
 
 # No Vulkan driver at all, or no device of the name asked: a clear error and exit status 1,
 # not a crash (tests/expect_failure.cmake checks the status and the message both).

@@ -15,8 +15,10 @@ if(SYLVA_THREADED_SERVER_TESTS_ONLY)
   list(JOIN threaded ":" threaded_filter)
   gtest_discover_tests(sylva_server_tests TEST_FILTER ${threaded_filter} PROPERTIES LABELS server DISCOVERY_TIMEOUT 60)
 else()
-  gtest_discover_tests(sylva_server_tests PROPERTIES LABELS server DISCOVERY_TIMEOUT 60)
-  # After the discovered tests: the wall-time tests run alone (serial_tests.cmake says which).
+  # Four processes of every test (each made its server once: sylva_gtest's SHARDS), but the
+  # wall-time test alone, after the discovered test it is (serial_tests.cmake makes it run
+  # alone, and says why).
+  sylva_gtest(sylva_server_tests server SHARDS 4 ALONE HttpFaults.AdmissionByCostRefusesWhatWouldMissTheDeadline)
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/serial_tests.cmake)
 endif()
 add_test(NAME server_threaded_tests_exist

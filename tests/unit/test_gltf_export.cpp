@@ -211,7 +211,7 @@ TEST(GltfExport, OneTreeIsItsSkinnedBarkItsCloudsTheCameraAndTheSun) {
 
 TEST(GltfExport, AForestOfRepresentativesIsInstancedAndFlatIsANodeATree) {
     const std::string scene =
-        R"({"seed": 2, "forest": {"trees": 600, "species": [{"name": "spruce"}]}, "image": {"width": 320, "height": 180}})";
+        R"({"seed": 2, "forest": {"trees": 600, "species": [{"name": "birch"}], "season": "winter"}, "image": {"width": 320, "height": 180}})";
     const auto e = export_scene(scene);
     const auto& forest = *e.plan.forest;
     ASSERT_FALSE(forest.prototype.empty()) << "over 500 trees share representatives";
@@ -238,10 +238,8 @@ TEST(GltfExport, AForestOfRepresentativesIsInstancedAndFlatIsANodeATree) {
     }
     EXPECT_EQ(members, 600u);
 
-    scene::SceneSpec spec = scene::parse_scene(scene);
-    const auto flat =
-        export_scene(R"({"seed": 2, "forest": {"trees": 600, "species": [{"name": "spruce"}]}, "image": {"width": 320, "height": 180},
-                                       "output": {"gltf": {"flat": true}}})");
+    const auto flat = export_scene(R"({"seed": 2, "forest": {"trees": 600, "species": [{"name": "birch"}], "season": "winter"},
+                                       "image": {"width": 320, "height": 180}, "output": {"gltf": {"flat": true}}})");
     EXPECT_TRUE(flat.model.extensionsUsed.size() == 1 && flat.model.extensionsUsed[0] == "KHR_lights_punctual");
     std::size_t tree_nodes = 0;
     for (const auto& n : flat.model.nodes) tree_nodes += n.name.rfind("tree ", 0) == 0;
