@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include "cpu_profile.h"
 #include "sylva/frame/scene_plan.h"
 #include "sylva/scene/forest_cache.h"
 #include "test_support.h"
@@ -403,19 +404,6 @@ TEST(ForestCache, ConcurrentGetOrBuildOfRealForestsIsSafeAndEqual) {
     EXPECT_GT(st.evictions, 0u);
 }
 
-frame::DeviceProfile cpu_profile() {
-    frame::DeviceProfile d;
-    d.caps.name = "llvmpipe";
-    d.caps.is_cpu = true;
-    d.caps.tessellation = true;
-    d.caps.max_tessellation_level = 8;
-    d.caps.heap_bytes = 2ull << 30;
-    d.bark.exemplars = {"furrowed"};
-    d.bark.configs = {texture::WangParams{64, 2, 2, 1}};
-    d.leaf_triangles = 300;
-    return d;
-}
-
 bool same_plan(const frame::ScenePlan& a, const frame::ScenePlan& b) {
     const auto& fa = a.first_frame;
     const auto& fb = b.first_frame;
@@ -431,7 +419,7 @@ bool same_plan(const frame::ScenePlan& a, const frame::ScenePlan& b) {
 TEST(ForestCache, PlanSceneIsTheSameWithAndWithoutIt) {
     const auto& el = test::default_elements();
     const auto& sp = test::default_species();
-    const frame::DeviceProfile device = cpu_profile();
+    const frame::DeviceProfile device = test::cpu_profile();
     scene::ForestCache cache;
     scene::SceneSpec s = parse(kBase);
     s.time = 1.25f;

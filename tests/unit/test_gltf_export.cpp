@@ -11,6 +11,7 @@
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
+#include "cpu_profile.h"
 #include "sylva/frame/ground_truth.h"
 #include "sylva/frame/scene_plan.h"
 #include "sylva/gltf/forest_export.h"
@@ -22,19 +23,6 @@
 using namespace sylva;
 
 namespace {
-
-frame::DeviceProfile export_profile() {
-    frame::DeviceProfile d;
-    d.caps.name = "llvmpipe";
-    d.caps.is_cpu = true;
-    d.caps.tessellation = true;
-    d.caps.max_tessellation_level = 8;
-    d.caps.heap_bytes = 2ull << 30;
-    d.bark.exemplars = {"furrowed"};
-    d.bark.configs = {texture::WangParams{32, 2, 2, 1}};
-    d.leaf_triangles = 300;
-    return d;
-}
 
 const model::Foliage& foliage() {
     static const model::Foliage f = image::load_foliage(test::assets_dir() / "foliage");
@@ -69,7 +57,7 @@ Exported export_scene(const std::string& json) {
     rb.model = true;
     po.readback = rb;
     po.pose_threads = 1;
-    e.plan = frame::plan_scene(export_profile(), test::default_elements(), test::default_species(), spec, po);
+    e.plan = frame::plan_scene(test::cpu_profile(), test::default_elements(), test::default_species(), spec, po);
     const auto dims = frame::measure_forest(*e.plan.forest, test::default_elements(), test::default_species(), 1.0f);
     std::vector<nlohmann::json> truth;
     for (std::size_t t = 0; t < dims.size(); ++t)
@@ -323,7 +311,7 @@ TEST(GltfExport, RefusedOverItsBoundAndWithLidar) {
     rb.model = true;
     po.readback = rb;
     try {
-        frame::plan_scene(export_profile(), test::default_elements(), test::default_species(), spec, po);
+        frame::plan_scene(test::cpu_profile(), test::default_elements(), test::default_species(), spec, po);
         FAIL() << "a 60-tree forest is more than 1 MiB";
     } catch (const scene::SceneError& e) {
         EXPECT_EQ(e.issues().front().field, "/output/gltf/max_mb");
