@@ -12,7 +12,7 @@ sylva_target_defaults(sylva_batch)
 # unit-tested directly (the queue with a fake renderer).
 add_library(sylva_api STATIC api/src/errors.cpp api/src/negotiate.cpp api/src/etag.cpp api/src/util.cpp
   api/src/metrics.cpp api/src/render_service.cpp api/src/openapi.cpp api/src/job_store.cpp api/src/job_estimate.cpp
-  api/src/job_persistence.cpp api/src/job_runner.cpp)
+  api/src/job_persistence.cpp api/src/job_runner.cpp api/src/species.cpp)
 add_library(sylva::api ALIAS sylva_api)
 target_include_directories(sylva_api PUBLIC api/include)
 target_link_libraries(sylva_api PUBLIC sylva::frame sylva::model sylva::scene sylva::batch PRIVATE sylva::image nlohmann_json::nlohmann_json PkgConfig::XXHASH)

@@ -4,6 +4,7 @@
 #include <iomanip>
 #include <stdexcept>
 
+#include "sylva/api/species.h"
 #include "sylva/model/growth.h"
 #include "sylva/model/tree_measure.h"
 #include "sylva/model/tree_mesh.h"
@@ -141,20 +142,7 @@ int cmd_species(const Assets& assets, const SpeciesOptions& opt, std::ostream& o
         for (std::size_t i = 0; i < all.size(); ++i) {
             const auto& s = all[i];
             const auto r = [](const model::Range& x) { return nlohmann::json::array({x.min, x.max}); };
-            nlohmann::json e = {{"name", s.name},
-                                {"common_name", s.common_name},
-                                {"latin", s.latin},
-                                {"crown", crown_name(s.crown_class)},
-                                {"description", s.description},
-                                {"leaf", s.leaf},
-                                {"bark", s.bark_exemplar},
-                                {"reference",
-                                 {{"height_m", r(s.reference.height_m)},
-                                  {"crown_width_m", r(s.reference.crown_width_m)},
-                                  {"crown_base_m", r(s.reference.crown_base_m)},
-                                  {"dbh_m", r(s.reference.dbh_m)},
-                                  {"source", s.reference.source}}},
-                                {"default_height_m", r(scene::default_height_range(s))}};
+            nlohmann::json e = api::species_entry(s);  // as GET /v1/species answers it
             if (!measured.empty()) {
                 const auto& m = measured[i];
                 e["measured"] = {{"trees", m.n},

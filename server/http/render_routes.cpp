@@ -1,5 +1,7 @@
 // POST /v1/render: a scene parsed, negotiated and planned, queued, rendered and encoded;
 // the answer's Server-Timing and X-Sylva-* headers, or the JSON envelope.
+#include <algorithm>
+
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
@@ -25,13 +27,46 @@ std::string grow_desc(scene::CacheOutcome o) {
     return "";
 }
 
+// Server-Timing: the named phases of one answer, in order, and `total` (from the request's
+// arrival to its answer ready); the worker's time outside the named phases is `other`, so
+// the phases before total add up to it (the page shows total as the picture's one timing).
+class ServerTiming {
+public:
+    void add(const char* name, double dur_ms, const std::string& desc = {}) {
+        if (!text_.empty()) text_ += ", ";
+        text_ += name;
+        text_ += ";dur=";
+        text_ += fmt_ms(dur_ms);
+        text_ += desc;
+    }
+    // The worker's time beyond the phases named (culling, recording, waits; with several
+    // views, every view but the last one's upload, draw and readback).
+    void other(double other_ms, std::size_t views) {
+        std::string desc;  // built by appends: GCC 12's -Wrestrict misfires on operator+ here
+        if (views > 1) {
+            desc = ";desc=\"";
+            desc += std::to_string(views - 1);
+            desc += " more views drawn\"";
+        }
+        add("other", other_ms, desc);
+    }
+    std::string finish(Clock::time_point start) {
+        add("total", ms(start, Clock::now()));
+        return text_;
+    }
+
+private:
+    std::string text_;
+};
+
+double beyond(double work_ms, double named_ms) { return std::max(0.0, work_ms - named_ms); }
+
 }  // namespace
 
 namespace {
 
 // POST /v1/render and /v1/export: the scene answered in the negotiated format (export: glb).
 void answer_scene(const RouteContext& ctx, const Request& req, Response& res, bool export_route) {
-    const auto t0 = Clock::now();
     const auto deadline = request_start() + std::chrono::seconds(ctx.config.request_timeout_s);
     scene::SceneSpec spec;
     try {
@@ -88,10 +123,19 @@ void answer_scene(const RouteContext& ctx, const Request& req, Response& res, bo
         return;
     }
     const scene::Stand stand = plan.stand;
+    const auto t_planned = Clock::now();
+    // Planning grows the forest and poses its first frame: those are reported as grow and
+    // pose, so plan and other count the rest.
+    const double in_plan = plan.plan.grow_ms + plan.plan.first_pose_ms;
     auto submitted = ctx.service.submit(std::move(plan), deadline, fault);
     api::RenderOutcome out;
     if (!await_outcome(submitted, res, out)) return;
     const auto& r = out.result;
+    ServerTiming timing;
+    timing.add("parse", ms(request_start(), t_parsed));
+    const double plan_ms = std::max(0.0, ms(t_parsed, t_planned) - in_plan);
+    timing.add("plan", plan_ms);
+    timing.add("queue", out.queue_ms);
     const auto t_enc = Clock::now();
     std::vector<unsigned char> bytes;
     try {
@@ -104,9 +148,12 @@ void answer_scene(const RouteContext& ctx, const Request& req, Response& res, bo
     if (r.model) {
         // The forest as glTF: its phases (the export's posing and building, the container).
         const auto& st = r.model->stats;
-        res.set_header("Server-Timing", "parse;dur=" + fmt_ms(ms(t0, t_parsed)) + ", queue;dur=" + fmt_ms(out.queue_ms) + ", grow;dur=" +
-                                            fmt_ms(r.timings.grow_ms) + grow_desc(r.tree_cache) + ", pose;dur=" + fmt_ms(st.pose_ms) +
-                                            ", build;dur=" + fmt_ms(st.build_ms) + ", encode;dur=" + fmt_ms(st.write_ms + encode_ms));
+        timing.add("grow", r.timings.grow_ms, grow_desc(r.tree_cache));
+        timing.add("pose", r.timings.pose_ms);
+        timing.add("build", st.build_ms);
+        timing.other(beyond(out.work_ms + in_plan, r.timings.grow_ms + r.timings.pose_ms + st.build_ms + st.write_ms), 1);
+        timing.add("encode", st.write_ms + encode_ms);
+        res.set_header("Server-Timing", timing.finish(request_start()));
         res.set_header("X-Sylva-Trees", std::to_string(st.trees));
         res.set_header("X-Sylva-Nodes", std::to_string(st.nodes));
         res.set_header("X-Sylva-Animated-Trees", std::to_string(st.animated_trees));
@@ -116,10 +163,12 @@ void answer_scene(const RouteContext& ctx, const Request& req, Response& res, bo
     if (r.scan) {
         // A LiDAR scan: its phases (the scan: skinning, Embree's build, casting, rasters).
         const auto& st = r.scan->stats;
-        res.set_header("Server-Timing", "parse;dur=" + fmt_ms(ms(t0, t_parsed)) + ", queue;dur=" + fmt_ms(out.queue_ms) +
-                                            ", grow;dur=" + fmt_ms(r.timings.grow_ms) + grow_desc(r.tree_cache) +
-                                            ", pose;dur=" + fmt_ms(r.timings.pose_ms) + ", scan;dur=" + fmt_ms(r.scan_ms) +
-                                            ", encode;dur=" + fmt_ms(encode_ms));
+        timing.add("grow", r.timings.grow_ms, grow_desc(r.tree_cache));
+        timing.add("pose", r.timings.pose_ms);
+        timing.add("scan", r.scan_ms);
+        timing.other(beyond(out.work_ms + in_plan, r.timings.grow_ms + r.timings.pose_ms + r.scan_ms), 1);
+        timing.add("encode", encode_ms);
+        res.set_header("Server-Timing", timing.finish(request_start()));
         res.set_header("X-Sylva-Points", std::to_string(st.points));
         res.set_header("X-Sylva-Pulses", std::to_string(st.pulses));
         res.set_header("X-Sylva-Rays", std::to_string(st.rays));
@@ -128,11 +177,17 @@ void answer_scene(const RouteContext& ctx, const Request& req, Response& res, bo
     }
     const double frame_ms = r.timings.frame_ms;
     ctx.metrics.frame(r.stats.gpu_ms / 1000.0);
-    const std::string timing =
-        "parse;dur=" + fmt_ms(ms(t0, t_parsed)) + ", queue;dur=" + fmt_ms(out.queue_ms) + ", grow;dur=" + fmt_ms(r.timings.grow_ms) +
-        grow_desc(r.tree_cache) + ", pose;dur=" + fmt_ms(r.timings.pose_ms) + ", upload;dur=" + fmt_ms(r.stats.upload_ms) +
-        ", render;dur=" + fmt_ms(r.stats.gpu_ms) + ", readback;dur=" + fmt_ms(r.stats.readback_ms) + ", encode;dur=" + fmt_ms(encode_ms);
-    res.set_header("Server-Timing", timing);
+    timing.add("grow", r.timings.grow_ms, grow_desc(r.tree_cache));
+    timing.add("pose", r.timings.pose_ms);
+    timing.add("upload", r.stats.upload_ms);
+    timing.add("render", r.stats.gpu_ms);
+    timing.add("readback", r.stats.readback_ms);
+    const double other_ms =
+        beyond(out.work_ms + in_plan, r.timings.grow_ms + r.timings.pose_ms + r.stats.upload_ms + r.stats.gpu_ms + r.stats.readback_ms);
+    timing.other(other_ms, r.frames.size());
+    timing.add("encode", encode_ms);
+    const double total_ms = ms(request_start(), Clock::now());
+    res.set_header("Server-Timing", timing.finish(request_start()));
     res.set_header("X-Sylva-Frame-Ms", fmt_ms(frame_ms));
     res.set_header("X-Sylva-FPS", fmt_ms(frame_ms > 0 ? 1000.0 / frame_ms : 0.0));
     res.set_header("X-Sylva-Device", r.stats.device);
@@ -167,14 +222,17 @@ void answer_scene(const RouteContext& ctx, const Request& req, Response& res, bo
                               {"frames", r.frames.size()},
                               {"tree_cache", scene::to_string(r.tree_cache)},
                               {"timings_ms",
-                               {{"parse", ms(t0, t_parsed)},
+                               {{"parse", ms(request_start(), t_parsed)},
+                                {"plan", plan_ms},
                                 {"queue", out.queue_ms},
                                 {"grow", r.timings.grow_ms},
                                 {"pose", r.timings.pose_ms},
                                 {"upload", r.stats.upload_ms},
                                 {"render", r.stats.gpu_ms},
                                 {"readback", r.stats.readback_ms},
-                                {"encode", encode_ms}}}}},
+                                {"other", other_ms},
+                                {"encode", encode_ms},
+                                {"total", total_ms}}}}},
                             {"version", ctx.version},
                             {"assets", ctx.assets}};
         // The stand as planted, to audit the randomisation.

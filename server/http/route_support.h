@@ -68,6 +68,7 @@ void healthz(const RouteContext&, const Request&, Response&);  // service_routes
 void readyz(const RouteContext&, const Request&, Response&);
 void get_metrics(const RouteContext&, const Request&, Response&);
 void get_openapi(const RouteContext&, const Request&, Response&);
+void list_species(const RouteContext&, const Request&, Response&);
 void playground_page(const RouteContext&, const Request&, Response&);
 void playground_js(const RouteContext&, const Request&, Response&);
 void playground_css(const RouteContext&, const Request&, Response&);

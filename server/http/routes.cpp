@@ -36,6 +36,7 @@ constexpr Route kRoutes[] = {
     {"GET", R"(/v1/jobs/([a-z0-9]+)/manifest)", "/v1/jobs/{id}/manifest", "/v1/jobs/{id}/manifest", no, no, no, get_job_manifest},
     {"DELETE", R"(/v1/jobs/([a-z0-9]+))", "/v1/jobs/{id}", "/v1/jobs/{id}", no, no, no, delete_job},
     {"POST", "/v1/estimate", "/v1/estimate", "/v1/estimate", kBody, no, no, estimate},
+    {"GET", "/v1/species", "/v1/species", "/v1/species", no, no, no, list_species},
     {"GET", "/healthz", "/healthz", "/healthz", no, no, no, healthz},
     {"GET", "/readyz", "/readyz", "/readyz", no, no, no, readyz},
     {"GET", "/metrics", "/metrics", "/metrics", no, no, kMetricsPort, get_metrics},

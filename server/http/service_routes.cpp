@@ -1,10 +1,11 @@
-// The service's own routes: /healthz, /readyz, /metrics, /openapi.json, and the playground
-// page with its two static files (embedded at build time, served with a strong ETag).
+// The service's own routes: /healthz, /readyz, /metrics, /openapi.json, /v1/species, and the
+// playground page with its two static files (embedded at build time, served with a strong ETag).
 #include <httplib.h>
 
 #include "route_support.h"
 #include "routes.h"
 #include "sylva/api/etag.h"
+#include "sylva/api/species.h"
 
 // The playground page (server/http/playground/), embedded at build time.
 extern const unsigned char kPlaygroundHtml[];
@@ -64,6 +65,10 @@ void get_metrics(const RouteContext& ctx, const Request&, Response& res) {
 void get_openapi(const RouteContext& ctx, const Request&, Response& res) {
     static const std::string doc = openapi_document(ctx.version).dump(1);
     res.set_content(doc, "application/json");
+}
+
+void list_species(const RouteContext& ctx, const Request&, Response& res) {
+    res.set_content(nlohmann::json{{"species", api::species_catalogue(ctx.service.species())}}.dump(), "application/json");
 }
 
 void playground_page(const RouteContext&, const Request& req, Response& res) {

@@ -189,6 +189,63 @@ TEST(Http, ProbesAndIndex) {
     EXPECT_NE(index->body.find("/v1/render"), std::string::npos);
 }
 
+// GET /v1/species: every species of the asset set with its names, reference sizes and the
+// heights and ages a scene draws by default (the playground's species list).
+TEST(Http, SpeciesListsEverySpeciesWithItsNamesAndReferenceSizes) {
+    auto c = test::shared_server().client();
+    auto r = c.Get("/v1/species");
+    ASSERT_EQ(r->status, 200) << r->body;
+    EXPECT_EQ(r->get_header_value("Content-Type"), "application/json");
+    const auto doc = nlohmann::json::parse(r->body);
+    const auto& all = test::assets().species.species();
+    ASSERT_EQ(doc["species"].size(), all.size());
+    for (std::size_t i = 0; i < all.size(); ++i) {
+        const auto& e = doc["species"][i];
+        SCOPED_TRACE(all[i].name);
+        EXPECT_EQ(e["name"], all[i].name);
+        EXPECT_EQ(e["common_name"], all[i].common_name);
+        EXPECT_EQ(e["latin"], all[i].latin);
+        EXPECT_FALSE(e["latin"].get<std::string>().empty());
+        EXPECT_EQ(e["reference"]["height_m"][0].get<float>(), all[i].reference.height_m.min);
+        EXPECT_EQ(e["reference"]["height_m"][1].get<float>(), all[i].reference.height_m.max);
+        // The default heights lie in the reference range, and the ages grow them.
+        const float lo = e["default_height_m"][0], hi = e["default_height_m"][1];
+        EXPECT_LE(all[i].reference.height_m.min, lo);
+        EXPECT_LT(lo, hi);
+        EXPECT_LE(hi, all[i].reference.height_m.max);
+        ASSERT_TRUE(e["default_age_years"][0].is_number());
+        ASSERT_TRUE(e["default_age_years"][1].is_number());
+        EXPECT_NEAR(all[i].growth.height_at(e["default_age_years"][0].get<float>()), lo, 0.05f * lo);
+        EXPECT_LT(e["default_age_years"][0].get<double>(), e["default_age_years"][1].get<double>());
+    }
+}
+
+// Server-Timing's phases add up to its total (the request's arrival to the answer ready),
+// for one picture and for an animation, whose other views' drawing is `other`.
+TEST(Http, ServerTimingPhasesAddUpToTheTotal) {
+    auto c = test::shared_server().client();
+    for (const char* scene : {kScene, R"({"forest": {"trees": 4}, "image": {"width": 96, "height": 64}, "output": {"frames": 3}})"}) {
+        SCOPED_TRACE(scene);
+        auto r = test::post_scene(c, scene);
+        ASSERT_EQ(r->status, 200) << r->body;
+        const std::string timing = r->get_header_value("Server-Timing");
+        const std::regex entry(R"(([a-z]+);dur=([0-9.]+))");
+        double sum = 0.0, total = -1.0;
+        std::vector<std::string> names;
+        for (auto it = std::sregex_iterator(timing.begin(), timing.end(), entry); it != std::sregex_iterator(); ++it) {
+            const double dur = std::stod((*it)[2]);
+            names.push_back((*it)[1]);
+            if (names.back() == "total") total = dur;
+            else sum += dur;
+        }
+        const std::vector<std::string> want = {"parse",  "plan",     "queue", "grow",   "pose", "upload",
+                                               "render", "readback", "other", "encode", "total"};
+        EXPECT_EQ(names, want) << timing;
+        ASSERT_GT(total, 0.0) << timing;
+        EXPECT_NEAR(sum, total, 0.5 + 0.01 * total) << timing;  // rounding and the hand-offs between threads
+    }
+}
+
 TEST(Http, MetricsParseAsPrometheusAndCountersMove) {
     auto c = test::shared_server().client();
     auto scrape = [&] {

@@ -159,6 +159,34 @@ static void add_job_paths(json& doc, json job) {
                {{"oneOf", json::array({{{"$ref", "#/components/schemas/Scene"}}, {{"$ref", "#/components/schemas/Job"}}})}}}}}}}}},
         {"responses",
          {{"200", {{"description", "The estimate"}, {"content", {{"application/json", {{"schema", {{"type", "object"}}}}}}}}}}}};
+    const json species_item = {{"type", "object"},
+                               {"required", {"name", "common_name", "latin", "crown", "reference", "default_height_m"}},
+                               {"properties",
+                                {{"name", {{"type", "string"}}},
+                                 {"common_name", {{"type", "string"}}},
+                                 {"latin", {{"type", "string"}}},
+                                 {"crown", {{"type", "string"}, {"enum", {"broad", "conical"}}}},
+                                 {"description", {{"type", "string"}}},
+                                 {"leaf", {{"type", "string"}}},
+                                 {"bark", {{"type", "string"}}},
+                                 {"deciduous", {{"type", "boolean"}}},
+                                 {"reference", {{"type", "object"}}},
+                                 {"default_height_m", {{"type", "array"}, {"items", {{"type", "number"}}}}},
+                                 {"default_age_years", {{"type", "array"}, {"items", {{"type", json::array({"number", "null"})}}}}}}}};
+    const json species_list = {
+        {"type", "object"}, {"required", {"species"}}, {"properties", {{"species", {{"type", "array"}, {"items", species_item}}}}}};
+    doc["paths"]["/v1/species"]["get"] = {
+        {"summary", "The species of the asset set"},
+        {"description",
+         "Every species a scene may name in forest.species, by name: its common and Latin name, crown form, description, "
+         "leaf texture and bark exemplar, whether it is deciduous, its published reference sizes (height, crown width, "
+         "crown base, trunk diameter at 1.3 m, leaf area index) with their source, the heights a scene draws for it by "
+         "default and the ages (years) its growth curve gives for them (`sylva species --json` prints the same list)."},
+        {"operationId", "listSpecies"},
+        {"security", secured},
+        {"responses",
+         {{"200", {{"description", "The species"}, {"content", {{"application/json", {{"schema", species_list}}}}}}},
+          {"401", error_response("Missing or wrong bearer token")}}}};
     // A server started with --jobs-max 0 (the Kubernetes Deployment: a job would live on
     // one replica of several) has no job store; every job route says so.
     const json off = error_response("Batch jobs are off on this server (--jobs-max 0): use `sylva batch` or the Indexed Job");

@@ -276,6 +276,7 @@ void RenderService::run() {
             out.error = ApiError{503, "deadline_exceeded", "the request waited past its deadline in the render queue", ""};
         } else {
             out = execute(*renderer, job);
+            out.work_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - now).count();
         }
         out.queue_ms = std::chrono::duration<double, std::milli>(now - job.queued).count();
         {

@@ -31,6 +31,7 @@ struct RenderOutcome {
     std::optional<ApiError> error;  // set when no frame was made
     frame::SceneResult result;
     double queue_ms = 0.0;  // waited before the worker took it
+    double work_ms = 0.0;   // the worker's time on it: growing, posing, drawing (or scanning, exporting) and reading back
 };
 
 // What submit() answers: the outcome to wait for, or why the queue refused the job, as
