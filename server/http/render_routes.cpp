@@ -61,6 +61,23 @@ private:
 
 double beyond(double work_ms, double named_ms) { return std::max(0.0, work_ms - named_ms); }
 
+// The stand as planted (to audit the randomisation): the JSON representation's `stand`, and
+// every picture's X-Sylva-Stand header.
+nlohmann::json stand_json(const scene::Stand& stand) {
+    nlohmann::json per_species = nlohmann::json::array();
+    for (const auto& share : stand.species)
+        per_species.push_back({{"name", share.name},
+                               {"trees", share.trees},
+                               {"suppressed", share.suppressed},
+                               {"height_m", nlohmann::json::array({share.min_height_m, share.max_height_m})},
+                               {"leaf_area_m2", share.leaf_area_m2}});
+    return {{"area_ha", stand.area_ha},
+            {"stems_per_ha", stand.stems_per_ha},
+            {"leaf_area_m2", stand.leaf_area_m2},
+            {"leaf_area_index", stand.leaf_area_index},
+            {"species", per_species}};
+}
+
 }  // namespace
 
 namespace {
@@ -194,6 +211,7 @@ void answer_scene(const RouteContext& ctx, const Request& req, Response& res, bo
     res.set_header("X-Sylva-Draw-Calls", std::to_string(r.stats.draw_calls));
     res.set_header("X-Sylva-Triangles", std::to_string(r.stats.triangles));
     res.set_header("X-Sylva-Patches", std::to_string(r.stats.patches));
+    res.set_header("X-Sylva-Stand", stand_json(stand).dump());
     if (delivery.envelope) {
         nlohmann::json j = {{"image",
                              {{"content_type", delivery.info().media_type},
@@ -235,19 +253,7 @@ void answer_scene(const RouteContext& ctx, const Request& req, Response& res, bo
                                 {"total", total_ms}}}}},
                             {"version", ctx.version},
                             {"assets", ctx.assets}};
-        // The stand as planted, to audit the randomisation.
-        nlohmann::json per_species = nlohmann::json::array();
-        for (const auto& share : stand.species)
-            per_species.push_back({{"name", share.name},
-                                   {"trees", share.trees},
-                                   {"suppressed", share.suppressed},
-                                   {"height_m", nlohmann::json::array({share.min_height_m, share.max_height_m})},
-                                   {"leaf_area_m2", share.leaf_area_m2}});
-        j["stand"] = {{"area_ha", stand.area_ha},
-                      {"stems_per_ha", stand.stems_per_ha},
-                      {"leaf_area_m2", stand.leaf_area_m2},
-                      {"leaf_area_index", stand.leaf_area_index},
-                      {"species", per_species}};
+        j["stand"] = stand_json(stand);
         res.set_content(j.dump(), "application/json");
     } else {
         res.set_content(std::string(reinterpret_cast<const char*>(bytes.data()), bytes.size()), std::string(delivery.media_type()));

@@ -8,7 +8,7 @@ endif()
 
 add_test(NAME e2e_playground
   COMMAND ${SYLVA_E2E_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_playground.py
-    --sylva $<TARGET_FILE:sylva> --assets ${SYLVA_ASSETS_DIR}
+    --sylva $<TARGET_FILE:sylva> --assets ${SYLVA_ASSETS_DIR} --schema ${PROJECT_SOURCE_DIR}/schema/scene.schema.json
     --screenshots ${CMAKE_CURRENT_BINARY_DIR}/screenshots)
-set_tests_properties(e2e_playground PROPERTIES LABELS e2e TIMEOUT 120)
+set_tests_properties(e2e_playground PROPERTIES LABELS e2e TIMEOUT 300)
 sylva_tool_test(e2e_playground)

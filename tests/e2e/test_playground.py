@@ -3,11 +3,16 @@
 
 Starts `sylva serve --port 0` with an API token, waits for /readyz, checks the page's static
 files (content types, no-cache, ETag and 304), then drives the page in headless Chromium
-through chromedriver: the token pasted in the page (kept in localStorage), a render on
-change, the frame's size, the service's error and field for an invalid value, an animated
-GIF, the curl line and the benchmark tab. Screenshots go to --screenshots.
+through chromedriver: the form made from the scene schema, the token pasted in the page,
+the service's species, the first picture and its one timing (Server-Timing's total), the
+stand and the trees in view with their boxes, each ground-truth channel, every schema field
+reachable under "All fields" with its range, enum, default and description (the schema
+walked beside the form), a field no hand-written control covers (a species' age range)
+changing the request and the picture, the service's error and field, A/B, orbit and dolly,
+the request box, the job file, an animated GIF, the curl line and the benchmark tab.
+Screenshots go to --screenshots.
 
-  test_playground.py --sylva BUILD/server/sylva --assets assets --screenshots DIR
+  test_playground.py --sylva BUILD/server/sylva --assets assets --schema schema/scene.schema.json --screenshots DIR
 
 Exit 0 passed, 1 failed, 77 skipped (chromium, chromedriver or selenium missing).
 """
@@ -137,10 +142,44 @@ def check_static_files(base):
     check(status == 401, f"POST /v1/render without the token is 401 (got {status})")
 
 
-def run_browser(server, chromium, chromedriver, shots):
+def schema_templates(schema):
+    """Every field of the scene schema as a template pointer (array items as []), as the page's
+    form must reach them; with each field's resolved schema."""
+    defs = schema.get("$defs", {})
+
+    def resolve(node):
+        seen = set()
+        while "$ref" in node and node["$ref"] not in seen:
+            seen.add(node["$ref"])
+            target = defs[node["$ref"].split("/")[-1]]
+            node = {**target, **{k: v for k, v in node.items() if k != "$ref"}}
+        return node
+
+    out = {}
+
+    def walk(node, tmpl):
+        node = resolve(node)
+        if tmpl:
+            out[tmpl] = node
+        if node.get("type") == "object" or "properties" in node:
+            for k, v in node.get("properties", {}).items():
+                walk(v, f"{tmpl}/{k}")
+        elif node.get("type") == "array":
+            items = resolve(node.get("items", {}))
+            tuple_like = items.get("type") in ("number", "integer") and node.get("minItems") == node.get("maxItems")
+            if items.get("type") == "object" and not tuple_like:
+                for k, v in items.get("properties", {}).items():
+                    walk(v, f"{tmpl}/[]/{k}")
+
+    walk(schema, "")
+    return out
+
+
+def run_browser(server, chromium, chromedriver, shots, schema):
     from selenium import webdriver
     from selenium.webdriver.chrome.options import Options
     from selenium.webdriver.chrome.service import Service
+    from selenium.webdriver.common.action_chains import ActionChains
     from selenium.webdriver.common.by import By
     from selenium.webdriver.common.keys import Keys
 
@@ -166,7 +205,7 @@ def run_browser(server, chromium, chromedriver, shots):
         driver.save_screenshot(path)
         print(f"screenshot: {path}")
 
-    def wait(cond, what, timeout=30):
+    def wait(cond, what, timeout=60):
         deadline = time.monotonic() + timeout
         last = None
         while time.monotonic() < deadline:
@@ -179,149 +218,262 @@ def run_browser(server, chromium, chromedriver, shots):
             time.sleep(0.1)
         raise Failure(f"timed out after {timeout} s waiting for {what} (last: {last!r})")
 
-    def type_into(element_id, text):
-        el = driver.find_element(By.ID, element_id)
-        el.send_keys(Keys.CONTROL, "a")
-        el.send_keys(text)
-        check(el.get_attribute("value") == text, f"#{element_id} holds {text!r}")
+    def control(pointer, curated=False):
+        sel = f'[data-pointer="{pointer}"]' + ("[data-curated]" if curated else "")
+        root = "#curated-fields" if curated else "#schema-fields"
+        return driver.find_element(By.CSS_SELECTOR, f"{root} {sel}")
+
+    def type_into(element, text):
+        element.send_keys(Keys.CONTROL, "a")
+        element.send_keys(text if text else Keys.DELETE)
+        check(element.get_attribute("value") == text, f"{element.get_attribute('data-pointer') or element.get_attribute('id')} holds {text!r}")
 
     def frame():
         return js("const f = document.getElementById('frame');"
                   "return {src: f.currentSrc || f.src, w: f.naturalWidth, h: f.naturalHeight, complete: f.complete,"
-                  " type: f.dataset.type || ''};")
+                  " type: f.dataset.type || '', view: f.dataset.view || ''};")
+
+    def pixels_hash():
+        return js("const f = document.getElementById('frame'); const c = document.createElement('canvas');"
+                  "c.width = f.naturalWidth; c.height = f.naturalHeight; const x = c.getContext('2d'); x.drawImage(f, 0, 0);"
+                  "const d = x.getImageData(0, 0, c.width, c.height).data; let h = 2166136261;"
+                  "for (let i = 0; i < d.length; i += 7) h = Math.imul(h ^ d[i], 16777619) >>> 0; return h;")
 
     def error_box():
         return js("const e = document.getElementById('error');"
                   "return {visible: !e.hidden && e.offsetHeight > 0, text: e.textContent, field: e.dataset.field || ''};")
+
+    def scene():
+        return js("return window.sylvaPlayground.scene()")
 
     def request_json():
         return json.loads(driver.find_element(By.ID, "request").get_attribute("value"))
 
     def rendered_after(renders_before, src_before):
         def cond():
+            renders = counter("renders")  # first: the frame read after it is the one that render showed
             f = frame()
-            return counter("renders") > renders_before and f["src"] != src_before and f["complete"] and f["w"] > 0 and f
+            return renders > renders_before and f["src"] != src_before and f["complete"] and f["w"] > 0 and f
         return cond
 
+    def timing_total():
+        header = js("return window.sylvaPlayground.serverTiming()")
+        m = re.search(r"total;dur=([0-9.]+)", header)
+        return header, float(m.group(1)) if m else None
+
     try:
-        # 1. The page loads; without the token its first render is refused with the reason.
+        # 1. The page loads; the form is made from the schema; without the token the first
+        # render and the species list are refused with the reason.
         driver.get(server.base + "/")
         check(driver.title == "Sylva playground", f"the page's title is 'Sylva playground' ({driver.title!r})")
-        for el in ("seed", "trees", "width", "height", "frame", "error", "request", "timing", "status", "token"):
-            driver.find_element(By.ID, el)
-        check(True, "the page has #seed #trees #width #height #frame #error #request #timing #status #token")
         js("localStorage.clear()")
         driver.refresh()
         wait(lambda: counter("errors") >= 1, "the first render to be refused (no token)")
+        check(js("return document.body.dataset.form") == "ready", "the form is built from GET /openapi.json without a token")
         err = error_box()
         check(err["visible"] and "unauthorized" in err["text"], f"#error shows 'unauthorized' ({err['text']!r})")
+        check("token" in driver.find_element(By.ID, "species-table").text, "the species list asks for the token")
         shot("01-unauthorized.png")
 
-        # 2. Pasting the token renders; the token stays in localStorage across a reload.
+        # 2. Pasting the token: the service's species and the first picture, a stand of the
+        # default mix at 450 stems/ha seen from its edge, from the tar bundle.
         src0 = frame()["src"]
-        type_into("token", TOKEN)
-        f = wait(rendered_after(0, src0), "the first frame after the token")
+        token = driver.find_element(By.ID, "token")
+        token.send_keys(TOKEN)
+        f = wait(rendered_after(0, src0), "the first frame after the token", timeout=90)
         req = request_json()
-        check((f["w"], f["h"]) == (req["image"]["width"], req["image"]["height"]) == (640, 360),
-              f"the frame is the requested 640x360 ({f['w']}x{f['h']})")
+        check(req["forest"] == {"trees": 200, "density": 450} and "species" not in req["forest"],
+              f"the first scene is 200 trees of the default mix at 450 stems/ha ({req['forest']})")
+        check((f["w"], f["h"]) == (req["image"]["width"], req["image"]["height"]) == (800, 450), f"the frame is 800x450 ({f['w']}x{f['h']})")
         check(f["type"] == "image/png", f"the frame is a PNG ({f['type']})")
-        check(not error_box()["visible"], "#error is hidden after a render")
-        check(js("return localStorage.getItem('sylva.token')") == TOKEN, "the token is kept in localStorage")
-        driver.refresh()
-        check(driver.find_element(By.ID, "token").get_attribute("value") == TOKEN, "the token is restored after a reload")
-        f = wait(rendered_after(0, ""), "a frame after the reload")
-        timing = js("return [...document.querySelectorAll('#timing .timing-row')].map(r => r.dataset.name || 'total')")
-        for phase in ("parse", "queue", "render", "encode"):
-            check(phase in timing, f"#timing shows the Server-Timing phase {phase}")
-        fps = driver.find_element(By.ID, "fps-value").text
-        check(re.fullmatch(r"[0-9.]+", fps) is not None and float(fps) > 0, f"X-Sylva-FPS is shown ({fps})")
-        check(re.fullmatch(r"[0-9.]+", driver.find_element(By.ID, "frame-ms").text) is not None, "X-Sylva-Frame-Ms is shown")
-        shot("02-render.png")
+        sent = js("return window.sylvaPlayground.outgoing()")
+        check(sent["truth"] and sent["scene"]["output"] == {"format": "tar", "masks": ["id", "class", "species", "normal", "Z"]},
+              f"the page asks for the tar bundle for the ground truth ({sent['scene'].get('output')})")
+        status, _, body = http("GET", server.base + "/v1/species", {"Authorization": f"Bearer {TOKEN}"})
+        species = json.loads(body)["species"]
+        rows = js("return [...document.querySelectorAll('#species-table tr[data-species]')].map(r => [r.dataset.species, r.cells[1].textContent, r.cells[2].textContent])")
+        check(rows == [[s["name"], s["common_name"], s["latin"]] for s in species] and len(rows) == 11,
+              f"the species table lists the service's {len(species)} species with common and Latin names")
+        ticked = js("return [...document.querySelectorAll('#species-table input[data-species]:checked')].map(i => i.dataset.species)")
+        default_mix = [x["name"] for x in schema["properties"]["forest"]["properties"]["species"]["default"]]
+        check(sorted(ticked) == sorted(default_mix), f"the default mix is ticked ({ticked})")
+        header, total = timing_total()
+        shown = driver.find_element(By.ID, "timing-total").text
+        check(total is not None and shown == f"{total:.0f} ms on the server",
+              f"the page's one timing is Server-Timing's total ({shown!r}, header total {total})")
+        rows = js("return [...document.querySelectorAll('#timing .timing-row')].map(r => [r.dataset.name, parseFloat(r.querySelector('.dur').textContent)])")
+        phases = sum(d for n, d in rows if n != "total")
+        check(abs(phases - total) <= 1 + 0.01 * total, f"the phases shown add up to the total ({phases:.1f} against {total:.1f} ms)")
+        for phase in ("parse", "plan", "queue", "grow", "render", "encode", "total"):
+            check(phase in [n for n, _ in rows], f"#timing shows the Server-Timing phase {phase}")
+        check("rendered in" not in driver.find_element(By.ID, "status").text, "the status carries no second timing")
+        stems = float(js("return document.getElementById('stand').dataset.stemsPerHa"))
+        check(abs(stems - 450) < 1, f"the stand figures show 450 stems/ha ({stems})")
+        in_view = int(js("return Number(document.getElementById('trees-in-view').dataset.inView)"))
+        check(20 < in_view <= 200, f"the metadata lists the trees in view ({in_view})")
+        driver.find_element(By.ID, "show-boxes").click()
+        boxes = int(js("return Number(document.getElementById('boxes').dataset.boxes || 0)"))
+        check(boxes == in_view, f"the boxes of the trees in view are drawn over the picture ({boxes})")
+        for dl in ("dl-png", "dl-exr", "dl-tar", "dl-json", "dl-job", "dl-scene"):
+            driver.find_element(By.ID, dl)
+        check(True, "the downloads offer PNG, EXR, the tar bundle, the metadata, the scene and the job file")
+        shot("02-first-picture.png")
+        driver.find_element(By.ID, "show-boxes").click()
 
-        # 3. Changing the tree count renders again (debounced: one request for "10").
-        renders, requests, src = counter("renders"), counter("requests"), frame()["src"]
-        type_into("trees", "10")
-        wait(rendered_after(renders, src), "a new frame after trees = 10")
-        check(request_json()["forest"]["trees"] == 10, "#request has forest.trees = 10")
-        check(counter("requests") - requests <= 2, f"typing '10' sent at most 2 requests ({counter('requests') - requests})")
+        # 3. Each ground-truth channel from the same bundle, without a new request.
+        requests = counter("requests")
+        for view in ("class", "id", "species", "normal", "Z"):
+            driver.find_element(By.CSS_SELECTOR, f"#views button[data-view='{view}']").click()
+            wait(lambda: frame()["view"] == view and frame()["complete"], f"the {view} channel")
+            if view == "class":
+                colours = js("const f = document.getElementById('frame'); const c = document.createElement('canvas');"
+                             "c.width = f.naturalWidth; c.height = f.naturalHeight; const x = c.getContext('2d'); x.drawImage(f, 0, 0);"
+                             "const d = x.getImageData(0, 0, c.width, c.height).data; const s = new Set();"
+                             "for (let i = 0; i < d.length; i += 4) s.add(d[i] + ',' + d[i + 1] + ',' + d[i + 2]); return [...s];")
+                check(len(colours) >= 3 and all(c in ["120,170,230", "96,120,64", "120,72,40", "230,160,60", "60,190,70", "200,230,90"]
+                                                for c in colours), f"the class picture holds the classes' colours only ({colours[:8]})")
+                shot("03-class.png")
+        check(counter("requests") == requests, "switching channels sends no request")
+        driver.find_element(By.CSS_SELECTOR, "#views button[data-view='colour']").click()
 
-        # 3b. The land: a terrain relief goes into the request and renders.
+        # 4. Every schema field is reachable under "All fields", with its type, range, enum,
+        # default and description (each list given an item first, auto-render off meanwhile).
+        driver.find_element(By.ID, "auto-render").click()
+        js("document.getElementById('all-fields').open = true")
+        for _ in range(4):  # lists inside new items appear once their parent item exists
+            added = js("const b = [...document.querySelectorAll('#schema-fields .list')].filter(l => l.dataset.count === '0')"
+                       ".map(l => l.querySelector(':scope > .list-head button[data-action=add]')).filter(Boolean);"
+                       "b.forEach(x => x.click()); return b.length")
+            if not added:
+                break
+        templates = schema_templates(schema)
+        form = set(js("return window.sylvaPlayground.formTemplates()"))
+        missing = [t for t in templates if t not in form]
+        check(not missing, f"all {len(templates)} schema fields are in the form ({len(missing)} missing: {missing[:6]})")
+        wrong = []
+        for t, node in templates.items():
+            c = js("const c = document.querySelector(`#schema-fields [data-schema=\"${arguments[0]}\"]`);"
+                   "return c && {kind: c.dataset.kind, tag: c.tagName, min: c.getAttribute('min'), max: c.getAttribute('max'),"
+                   " placeholder: c.getAttribute('placeholder'), title: c.title,"
+                   " options: c.tagName === 'SELECT' ? [...c.options].map(o => o.value).filter(v => v !== '') : null}", t)
+            if node.get("description") and node["description"] not in c["title"]:
+                wrong.append(f"{t}: no description in its tooltip")
+            if c["kind"] == "number":
+                for k, a in (("minimum", "min"), ("maximum", "max")):
+                    if k in node and float(c[a]) != float(node[k]):
+                        wrong.append(f"{t}: {a} {c[a]} against the schema's {node[k]}")
+                if "default" in node and (not c["placeholder"] or float(c["placeholder"]) != float(node["default"])):
+                    wrong.append(f"{t}: placeholder {c['placeholder']!r} against the default {node['default']!r}")
+            if c["kind"] == "enum" and c["options"] != [str(v) for v in node["enum"]]:
+                wrong.append(f"{t}: options {c['options']} against the enum {node['enum']}")
+            if c["kind"] == "boolean" and c["options"] != ["true", "false"]:
+                wrong.append(f"{t}: a boolean without true and false")
+        check(not wrong, f"every control has its field's range, enum, default and description ({wrong[:5]})")
+        driver.find_element(By.ID, "reset-scene").click()
+        check(request_json() == req, "Reset brings back the first scene")
+        driver.find_element(By.ID, "auto-render").click()
+
+        # 5. A field no hand-written control covers: the first species' age range, under
+        # "All fields" > forest > species. The request and the picture change with it.
         renders, src = counter("renders"), frame()["src"]
-        type_into("relief", "30")
-        wait(rendered_after(renders, src), "a new frame after a terrain relief of 30 m")
-        check(request_json().get("terrain") == {"relief_m": 30}, f"#request has terrain.relief_m = 30 ({request_json().get('terrain')})")
-        type_into("relief", "0")  # level ground again: the next request leaves terrain out (checked in 4)
-
-        # 4. A new size: the frame has it.
+        type_into(control("/forest/trees", curated=True), "40")
+        wait(rendered_after(renders, src), "a frame of 40 trees")
+        before = pixels_hash()
+        js("document.getElementById('all-fields').open = true; document.querySelector('#schema-fields [data-pointer=\"/forest\"]').open = true")
+        driver.find_element(By.CSS_SELECTOR, '#schema-fields .list[data-pointer="/forest/species"] button[data-action="from-default"]').click()
+        check(len(scene()["forest"]["species"]) == len(default_mix), "the species list starts from the default mix")
         renders, src = counter("renders"), frame()["src"]
-        type_into("width", "480")
-        type_into("height", "270")
-        f = wait(lambda: rendered_after(renders, src)() and frame()["h"] == 270 and frame(), "a 480x270 frame")
-        check((f["w"], f["h"]) == (480, 270), f"the frame is the requested 480x270 ({f['w']}x{f['h']})")
-        check("terrain" not in request_json(), "level ground leaves terrain out of the request")
-        shot("03-resized.png")
+        age = control("/forest/species/0/age").find_elements(By.TAG_NAME, "input")
+        type_into(age[0], "20")
+        type_into(age[1], "30")
+        f = wait(rendered_after(renders, src), "a frame after the age range")
+        first = request_json()["forest"]["species"][0]
+        check(first == {"name": default_mix[0], "age": [20, 30]}, f"#request has the first species' age [20, 30] ({first})")
+        wait(lambda: "age" in str(js("return window.sylvaPlayground.outgoing().scene.forest.species[0]")), "the age in the sent scene")
+        after = pixels_hash()
+        check(after != before, "the picture changed with the age range")
+        stand = json.loads(js("return JSON.stringify([...document.querySelectorAll('#stand tr')].map(r => [...r.cells].map(c => c.textContent)))"))
+        young = next(r for r in stand if r and r[0] == default_mix[0])
+        check(float(young[3].split("–")[1]) < 25, f"the stand's {default_mix[0]} are the young trees' heights ({young[3]} m)")
+        shot("04-age-range.png")
 
-        # 5. Invalid values: the service's message and field appear in #error.
+        # 6. Invalid values: the service's message and field, the control marked.
         errors = counter("errors")
-        type_into("trees", "0")
+        type_into(control("/forest/trees", curated=True), "0")
         wait(lambda: counter("errors") > errors, "the refusal of trees = 0")
         err = wait(lambda: error_box()["visible"] and error_box(), "#error to show")
-        check(err["field"] == "/forest/trees" and "/forest/trees" in err["text"],
-              f"#error names the field /forest/trees ({err['text']!r})")
-        check("invalid_scene" in err["text"], "#error shows the code invalid_scene")
-        check(js("return document.getElementById('trees').classList.contains('refused')"), "#trees is marked as refused")
-        shot("04-error-trees.png")
-        type_into("trees", "10")
-        errors = counter("errors")
-        type_into("width", "5")
-        wait(lambda: counter("errors") > errors and error_box()["field"] == "/image/width", "the refusal of width = 5")
-        err = error_box()
-        check(err["visible"] and "/image/width" in err["text"], f"#error names the field /image/width ({err['text']!r})")
+        check(err["field"] == "/forest/trees" and "invalid_scene" in err["text"], f"#error names /forest/trees ({err['text']!r})")
+        check(js("return document.querySelector('#curated-fields [data-pointer=\"/forest/trees\"]').classList.contains('refused')"),
+              "the curated forest.trees is marked as refused")
+        check(js("return document.querySelector('#schema-fields [data-pointer=\"/forest/trees\"]').classList.contains('refused')"),
+              "forest.trees under All fields is marked as refused")
+        shot("05-error-trees.png")
         renders, src = counter("renders"), frame()["src"]
-        type_into("width", "480")
-        wait(rendered_after(renders, src), "a frame once the width is valid again")
-        check(not error_box()["visible"], "#error is hidden once the request is valid")
-        check(not js("return document.querySelector('#controls .refused')"), "no control is marked once the request is valid")
+        type_into(control("/forest/trees", curated=True), "40")
+        wait(rendered_after(renders, src), "a frame once the count is valid again")
+        check(not error_box()["visible"] and not js("return document.querySelector('#controls .refused')"),
+              "#error is hidden and nothing is marked once the request is valid")
 
-        # 6. An animated GIF.
+        # 7. A/B: keep this picture as A, change the seed, see both and what differs.
+        driver.find_element(By.ID, "keep-a").click()
         renders, src = counter("renders"), frame()["src"]
-        driver.find_element(By.CSS_SELECTOR, "#format option[value='gif']").click()
-        type_into("frames", "3")
+        type_into(control("/seed", curated=True), "8")
+        wait(rendered_after(renders, src), "picture B (seed 8)")
+        check(driver.find_element(By.ID, "figure-a").is_displayed() and driver.find_element(By.ID, "frame-a").get_attribute("src"),
+              "picture A stays beside B")
+        changed = js("return document.getElementById('ab-diff').dataset.changed")
+        check(changed == "/seed", f"A/B names the changed field /seed ({changed!r})")
+        shot("06-ab.png")
+        driver.find_element(By.ID, "clear-a").click()
+
+        # 8. Looking around: a drag orbits about the target, the wheel dollies; each a new still.
+        cam = scene()["camera"]
+        renders, src = counter("renders"), frame()["src"]
+        wrap = driver.find_element(By.ID, "frame-wrap")
+        ActionChains(driver).move_to_element(wrap).click_and_hold().move_by_offset(120, 0).move_by_offset(60, 20).release().perform()
+        wait(rendered_after(renders, src), "a frame after the drag")
+        moved = scene()["camera"]
+        check(moved["target"] == cam["target"] and moved["position"] != cam["position"], f"the drag orbited the eye ({moved})")
+        dist = lambda c: sum((p - t) ** 2 for p, t in zip(c["position"], c["target"])) ** 0.5  # noqa: E731
+        check(abs(dist(moved) - dist(cam)) < 0.05 * dist(cam), "the orbit keeps the distance to the target")
+        renders, src = counter("renders"), frame()["src"]
+        requests = counter("requests")
+        for _ in range(3):
+            js("arguments[0].dispatchEvent(new WheelEvent('wheel', {deltaY: 100, bubbles: true, cancelable: true}))", wrap)
+        wait(rendered_after(renders, src), "a frame after the wheel")
+        dollied = scene()["camera"]
+        check(dist(dollied) > 1.3 * dist(moved), f"the wheel dollied out ({dist(moved):.1f} -> {dist(dollied):.1f} m)")
+        check(counter("requests") - requests == 1, f"three wheel steps sent one request ({counter('requests') - requests})")
+        shot("07-orbit.png")
+
+        # 9. The request box: an edit is the scene, the form follows.
+        renders, src = counter("renders"), frame()["src"]
+        box = driver.find_element(By.ID, "request")
+        edited = dict(scene(), seed=11)
+        box.send_keys(Keys.CONTROL, "a")
+        box.send_keys(json.dumps(edited))
+        wait(rendered_after(renders, src), "a frame after editing the request")
+        check(control("/seed", curated=True).get_attribute("value") == "11", "the form shows the edited seed")
+
+        # 10. The job file is the scene as a batch job the service accepts.
+        job = json.loads(js("const a = document.getElementById('dl-job'); const x = new XMLHttpRequest();"
+                            "x.open('GET', a.href, false); x.send(); return x.responseText"))
+        check(job == {"scene": scene()}, "the job file holds the scene")
+        status, _, body = http("POST", server.base + "/v1/estimate", {"Content-Type": "application/json", "Authorization": f"Bearer {TOKEN}"},
+                               json.dumps(job).encode())
+        check(status == 200 and json.loads(body).get("kind") == "job", f"the service estimates the job file ({status})")
+
+        # 11. An animated GIF: no bundle for it, and the page says why.
+        renders, src = counter("renders"), frame()["src"]
+        type_into(control("/output/frames", curated=True), "3")
         f = wait(lambda: rendered_after(renders, src)() and frame()["type"] == "image/gif" and frame(), "a GIF frame")
-        req = request_json()
-        check(req["output"] == {"format": "gif", "frames": 3, "fps": 12}, f"#request asks for a 3-frame gif ({req['output']})")
-        check((f["w"], f["h"]) == (480, 270), f"the GIF is 480x270 ({f['w']}x{f['h']})")
+        check(js("return window.sylvaPlayground.outgoing().truth") is False and "more than one picture" in driver.find_element(By.ID, "request-note").text,
+              "the GIF is sent as written, the note says why there is no ground truth")
+        check(js("return document.querySelectorAll('#views button').length") == 1, "only the colour view is offered for it")
+        type_into(control("/output/frames", curated=True), "")
+        wait(lambda: frame()["type"] == "image/png" and counter("renders") > renders + 1, "a PNG again")
 
-        # 7. The orbit camera: position and target from angle, height and distance.
-        renders, src = counter("renders"), frame()["src"]
-        driver.find_element(By.CSS_SELECTOR, "#format option[value='png']").click()
-        driver.find_element(By.CSS_SELECTOR, "#camera-mode option[value='orbit']").click()
-        wait(rendered_after(renders, src), "a frame from the orbit camera")
-        cam = request_json()["camera"]
-        check(len(cam["position"]) == 3 and cam["target"] == [0, 4, 0], f"the orbit camera has a position and target ({cam})")
-        check(not error_box()["visible"], "the orbit camera's request is valid")
-        shot("05-orbit.png")
-
-        # 7b. A ground-truth channel: the class mask of the tar bundle, drawn by the page in
-        # its palette (sky, ground, trunk, branch, foliage, undergrowth).
-        renders, src = counter("renders"), frame()["src"]
-        driver.find_element(By.CSS_SELECTOR, "#channel option[value='class']").click()
-        f = wait(lambda: rendered_after(renders, src)() and frame(), "the class channel")
-        out = request_json()["output"]
-        check(out.get("format") == "tar" and out.get("masks") == ["class"], f"#request asks for the bundle's class mask ({out})")
-        check(f["type"] == "image/png" and f["w"] > 0, f"the class channel shows as a picture ({f})")
-        colours = js("const f = document.getElementById('frame'); const c = document.createElement('canvas');"
-                     "c.width = f.naturalWidth; c.height = f.naturalHeight; const x = c.getContext('2d'); x.drawImage(f, 0, 0);"
-                     "const d = x.getImageData(0, 0, c.width, c.height).data; const s = new Set();"
-                     "for (let i = 0; i < d.length; i += 4) s.add(d[i] + ',' + d[i + 1] + ',' + d[i + 2]); return [...s];")
-        check(len(colours) >= 3 and all(c in ["120,170,230", "96,120,64", "120,72,40", "230,160,60", "60,190,70", "200,230,90"] for c in colours),
-              f"the class picture holds the classes' colours only ({colours[:8]})")
-        shot("06-class.png")
-        renders, src = counter("renders"), frame()["src"]
-        driver.find_element(By.CSS_SELECTOR, "#channel option[value='colour']").click()
-        wait(rendered_after(renders, src), "the colour frame again")
-
-        # 8. Copy as curl: the line renders the same request.
+        # 12. Copy as curl: the line renders the scene as written.
         driver.find_element(By.ID, "copy-curl").click()
         line = wait(lambda: driver.find_element(By.ID, "curl").text, "the curl line")
         check(line.startswith("curl -s -X POST") and "/v1/render" in line and f"Bearer {TOKEN}" in line,
@@ -332,7 +484,7 @@ def run_browser(server, chromium, chromedriver, shots):
                                  capture_output=True, text=True, timeout=60)
             check(out.stdout.strip() == "200 image/png", f"the curl line renders a PNG ({out.stdout.strip()!r})")
 
-        # 9. The benchmark tab: FPS against tree count with the paper's two columns.
+        # 13. The benchmark tab: FPS against tree count with the paper's two columns.
         driver.find_element(By.ID, "tab-bench").click()
         check(driver.find_element(By.ID, "panel-bench").is_displayed(), "the benchmark tab shows")
         driver.find_element(By.ID, "bench-run").click()
@@ -346,10 +498,10 @@ def run_browser(server, chromium, chromedriver, shots):
         check(points == {"sylva": 3, "gtx980": 7, "gtx950": 7}, f"the chart has 3 measured and 2x7 paper points ({points})")
         rows = len(driver.find_elements(By.CSS_SELECTOR, "#bench-table tbody tr"))
         check(rows == 3, f"the table has 3 rows ({rows})")
-        shot("06-benchmark.png")
+        shot("08-benchmark.png")
 
         severe = [e for e in driver.get_log("browser") if e.get("level") == "SEVERE"
-                  and "/v1/render" not in e.get("message", "")]  # refused renders log their status
+                  and "/v1/" not in e.get("message", "")]  # refused requests log their status
         check(not severe, f"no script errors in the console ({severe})")
     except Exception:
         try:
@@ -369,6 +521,7 @@ def main():
     ap.add_argument("--sylva", required=True)
     ap.add_argument("--assets", required=True)
     ap.add_argument("--screenshots", required=True)
+    ap.add_argument("--schema", required=True, help="schema/scene.schema.json, walked against the page's form")
     args = ap.parse_args()
 
     chromium = find(["chromium", "chromium-browser", "google-chrome"])
@@ -393,7 +546,9 @@ def main():
         server.wait_ready(60)
         print(f"ok: the server is ready on {server.base} after {time.monotonic() - t0:.1f} s")
         check_static_files(server.base)
-        run_browser(server, chromium, chromedriver, args.screenshots)
+        with open(args.schema, encoding="utf-8") as f:
+            schema = json.load(f)
+        run_browser(server, chromium, chromedriver, args.screenshots, schema)
     except Failure as e:
         print(f"FAIL: {e}")
         if server:

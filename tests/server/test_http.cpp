@@ -221,8 +221,9 @@ TEST(Http, SpeciesListsEverySpeciesWithItsNamesAndReferenceSizes) {
 }
 
 // Server-Timing's phases add up to its total (the request's arrival to the answer ready),
-// for one picture and for an animation, whose other views' drawing is `other`.
-TEST(Http, ServerTimingPhasesAddUpToTheTotal) {
+// for one picture and for an animation, whose other views' drawing is `other`; X-Sylva-Stand
+// is the stand as planted.
+TEST(Http, ServerTimingPhasesAddUpToTheTotalAndTheStandComesAlong) {
     auto c = test::shared_server().client();
     for (const char* scene : {kScene, R"({"forest": {"trees": 4}, "image": {"width": 96, "height": 64}, "output": {"frames": 3}})"}) {
         SCOPED_TRACE(scene);
@@ -243,6 +244,13 @@ TEST(Http, ServerTimingPhasesAddUpToTheTotal) {
         EXPECT_EQ(names, want) << timing;
         ASSERT_GT(total, 0.0) << timing;
         EXPECT_NEAR(sum, total, 0.5 + 0.01 * total) << timing;  // rounding and the hand-offs between threads
+        // The stand as planted comes with every picture: its species' trees are the forest's.
+        const auto stand = nlohmann::json::parse(r->get_header_value("X-Sylva-Stand"));
+        const auto scene_json = nlohmann::json::parse(scene);
+        int trees = 0;
+        for (const auto& share : stand["species"]) trees += share["trees"].get<int>();
+        EXPECT_EQ(trees, scene_json["forest"]["trees"].get<int>());
+        EXPECT_GT(stand["stems_per_ha"].get<double>(), 0.0);
     }
 }
 

@@ -1,13 +1,38 @@
-// Sylva playground: builds a scene request (schema/scene.schema.json) from the controls,
-// renders it with POST /v1/render on change and shows the frame, the timings and the
-// service's errors; a second tab runs POST /v1/benchmark and plots FPS against tree count.
+// Sylva playground. Its form is made from the scene schema (GET /openapi.json,
+// components.schemas.Scene): a short curated section, the service's species (GET /v1/species)
+// and every field of the schema under "All fields", so a new scene field appears here without
+// page code. The form holds one scene; the page renders it with POST /v1/render on change and
+// shows the frame (or a ground-truth channel of its tar bundle), the Server-Timing phases and
+// their total, the stand and the trees in view, downloads, and an A/B comparison; dragging the
+// picture orbits the camera, the wheel dollies it. A second tab runs POST /v1/benchmark.
 'use strict';
 
 (() => {
   const $ = (id) => document.getElementById(id);
   const TOKEN_KEY = 'sylva.token';
   const DEBOUNCE_MS = 300;
+  const WHEEL_SETTLE_MS = 250;
+  const MASKS = ['id', 'class', 'species', 'normal', 'Z'];
 
+  // The first picture: a stand of the default species mix at 450 stems a hectare (0.44 ha),
+  // seen from its south-west edge at a walker's height looking in and up.
+  const FIRST_SCENE = {
+    seed: 7,
+    forest: { trees: 200, density: 450 },
+    camera: { position: [-26, 3, -44], target: [0, 11, 0], fov_deg: 60 },
+    image: { width: 800, height: 450 },
+  };
+  // The curated section: the fields most scenes change, in this order (every field is also
+  // under "All fields"; both are made from the schema).
+  const CURATED = ['/seed', '/forest/trees', '/forest/density', '/forest/season', '/forest/clustering', '/forest/suppressed',
+    '/time', '/wind/strength', '/camera/projection', '/camera/fov_deg', '/image/width', '/image/height', '/image/msaa',
+    '/quality/foliage', '/light/sky', '/terrain/relief_m', '/output/format', '/output/frames'];
+  // output.format's media types (Accept); a format not named here is asked for as */*.
+  const MEDIA = { png: 'image/png', jpeg: 'image/jpeg', webp: 'image/webp', exr: 'image/x-exr', gif: 'image/gif',
+    tar: 'application/x-tar', las: 'application/vnd.las', ply: 'application/x-ply', glb: 'model/gltf-binary' };
+  const EXTENSION = { 'image/png': 'png', 'image/jpeg': 'jpg', 'image/webp': 'webp', 'image/x-exr': 'exr', 'image/gif': 'gif',
+    'application/x-tar': 'tar', 'application/vnd.las': 'las', 'application/x-ply': 'ply', 'model/gltf-binary': 'glb',
+    'application/json': 'json' };
   // The source paper's FPS table (used when a report carries no `paper` object).
   const PAPER = {
     counts: [1, 10, 50, 100, 250, 500, 1000],
@@ -16,181 +41,471 @@
   };
 
   // ---- small helpers ------------------------------------------------------------------
-  const num = (id) => {
-    const el = $(id);
-    const v = el.value.trim();
-    if (v === '') return undefined;
-    const n = Number(v);
-    return Number.isFinite(n) ? n : undefined;
-  };
-  const round = (x, digits) => {
-    const p = 10 ** digits;
-    return Math.round(x * p) / p;
-  };
-  const setIf = (obj, key, value) => {
-    if (value !== undefined) obj[key] = value;
-  };
+  const clone = (v) => (v === undefined ? undefined : JSON.parse(JSON.stringify(v)));
+  const round = (x, digits) => Math.round(x * 10 ** digits) / 10 ** digits;
   const incr = (name) => {
     document.body.dataset[name] = String(Number(document.body.dataset[name] || 0) + 1);
   };
   const token = () => $('token').value.trim();
   const authHeaders = () => (token() ? { Authorization: 'Bearer ' + token() } : {});
+  function el(tag, attrs, ...children) {
+    const e = document.createElement(tag);
+    for (const [k, v] of Object.entries(attrs || {})) {
+      if (v === undefined || v === null || v === false) continue;
+      if (k === 'class') e.className = v;
+      else if (k === 'text') e.textContent = v;
+      else if (k.startsWith('data-')) e.dataset[k.slice(5).replace(/-([a-z])/g, (_, c) => c.toUpperCase())] = v;
+      else e.setAttribute(k, v === true ? '' : String(v));
+    }
+    for (const c of children) if (c !== undefined && c !== null) e.append(c);
+    return e;
+  }
 
-  // ---- the request ----------------------------------------------------------------------
-  // The planting square's side when no area is given (as the service computes it).
-  const forestSide = (trees, spacing) => 1.6 * spacing * Math.sqrt(Math.max(1, trees));
+  // ---- JSON pointers over the scene -----------------------------------------------------
+  const split = (ptr) => (ptr === '' ? [] : ptr.slice(1).split('/'));
+  function getAt(obj, ptr) {
+    let o = obj;
+    for (const k of split(ptr)) {
+      if (o === null || typeof o !== 'object') return undefined;
+      o = o[k];
+    }
+    return o;
+  }
+  function setAt(obj, ptr, value) {
+    const keys = split(ptr);
+    let o = obj;
+    keys.forEach((k, i) => {
+      if (i === keys.length - 1) {
+        o[k] = value;
+        return;
+      }
+      if (o[k] === null || typeof o[k] !== 'object') o[k] = /^\d+$/.test(keys[i + 1]) ? [] : {};
+      o = o[k];
+    });
+  }
+  // Removes the field; objects it leaves empty go too (array items stay: they are counted).
+  function deleteAt(obj, ptr) {
+    const keys = split(ptr);
+    const chain = [obj];
+    let o = obj;
+    for (const k of keys.slice(0, -1)) {
+      o = o?.[k];
+      if (o === null || typeof o !== 'object') return;
+      chain.push(o);
+    }
+    const last = keys[keys.length - 1];
+    if (Array.isArray(o)) o.splice(Number(last), 1);
+    else delete o[last];
+    for (let i = chain.length - 1; i > 0; --i) {
+      const c = chain[i];
+      if (Array.isArray(c) || Array.isArray(chain[i - 1]) || Object.keys(c).length) break;
+      delete chain[i - 1][keys[i - 1]];
+    }
+  }
+  // Every leaf of a value as pointer → JSON text (for the A/B difference).
+  function leaves(v, ptr = '', out = new Map()) {
+    if (v !== null && typeof v === 'object' && !(Array.isArray(v) && v.every((x) => typeof x !== 'object'))) {
+      for (const [k, x] of Object.entries(v)) leaves(x, ptr + '/' + k, out);
+    } else out.set(ptr, JSON.stringify(v));
+    return out;
+  }
 
-  function orbitCamera(scene) {
-    const trees = scene.forest.trees ?? 12;
-    const spacing = scene.forest.spacing ?? 5;
-    const fov = scene.camera.fov_deg ?? 45;
-    const width = scene.image.width ?? 1280;
-    const height = scene.image.height ?? 720;
-    const aspect = width > 0 && height > 0 ? width / height : 16 / 9;
-    const halfDiagonal = Math.max(1, (forestSide(trees, spacing) * Math.SQRT2) / 2);
-    const hfov = 2 * Math.atan(Math.tan((fov * Math.PI) / 360) * aspect);
-    const autoDistance = halfDiagonal / Math.tan(hfov / 2) + 0.3 * halfDiagonal;
-    const distance = num('orbit-distance') ?? Math.round(autoDistance);
-    const angle = ((num('orbit-angle') ?? 225) * Math.PI) / 180;
-    const h = num('orbit-height') ?? 12;
-    const targetY = 4;
-    // Horizontal distance so that the eye is `distance` from the target.
-    const horizontal = Math.sqrt(Math.max(1, distance * distance - (h - targetY) * (h - targetY)));
-    return {
-      position: [round(horizontal * Math.cos(angle), 3), round(h, 3), round(horizontal * Math.sin(angle), 3)],
-      target: [0, targetY, 0],
+  // ---- the schema -----------------------------------------------------------------------
+  let openapi = null;  // the OpenAPI document; the scene schema is its components.schemas.Scene
+  let sceneSchema = null;
+  let catalogue = null;  // GET /v1/species: [{name, common_name, latin, reference, default_height_m, ...}]
+
+  // A schema node with its $ref followed (within the OpenAPI document); its own keywords win.
+  function resolve(node) {
+    let n = node || {};
+    const seen = new Set();
+    while (n.$ref && !seen.has(n.$ref)) {
+      seen.add(n.$ref);
+      const target = n.$ref.replace(/^#\//, '').split('/').reduce((o, k) => o?.[k.replace(/~1/g, '/').replace(/~0/g, '~')], openapi);
+      const { $ref, ...own } = n;  // eslint-disable-line no-unused-vars
+      n = { ...(target || {}), ...own };
+    }
+    return n;
+  }
+  function kindOf(s) {
+    if (s.type === 'object' || s.properties) return 'object';
+    if (s.type === 'array') {
+      const items = resolve(s.items);
+      if ((items.type === 'number' || items.type === 'integer') && s.minItems === s.maxItems && s.maxItems <= 4) return 'tuple';
+      if (items.type === 'string' && items.enum) return 'enumset';
+      return 'list';
+    }
+    if (s.enum) return 'enum';
+    if (s.type === 'boolean') return 'boolean';
+    if (s.type === 'number' || s.type === 'integer') return 'number';
+    if (s.type === 'string') return (s.maxLength ?? 0) > 256 ? 'text' : 'string';
+    return 'json';
+  }
+  // The schema of the field at a pointer (array indices allowed).
+  function schemaAt(ptr) {
+    let s = resolve(sceneSchema);
+    for (const k of split(ptr)) s = resolve(s.type === 'array' ? s.items : (s.properties || {})[k]);
+    return s;
+  }
+  const templateOf = (ptr) => ptr.replace(/\/\d+(?=\/|$)/g, '/[]');
+  // Every field of the schema as a template pointer (array items as []): what the form must reach.
+  function schemaTemplates() {
+    const out = [];
+    const walk = (s, t) => {
+      s = resolve(s);
+      if (t) out.push(t);
+      const kind = kindOf(s);
+      if (kind === 'object') for (const [k, p] of Object.entries(s.properties || {})) walk(p, t + '/' + k);
+      else if (kind === 'list') {
+        const items = resolve(s.items);
+        if (kindOf(items) === 'object') for (const [k, p] of Object.entries(items.properties || {})) walk(p, t + '/[]/' + k);
+      }
     };
+    walk(sceneSchema, '');
+    return out;
+  }
+  const fmtDefault = (d) => (d === undefined ? '' : typeof d === 'object' ? JSON.stringify(d) : String(d));
+  const UNITS = [[/_deg$/, '°'], [/_m$/, 'm'], [/_km$/, 'km'], [/_mps$/, 'm/s'], [/_hz$/, 'Hz'], [/_px$/, 'px'], [/_mrad$/, 'mrad'],
+    [/_mb$/, 'MiB'], [/_m2$/, 'm²']];
+
+  // ---- the scene and the form -----------------------------------------------------------
+  let scene = clone(FIRST_SCENE);
+  let requestInvalid = false;  // the request box holds text that is not a JSON object
+
+  function fieldTitle(ptr, s) {
+    const parts = [ptr.slice(1).replace(/\//g, '.')];
+    if (s.description) parts.push(s.description);
+    const range = [s.minimum !== undefined ? 'min ' + s.minimum : '', s.maximum !== undefined ? 'max ' + s.maximum : ''].filter(Boolean);
+    if (range.length) parts.push(range.join(', '));
+    if (s.default !== undefined) parts.push('default ' + fmtDefault(s.default));
+    return parts.join('\n');
+  }
+  function fieldLabel(key, s) {
+    const unit = UNITS.find(([re]) => re.test(key));
+    return el('span', { class: 'name' }, key, unit ? el('span', { class: 'unit', text: ' ' + unit[1] }) : null);
+  }
+  function numberInput(s, ptr, index) {
+    return el('input', {
+      type: 'number', min: s.minimum, max: s.maximum, step: s.type === 'integer' ? 1 : 'any',
+      placeholder: index === undefined ? fmtDefault(s.default) : '', 'aria-label': ptr + (index === undefined ? '' : '/' + index),
+      'data-index': index,
+    });
   }
 
-  function buildScene() {
-    const scene = {};
-    setIf(scene, 'seed', num('seed'));
-    setIf(scene, 'time', num('time'));
-    Object.assign(scene, { forest: {}, wind: {}, camera: {}, image: {}, quality: {}, output: {} });
-
-    setIf(scene.forest, 'trees', num('trees'));
-    setIf(scene.forest, 'spacing', num('spacing'));
-    const species = [];
-    for (const name of ['oak', 'birch', 'spruce']) {
-      const w = num('w-' + name);
-      if (w === undefined || w > 0) species.push(w === undefined || w === 1 ? { name } : { name, weight: w });
+  // One field's control: the element that carries data-pointer (its JSON pointer in the
+  // scene), data-schema (its template) and data-kind.
+  function control(ptr, s, kind) {
+    const common = { 'data-pointer': ptr, 'data-schema': templateOf(ptr), 'data-kind': kind, title: fieldTitle(ptr, s) };
+    if (kind === 'number') {
+      return el('input', { ...common, type: 'number', min: s.minimum, max: s.maximum, step: s.type === 'integer' ? 1 : 'any',
+        placeholder: fmtDefault(s.default) });
     }
-    if (species.length) scene.forest.species = species;  // none: the default mix
-
-    const dir = ((num('wind-dir') ?? 0) * Math.PI) / 180;
-    scene.wind.direction = [round(Math.cos(dir), 4), round(Math.sin(dir), 4)];
-    setIf(scene.wind, 'strength', num('wind-strength'));
-    setIf(scene.wind, 'gustiness', num('wind-gust'));
-
-    setIf(scene.image, 'width', num('width'));
-    setIf(scene.image, 'height', num('height'));
-    const msaa = Number($('msaa').value);
-    if (msaa !== 1) scene.image.msaa = msaa;
-
-    setIf(scene.camera, 'fov_deg', num('fov'));
-    if ($('camera-mode').value === 'orbit') Object.assign(scene.camera, orbitCamera(scene));
-
-    const tess = num('tess');
-    if (tess !== undefined) scene.quality.tessellation = { max_level: tess };
-    scene.quality.foliage = $('foliage').value;
-    scene.quality.shadows = { enabled: $('shadows').checked };
-    setIf(scene.quality.shadows, 'softness', num('shadow-softness'));
-    scene.quality.ambient_occlusion = $('occlusion').checked;
-
-    // The land and the sky, each only when it is not the default.
-    const relief = num('relief');
-    if (relief !== undefined && relief > 0) {
-      scene.terrain = { relief_m: relief };
-      setIf(scene.terrain, 'scale_m', num('relief-scale'));
+    if (kind === 'enum' || kind === 'boolean' || (kind === 'string' && templateOf(ptr) === '/forest/species/[]/name' && catalogue)) {
+      const sel = el('select', common);
+      sel.append(el('option', { value: '', text: s.default !== undefined ? `default (${fmtDefault(s.default)})` : '—' }));
+      const values = kind === 'boolean' ? [true, false] : kind === 'enum' ? s.enum : catalogue.map((c) => c.name);
+      for (const v of values) {
+        const named = kind === 'string' ? catalogue.find((c) => c.name === v) : null;
+        sel.append(el('option', { value: String(v), text: named ? `${v} — ${named.common_name}` : String(v) }));
+      }
+      return sel;
     }
-    const ground = {};
-    if (!$('floor').checked) ground.floor = false;
-    const undergrowth = num('undergrowth');
-    if (undergrowth !== undefined) ground.undergrowth = { density: undergrowth };
-    if (Object.keys(ground).length) scene.ground = ground;
-    const light = {};
-    if ($('sky').value !== 'physical') light.sky = $('sky').value;
-    setIf(light, 'visibility_km', num('visibility'));
-    if (Object.keys(light).length) scene.light = light;
-
-    if ($('ground-truth').checked) {
-      scene.quality.preset = 'ground_truth';
-      delete scene.quality.foliage;  // the preset draws the leaf-cloud mesh
+    if (kind === 'tuple') {
+      const items = resolve(s.items);
+      const span = el('span', { class: 'tuple', ...common });
+      for (let i = 0; i < s.maxItems; ++i) {
+        const input = numberInput(items, ptr, i);
+        if (Array.isArray(s.default)) input.placeholder = String(s.default[i]);
+        span.append(input);
+      }
+      return span;
     }
-    const channel = $('channel').value;
-    if (channel !== 'colour') {
-      // A ground-truth channel: the tar bundle with that channel's mask.
-      scene.output.format = 'tar';
-      scene.output.masks = [channel];
-      return scene;
+    if (kind === 'enumset') {
+      const span = el('span', { class: 'enumset', ...common });
+      for (const v of resolve(s.items).enum) span.append(el('label', {}, el('input', { type: 'checkbox', value: v }), v));
+      return span;
     }
-    const format = $('format').value;
-    scene.output.format = format;
-    if (format === 'gif') {
-      setIf(scene.output, 'frames', num('frames'));
-      setIf(scene.output, 'fps', num('fps'));
-    }
-    if (format === 'jpeg' || format === 'webp') setIf(scene.output, 'quality', num('quality'));
-    for (const k of Object.keys(scene)) {
-      if (typeof scene[k] === 'object' && Object.keys(scene[k]).length === 0) delete scene[k];
-    }
-    return scene;
+    if (kind === 'text' || kind === 'json') return el('textarea', { ...common, rows: 3, placeholder: fmtDefault(s.default) });
+    return el('input', { ...common, type: 'text', placeholder: fmtDefault(s.default) });
   }
 
-  let requestEdited = false;
+  // A field of the form: a row for a value, a group for an object, a list for an array.
+  function field(ptr, key, s, depth) {
+    s = resolve(s);
+    const kind = kindOf(s);
+    if (kind === 'object') {
+      const group = el('details', { class: 'group', 'data-pointer': ptr, 'data-schema': templateOf(ptr), 'data-kind': 'object',
+        title: fieldTitle(ptr, s) });
+      group.append(el('summary', {}, key, s.description ? el('span', { class: 'hint', text: ' ' + firstSentence(s.description) }) : null));
+      for (const [k, p] of Object.entries(s.properties || {})) group.append(field(ptr + '/' + k, k, p, depth + 1));
+      return group;
+    }
+    if (kind === 'list') return list(ptr, key, s, depth);
+    const row = el('label', { class: 'field' + (kind === 'text' || kind === 'json' ? ' text' : '') });
+    row.append(fieldLabel(key, s), control(ptr, s, kind));
+    row.title = fieldTitle(ptr, s);
+    return row;
+  }
+  const firstSentence = (text) => {
+    const m = /^(.{0,90}?[.:;])(\s|$)/.exec(text);
+    return m ? m[1] : text.length > 90 ? text.slice(0, 88) + '…' : text;
+  };
 
-  function syncControls() {
-    $('wind-dir-out').textContent = $('wind-dir').value;
-    $('wind-gust-out').textContent = $('wind-gust').value;
-    $('orbit-angle-out').textContent = $('orbit-angle').value;
-    const orbit = $('camera-mode').value === 'orbit';
-    for (const id of ['orbit-angle', 'orbit-height', 'orbit-distance']) $(id).disabled = !orbit;
-    const channel = $('channel').value !== 'colour';
-    $('format').disabled = channel;
-    const gif = !channel && $('format').value === 'gif';
-    for (const id of ['frames', 'fps']) $(id).disabled = !gif;
-    const lossy = $('format').value === 'jpeg' || $('format').value === 'webp';
-    $('quality').disabled = !lossy;
+  // An array of objects or of tuples: its items (each a sub-form), add and remove.
+  function list(ptr, key, s, depth) {
+    const items = resolve(s.items);
+    const value = getAt(scene, ptr);
+    const box = el('div', { class: 'list', 'data-pointer': ptr, 'data-schema': templateOf(ptr), 'data-kind': 'list',
+      'data-count': Array.isArray(value) ? value.length : 0, title: fieldTitle(ptr, s) });
+    const head = el('div', { class: 'list-head' }, el('span', { class: 'name', text: key }));
+    if (!Array.isArray(value)) {
+      head.append(el('span', { class: 'hint', text: Array.isArray(s.default) && s.default.length ? `default: ${summarise(s.default)}` : 'none' }));
+      if (Array.isArray(s.default) && s.default.length)
+        head.append(el('button', { type: 'button', class: 'small', 'data-action': 'from-default', 'data-list': ptr, text: 'start from the default' }));
+    }
+    if (!Array.isArray(value) || value.length < (s.maxItems ?? Infinity))
+      head.append(el('button', { type: 'button', class: 'small', 'data-action': 'add', 'data-list': ptr, text: 'add' }));
+    box.append(head);
+    (Array.isArray(value) ? value : []).forEach((_, i) => {
+      const itemPtr = ptr + '/' + i;
+      const item = el('div', { class: 'item' },
+        el('div', { class: 'item-head' }, `${key} #${i + 1}`,
+          el('button', { type: 'button', class: 'small', 'data-action': 'remove', 'data-list': ptr, 'data-index': i, text: 'remove' })));
+      if (kindOf(items) === 'object') for (const [k, p] of Object.entries(items.properties || {})) item.append(field(itemPtr + '/' + k, k, p, depth + 1));
+      else item.append(field(itemPtr, `#${i + 1}`, items, depth + 1));
+      box.append(item);
+    });
+    return box;
+  }
+  const summarise = (v) => v.map((x) => (x && typeof x === 'object' && x.name ? x.name : JSON.stringify(x))).join(', ');
+
+  // A new item for a list: its required fields filled (a species not yet listed for a name).
+  function newItem(ptr) {
+    const items = resolve(schemaAt(ptr).items);
+    const kind = kindOf(items);
+    if (kind === 'tuple') return Array.isArray(items.default) ? clone(items.default) : Array(items.maxItems).fill(0);
+    if (kind !== 'object') return clone(items.default) ?? null;
+    const item = {};
+    for (const k of items.required || []) {
+      const p = resolve(items.properties[k]);
+      if (p.default !== undefined) item[k] = clone(p.default);
+      else if (templateOf(ptr) + '/[]/' + k === '/forest/species/[]/name' && catalogue) {
+        const listed = new Set((getAt(scene, ptr) || []).map((x) => x.name));
+        item[k] = (catalogue.find((c) => !listed.has(c.name)) || catalogue[0]).name;
+      }
+    }
+    return item;
+  }
+
+  function listAction(button) {
+    const ptr = button.dataset.list;
+    const s = schemaAt(ptr);
+    const action = button.dataset.action;
+    let value = getAt(scene, ptr);
+    if (action === 'from-default') value = clone(s.default);
+    else if (action === 'add') {
+      value = Array.isArray(value) ? value : [];
+      value.push(newItem(ptr));
+    } else if (action === 'remove') {
+      value.splice(Number(button.dataset.index), 1);
+    }
+    if (Array.isArray(value) && value.length) setAt(scene, ptr, value);
+    else deleteAt(scene, ptr);
+    sceneChanged({ rebuild: true });
+  }
+
+  // The value a control holds (undefined: unset, the schema's default applies).
+  function readControl(c) {
+    const s = schemaAt(c.dataset.pointer);
+    const kind = c.dataset.kind;
+    const numeric = (text, t) => {
+      if (text.trim() === '') return undefined;
+      const n = Number(text);
+      return Number.isFinite(n) ? (t === 'integer' ? Math.round(n) : n) : text;
+    };
+    if (kind === 'number') return numeric(c.value, s.type);
+    if (kind === 'boolean') return c.value === '' ? undefined : c.value === 'true';
+    if (kind === 'enum') return c.value === '' ? undefined : s.type === 'integer' || s.type === 'number' ? Number(c.value) : c.value;
+    if (kind === 'tuple') {
+      const items = resolve(s.items);
+      const values = [...c.querySelectorAll('input')].map((i) => numeric(i.value, items.type));
+      if (values.every((v) => v === undefined)) return undefined;
+      return values.map((v, i) => (v !== undefined ? v : Array.isArray(s.default) ? s.default[i] : null));
+    }
+    if (kind === 'enumset') {
+      const on = [...c.querySelectorAll('input:checked')].map((i) => i.value);
+      return on.length ? on : undefined;
+    }
+    if (kind === 'json') {
+      if (c.value.trim() === '') return undefined;
+      try {
+        return JSON.parse(c.value);
+      } catch {
+        return c.value;
+      }
+    }
+    return c.value === '' ? undefined : c.value;
+  }
+
+  function writeControl(c, v) {
+    const kind = c.dataset.kind;
+    if (kind === 'tuple') c.querySelectorAll('input').forEach((i, k) => (i.value = Array.isArray(v) && v[k] !== null && v[k] !== undefined ? String(v[k]) : ''));
+    else if (kind === 'enumset') c.querySelectorAll('input').forEach((i) => (i.checked = Array.isArray(v) && v.includes(i.value)));
+    else if (kind === 'json') c.value = v === undefined ? '' : typeof v === 'string' ? v : JSON.stringify(v);
+    else if (kind === 'object' || kind === 'list') return;
+    else c.value = v === undefined || v === null ? '' : String(v);
+  }
+
+  // The form's values from the scene; lists whose length changed are rebuilt.
+  function syncForm() {
+    const lists = [...document.querySelectorAll('#controls [data-kind="list"]')];
+    if (lists.some((l) => Number(l.dataset.count) !== (getAt(scene, l.dataset.pointer)?.length ?? 0))) return buildForm();
+    const active = document.activeElement;
+    for (const c of document.querySelectorAll('#controls [data-pointer]')) {
+      const v = getAt(scene, c.dataset.pointer);
+      c.closest('.field, details.group, .list')?.classList.toggle('set', v !== undefined);
+      if (c === active || c.contains(active)) continue;
+      writeControl(c, v);
+    }
+    syncSpecies();
+  }
+
+  function buildForm() {
+    if (!sceneSchema) return;
+    const open = new Set([...document.querySelectorAll('#controls details.group[open]')].map((d) => d.dataset.pointer));
+    const all = $('schema-fields');
+    all.replaceChildren();
+    const root = resolve(sceneSchema);
+    for (const [k, p] of Object.entries(root.properties || {})) all.append(field('/' + k, k, p, 0));
+    const curated = $('curated-fields');
+    curated.replaceChildren();
+    for (const ptr of CURATED) {
+      const s = schemaAt(ptr);
+      if (!s.type && !s.enum) continue;  // a field the schema no longer has
+      const row = field(ptr, ptr.slice(1).replace(/\//g, '.'), s, 0);
+      row.querySelectorAll('[data-pointer]').forEach((c) => (c.dataset.curated = '1'));
+      curated.append(row);
+    }
+    for (const d of document.querySelectorAll('#controls details.group')) if (open.has(d.dataset.pointer)) d.open = true;
+    syncForm();
+  }
+
+  // ---- the species (GET /v1/species) ------------------------------------------------------
+  async function loadSpecies() {
+    try {
+      const res = await fetch('/v1/species', { headers: authHeaders() });
+      if (!res.ok) throw new Error(res.status === 401 ? 'the species list needs the API token (top right)' : 'HTTP ' + res.status);
+      catalogue = (await res.json()).species;
+    } catch (e) {
+      catalogue = null;
+      $('species-table').replaceChildren(el('tr', {}, el('td', { class: 'hint', text: String(e.message || e) })));
+    }
+  }
+  const defaultMix = () => (schemaAt('/forest/species').default || []).map((x) => x.name);
+
+  function buildSpecies() {
+    const table = $('species-table');
+    if (!catalogue) return;
+    table.replaceChildren(el('tr', {}, el('th', {}), el('th', { text: 'species' }), el('th', { text: 'Latin' }),
+      el('th', { text: 'height m', title: 'the heights a scene draws by default (the reference range: title)' }),
+      el('th', { text: 'weight' })));
+    for (const c of catalogue) {
+      const title = `${c.common_name} (${c.latin}), ${c.crown} crown${c.deciduous ? ', deciduous' : ', evergreen'}: ${c.description}\n` +
+        `reference height ${c.reference.height_m.join('–')} m, crown width ${c.reference.crown_width_m.join('–')} m; ` +
+        `by default ${c.default_height_m.map((h) => h.toFixed(0)).join('–')} m (${(c.default_age_years || []).join('–')} years)`;
+      table.append(el('tr', { title, 'data-species': c.name },
+        el('td', {}, el('input', { type: 'checkbox', 'data-species': c.name, 'aria-label': c.name })),
+        el('td', { text: c.common_name }), el('td', { class: 'latin', text: c.latin }),
+        el('td', { class: 'height', text: c.reference.height_m.join('–') }),
+        el('td', {}, el('input', { type: 'number', min: 0.001, max: 1000, step: 'any', placeholder: '1', 'data-weight': c.name,
+          'aria-label': c.name + ' weight' }))));
+    }
+    syncSpecies();
+  }
+
+  function syncSpecies() {
+    if (!catalogue) return;
+    const listed = getAt(scene, '/forest/species');
+    const names = Array.isArray(listed) ? listed.map((x) => x?.name) : defaultMix();
+    $('species-box').classList.toggle('set', Array.isArray(listed));
+    for (const box of document.querySelectorAll('#species-table input[data-species]')) box.checked = names.includes(box.dataset.species);
+    const active = document.activeElement;
+    for (const w of document.querySelectorAll('#species-table input[data-weight]')) {
+      if (w === active) continue;
+      const item = Array.isArray(listed) ? listed.find((x) => x?.name === w.dataset.weight) : undefined;
+      w.value = item?.weight !== undefined ? String(item.weight) : '';
+    }
+  }
+
+  // A tick or a weight: forest.species rewritten, the other fields of each item kept.
+  function speciesChanged(target) {
+    const listed = getAt(scene, '/forest/species');
+    let items = Array.isArray(listed) ? clone(listed) : defaultMix().map((name) => ({ name }));
+    const name = target.dataset.species || target.dataset.weight;
+    let item = items.find((x) => x?.name === name);
+    if (target.dataset.species) {
+      if (target.checked && !item) items.push((item = { name }));
+      if (!target.checked) items = items.filter((x) => x?.name !== name);
+    } else {
+      if (!item) items.push((item = { name }));
+      const w = target.value.trim() === '' ? undefined : Number(target.value);
+      if (w === undefined) delete item.weight;
+      else item.weight = w;
+    }
+    const plainDefault = items.length === defaultMix().length && items.every((x, i) => Object.keys(x).length === 1 && x.name === defaultMix()[i]);
+    if (!items.length || plainDefault) deleteAt(scene, '/forest/species');
+    else setAt(scene, '/forest/species', items);
+    sceneChanged();  // the form's species list is rebuilt when its length changed
+  }
+
+  // ---- the request --------------------------------------------------------------------------
+  // What the page sends for the scene: with "ground truth" on, and where the bundle can hold
+  // the scene (one picture, one sample a pixel, output.format png or unset, no LiDAR), the tar
+  // bundle with every mask, so each channel, the boxes and the metadata can be shown.
+  function outgoing() {
+    const s = clone(scene);
+    const out = s.output || {};
+    const views = (Array.isArray(s.cameras) ? s.cameras.length : 1) * (out.frames ?? 1);
+    const why = [];
+    if (out.format !== undefined && out.format !== 'png') why.push(`output.format is ${out.format}`);
+    if (views !== 1) why.push('more than one picture');
+    if ((s.image?.msaa ?? 1) !== 1) why.push('image.msaa is not 1');
+    if (s.lidar) why.push('the scene is a LiDAR scan');
+    const truth = $('with-truth').checked && !why.length;
+    if (truth) s.output = { ...out, format: 'tar', masks: MASKS };
+    return { scene: s, truth, why };
   }
 
   function writeRequest() {
-    $('request').value = JSON.stringify(buildScene(), null, 2);
-    requestEdited = false;
+    $('request').value = JSON.stringify(scene, null, 2);
+    requestInvalid = false;
+    writeNote();
     writeCurl();
   }
-
+  function writeNote() {
+    const o = outgoing();
+    $('request-note').textContent = requestInvalid
+      ? 'Not a JSON object: it is sent as typed, and the service says what is wrong.'
+      : o.truth
+        ? `Sent as the tar bundle ("output": {"format": "tar", "masks": [${MASKS.join(', ')}]}) for the ground truth; the curl line and the job file carry the scene as written.`
+        : $('with-truth').checked ? `Sent as written: no ground truth for this scene (${o.why.join('; ')}).` : 'Sent as written.';
+  }
   function requestBody() {
-    const text = $('request').value;
-    try {
-      return JSON.stringify(JSON.parse(text));  // compact
-    } catch {
-      return text;  // sent as typed: the service says what is wrong with it
-    }
+    if (requestInvalid) return $('request').value;
+    return JSON.stringify(outgoing().scene);
   }
-
-  function shellQuote(s) {
-    return "'" + s.replace(/'/g, "'\\''") + "'";
-  }
-
+  const shellQuote = (s) => "'" + s.replace(/'/g, "'\\''") + "'";
   function curlLine() {
-    let format = 'png';
-    try {
-      format = JSON.parse($('request').value)?.output?.format ?? 'png';
-    } catch {
-      /* keep png */
-    }
+    const format = requestInvalid ? undefined : scene.output?.format;
     const parts = ['curl -s -X POST', "-H 'Content-Type: application/json'"];
     if (token()) parts.push('-H ' + shellQuote('Authorization: Bearer ' + token()));
-    parts.push('-d ' + shellQuote(requestBody()));
-    const ext = { gif: 'gif', jpeg: 'jpg', webp: 'webp' }[format] ?? 'png';
+    parts.push('-d ' + shellQuote(requestInvalid ? $('request').value : JSON.stringify(scene)));
+    const animated = (scene.output?.frames ?? 1) > 1 || (scene.cameras?.length ?? 1) > 1;
+    const ext = EXTENSION[MEDIA[format ?? (animated ? 'gif' : 'png')]] ?? 'out';
     parts.push(shellQuote(location.origin + '/v1/render'), '-o forest.' + ext);
     return parts.join(' ');
   }
-
-  function writeCurl() {
-    $('curl').textContent = curlLine();
-  }
-
+  const writeCurl = () => ($('curl').textContent = curlLine());
   async function copyCurl() {
     const line = curlLine();
     $('curl').textContent = line;
@@ -198,7 +513,6 @@
       await navigator.clipboard.writeText(line);
       $('copy-status').textContent = 'copied';
     } catch {
-      // No clipboard permission (or not a secure context): select the line instead.
       const range = document.createRange();
       range.selectNodeContents($('curl'));
       const sel = getSelection();
@@ -208,75 +522,75 @@
     }
   }
 
+  // The scene changed (a control, a gesture, a list): the form, the request, a new picture.
+  function sceneChanged({ rebuild = false, fromRequest = false } = {}) {
+    if (rebuild) buildForm();
+    else syncForm();
+    if (!fromRequest) writeRequest();
+    else {
+      writeNote();
+      writeCurl();
+    }
+    updateDiff();
+    if ($('auto-render').checked) schedule();
+  }
+
   // ---- rendering ------------------------------------------------------------------------
   let timer = 0;
   let inflight = null;  // AbortController of the render in flight
-  let frameUrl = '';
+  let current = null;  // the shown answer: {type, blob, members, picture, metadata, headers, truth}
+  let urls = [];  // object URLs of the shown answer (revoked when the next replaces it)
+  let view = 'colour';
+  let pictureA = null;  // {url, scene, total, info}
+  let lastServerTiming = '';  // the shown answer's Server-Timing header
 
   function schedule() {
     clearTimeout(timer);
     timer = setTimeout(render, DEBOUNCE_MS);
   }
-
   function setStatus(text, state) {
     const s = $('status');
     s.textContent = text;
     s.dataset.state = state;
   }
 
-  // The control behind a field the service names, to mark it.
-  const FIELD_CONTROLS = {
-    '/seed': 'seed', '/time': 'time', '/forest/trees': 'trees', '/forest/spacing': 'spacing',
-    '/wind/strength': 'wind-strength', '/wind/gustiness': 'wind-gust', '/camera/fov_deg': 'fov',
-    '/camera/position': 'orbit-height', '/image/width': 'width', '/image/height': 'height', '/image/msaa': 'msaa',
-    '/quality/tessellation/max_level': 'tess', '/quality/foliage': 'foliage',
-    '/quality/shadows/enabled': 'shadows', '/quality/shadows/softness': 'shadow-softness', '/quality/ambient_occlusion': 'occlusion', '/output/format': 'format', '/output/quality': 'quality', '/output/masks': 'channel', '/quality/preset': 'ground-truth',
-    '/output/frames': 'frames', '/output/fps': 'fps', '/terrain/relief_m': 'relief', '/terrain/scale_m': 'relief-scale',
-    '/ground/floor': 'floor', '/ground/undergrowth/density': 'undergrowth', '/light/sky': 'sky', '/light/visibility_km': 'visibility',
-  };
-
   function markField(field) {
-    for (const el of document.querySelectorAll('#controls .refused')) el.classList.remove('refused');
-    let id = FIELD_CONTROLS[field || ''];
-    const m = /^\/forest\/species\/(\d+)/.exec(field || '');
-    if (m) id = 'w-' + (['oak', 'birch', 'spruce'].filter((n) => (num('w-' + n) ?? 1) > 0)[Number(m[1])] ?? 'oak');
-    if (id && $(id)) $(id).classList.add('refused');
-  }
-
-  function showError(el, err) {
-    el.replaceChildren();
-    const code = document.createElement('span');
-    code.className = 'code';
-    code.textContent = err.code || 'error';
-    const msg = document.createElement('span');
-    msg.className = 'message';
-    msg.textContent = err.message || '';
-    el.append(code, ' ', msg);
-    if (err.field) {
-      const field = document.createElement('span');
-      field.className = 'field';
-      field.textContent = 'field ' + err.field;
-      el.append(' ', field);
+    for (const c of document.querySelectorAll('#controls .refused')) c.classList.remove('refused');
+    if (!field) return;
+    // The deepest control at the field or above it, curated and under "All fields" alike.
+    let best = 0;
+    const found = [];
+    for (const c of document.querySelectorAll('#controls [data-pointer]')) {
+      const p = c.dataset.pointer;
+      if (field === p || field.startsWith(p + '/')) {
+        if (p.length > best) found.length = 0;
+        if (p.length >= best) {
+          best = p.length;
+          found.push(c);
+        }
+      }
     }
-    if (err.hint) {
-      const hint = document.createElement('div');
-      hint.className = 'hint';
-      hint.textContent = err.hint;
-      el.append(hint);
+    if (/^\/forest\/species/.test(field)) found.push($('species-table'));
+    for (const c of found) {
+      c.classList.add('refused');
+      for (let d = c.closest('details'); d; d = d.parentElement?.closest('details')) d.open = true;
     }
-    el.dataset.field = err.field || '';
-    el.hidden = false;
-    if (el.id === 'error') markField(err.field);
   }
 
-  function clearError(el) {
-    el.hidden = true;
-    el.replaceChildren();
-    el.dataset.field = '';
-    if (el.id === 'error') markField(null);
+  function showError(box, err) {
+    box.replaceChildren(el('span', { class: 'code', text: err.code || 'error' }), ' ', el('span', { class: 'message', text: err.message || '' }));
+    if (err.field) box.append(' ', el('span', { class: 'field', text: 'field ' + err.field }));
+    if (err.hint) box.append(el('div', { class: 'hint', text: err.hint }));
+    box.dataset.field = err.field || '';
+    box.hidden = false;
+    if (box.id === 'error') markField(err.field);
   }
-
-  // The service's error body, or a stand-in when the answer is not one.
+  function clearError(box) {
+    box.hidden = true;
+    box.replaceChildren();
+    box.dataset.field = '';
+    if (box.id === 'error') markField(null);
+  }
   async function readError(res) {
     const err = { code: 'http_' + res.status, message: res.statusText || 'HTTP ' + res.status, field: null };
     try {
@@ -285,7 +599,7 @@
     } catch {
       /* not JSON */
     }
-    if (res.status === 401) err.hint = 'Paste the service\'s API token in the field at the top right.';
+    if (res.status === 401) err.hint = "Paste the service's API token in the field at the top right.";
     if (res.status === 503 && res.headers.get('Retry-After')) err.hint = 'Retry after ' + res.headers.get('Retry-After') + ' s.';
     return err;
   }
@@ -295,87 +609,76 @@
     for (const part of (header || '').split(',')) {
       const [name, ...params] = part.trim().split(';');
       if (!name) continue;
-      let dur = NaN;
+      const e = { name, dur: NaN, desc: '' };
       for (const p of params) {
-        const [k, v] = p.trim().split('=');
-        if (k === 'dur') dur = Number(v);
+        const at = p.indexOf('=');
+        const k = p.slice(0, at).trim(), v = p.slice(at + 1).trim();
+        if (k === 'dur') e.dur = Number(v);
+        if (k === 'desc') e.desc = v.replace(/^"|"$/g, '');
       }
-      out.push({ name, dur });
+      out.push(e);
     }
     return out;
   }
 
+  // The phases of Server-Timing and its total: the page's one timing of the picture.
   function showTiming(entries) {
     const box = $('timing');
     box.replaceChildren();
-    const total = entries.reduce((a, e) => a + (Number.isFinite(e.dur) ? e.dur : 0), 0);
+    const total = entries.find((e) => e.name === 'total');
+    const scale = total?.dur || entries.reduce((a, e) => a + (Number.isFinite(e.dur) ? e.dur : 0), 0);
     for (const e of entries) {
-      const row = document.createElement('div');
-      row.className = 'timing-row';
-      row.dataset.name = e.name;
-      const label = document.createElement('span');
-      label.className = 'name';
-      label.textContent = e.name;
-      const bar = document.createElement('span');
-      bar.className = 'bar';
-      const fill = document.createElement('span');
-      fill.style.width = total > 0 && Number.isFinite(e.dur) ? (100 * e.dur) / total + '%' : '0';
-      bar.append(fill);
-      const value = document.createElement('span');
-      value.className = 'dur';
-      value.textContent = Number.isFinite(e.dur) ? e.dur.toFixed(2) + ' ms' : '–';
-      row.append(label, bar, value);
+      const row = el('div', { class: 'timing-row' + (e.name === 'total' ? ' total' : ''), 'data-name': e.name, title: e.desc || null });
+      const bar = el('span', { class: 'bar' });
+      if (e.name !== 'total') bar.append(el('span', { style: `width:${scale > 0 && Number.isFinite(e.dur) ? (100 * e.dur) / scale : 0}%` }));
+      row.append(el('span', { class: 'name', text: e.name + (e.desc ? ` (${e.desc})` : '') }), bar,
+        el('span', { class: 'dur', text: Number.isFinite(e.dur) ? e.dur.toFixed(1) + ' ms' : '–' }));
       box.append(row);
     }
-    if (entries.length) {
-      const row = document.createElement('div');
-      row.className = 'timing-row total';
-      row.innerHTML = '<span class="name">total</span><span class="bar"></span>';
-      const value = document.createElement('span');
-      value.className = 'dur';
-      value.textContent = total.toFixed(2) + ' ms';
-      row.append(value);
-      box.append(row);
-    }
+    $('timing-total').textContent = total && Number.isFinite(total.dur) ? `${total.dur.toFixed(0)} ms on the server` : '';
+    $('timing-total').dataset.ms = total ? String(total.dur) : '';
   }
 
-  // The first view's mask of `channel` from a tar bundle, as a picture: class by a palette,
-  // tree id and species by hashed colours, Z on a log scale, the normal as it is.
-  async function channelPicture(tarBlob, channel) {
-    const tar = new Uint8Array(await tarBlob.arrayBuffer());
-    const text = (a, b) => String.fromCharCode(...tar.subarray(a, b)).replace(/\0.*$/, '');
-    let png = null;
-    for (let at = 0; at + 512 <= tar.length && tar[at] !== 0;) {
-      const name = text(at, at + 100), size = parseInt(text(at + 124, at + 136), 8);
-      if (name === '000000.' + channel + '.png') png = tar.subarray(at + 512, at + 512 + size);
+  // A tar's members by name.
+  function untar(bytes) {
+    const members = {};
+    const text = (a, b) => new TextDecoder().decode(bytes.subarray(a, b)).replace(/\0.*$/s, '');
+    for (let at = 0; at + 512 <= bytes.length && bytes[at] !== 0;) {
+      const prefix = text(at + 345, at + 500);
+      const name = (prefix ? prefix + '/' : '') + text(at, at + 100);
+      const size = parseInt(text(at + 124, at + 136).trim(), 8) || 0;
+      members[name] = bytes.subarray(at + 512, at + 512 + size);
       at += 512 + Math.ceil(size / 512) * 512;
     }
-    if (!png) throw new Error('the bundle has no ' + channel + ' mask');
+    return members;
+  }
+
+  // A mask of the bundle as a picture: class by a palette, tree id and species by hashed
+  // colours, Z on a log scale, the normal as it is.
+  const PALETTE = [[120, 170, 230], [96, 120, 64], [120, 72, 40], [230, 160, 60], [60, 190, 70], [200, 230, 90]];
+  const hashed = (v) => (v === 0 ? [0, 0, 0] : [((v * 97) % 200) + 55, ((v * 57) % 200) + 55, ((v * 151) % 200) + 55]);
+  async function maskPicture(png, channel) {
     if (channel === 'normal') return new Blob([png], { type: 'image/png' });
     // The masks are unfiltered grey PNGs (8 or 16 bits): inflate the IDAT chunks, read the samples.
-    const view = new DataView(png.buffer, png.byteOffset, png.byteLength);
-    const w = view.getUint32(16), h = view.getUint32(20), bits = png[24];
+    const dv = new DataView(png.buffer, png.byteOffset, png.byteLength);
+    const w = dv.getUint32(16), h = dv.getUint32(20), bits = png[24];
     const idat = [];
     for (let at = 8; at < png.length;) {
-      const len = view.getUint32(at), type = String.fromCharCode(...png.subarray(at + 4, at + 8));
+      const len = dv.getUint32(at), type = String.fromCharCode(...png.subarray(at + 4, at + 8));
       if (type === 'IDAT') idat.push(png.subarray(at + 8, at + 8 + len));
       at += 12 + len;
     }
     const raw = new Uint8Array(await new Response(new Blob(idat).stream().pipeThrough(new DecompressionStream('deflate'))).arrayBuffer());
     const bytes = bits / 8, row = w * bytes + 1;
-    const canvas = document.createElement('canvas');
-    canvas.width = w;
-    canvas.height = h;
+    const canvas = el('canvas', { width: w, height: h });
     const ctx = canvas.getContext('2d');
     const out = ctx.createImageData(w, h);
-    const palette = [[120, 170, 230], [96, 120, 64], [120, 72, 40], [230, 160, 60], [60, 190, 70], [200, 230, 90]];
-    const hashed = (v) => (v === 0 ? [0, 0, 0] : [(v * 97) % 200 + 55, (v * 57) % 200 + 55, (v * 151) % 200 + 55]);
     for (let y = 0; y < h; ++y)
       for (let x = 0; x < w; ++x) {
         const at = y * row + 1 + x * bytes;
         const v = bytes === 2 ? (raw[at] << 8) | raw[at + 1] : raw[at];
         let c;
-        if (channel === 'class') c = palette[v] ?? [255, 0, 255];
+        if (channel === 'class') c = PALETTE[v] ?? [255, 0, 255];
         else if (channel === 'Z') {
           const g = v === 65535 ? 0 : 255 - Math.min(255, Math.log2(1 + v / 100) * 32);
           c = [g, g, g];
@@ -386,30 +689,30 @@
     return await new Promise((resolve) => canvas.toBlob(resolve, 'image/png'));
   }
 
+  function objectUrl(blob) {
+    const u = URL.createObjectURL(blob);
+    urls.push(u);
+    return u;
+  }
+
   async function render() {
     clearTimeout(timer);
     if (inflight) inflight.abort();  // a newer request replaces the stale one
     const controller = new AbortController();
     inflight = controller;
     const body = requestBody();
-    let format = 'png';
-    try {
-      format = JSON.parse(body)?.output?.format ?? 'png';
-    } catch {
-      /* malformed: the service answers */
-    }
+    const sent = clone(scene);
+    const o = requestInvalid ? { truth: false, scene: null } : outgoing();
+    const format = o.scene?.output?.format;
+    const animated = o.scene && ((o.scene.output?.frames ?? 1) > 1 || (o.scene.cameras?.length ?? 1) > 1);
+    const accept = MEDIA[format ?? (animated ? 'gif' : o.scene?.lidar ? 'las' : 'png')] ?? '*/*';
     incr('requests');
     setStatus('rendering…', 'busy');
-    const t0 = performance.now();
     let answered = false;
     try {
       const res = await fetch('/v1/render', {
         method: 'POST',
-        headers: {
-          'Content-Type': 'application/json',
-          Accept: ({ gif: 'image/gif', jpeg: 'image/jpeg', webp: 'image/webp', tar: 'application/x-tar' }[format] ?? 'image/png') + ', application/json;q=0.1',
-          ...authHeaders(),
-        },
+        headers: { 'Content-Type': 'application/json', Accept: accept + ', application/json;q=0.1', ...authHeaders() },
         body,
         signal: controller.signal,
       });
@@ -423,34 +726,26 @@
         setStatus('refused: HTTP ' + res.status, 'error');
         return;
       }
-      let blob = await res.blob();
+      const type = (res.headers.get('Content-Type') || '').split(';')[0].trim();
+      const blob = await res.blob();
       if (controller.signal.aborted) return;
-      if (format === 'tar') blob = await channelPicture(blob, JSON.parse(body)?.output?.masks?.[0] ?? 'class');
+      const answer = { type, blob, headers: res.headers, truth: o.truth, members: null, picture: null, metadata: null, scene: sent };
+      if (type === 'application/x-tar') {
+        answer.members = untar(new Uint8Array(await blob.arrayBuffer()));
+        const png = answer.members['000000.png'];
+        if (png) answer.picture = new Blob([png], { type: 'image/png' });
+        const meta = answer.members['000000.json'];
+        if (meta) answer.metadata = JSON.parse(new TextDecoder().decode(meta));
+      } else if (type.startsWith('image/') && type !== 'image/x-exr') answer.picture = blob;
       if (controller.signal.aborted) return;
-      const url = URL.createObjectURL(blob);
-      const img = $('frame');
-      await new Promise((resolve) => {
-        img.onload = resolve;
-        img.onerror = resolve;
-        img.src = url;
-      });
-      if (frameUrl) URL.revokeObjectURL(frameUrl);
-      frameUrl = url;
-      img.classList.remove('stale');
-      img.dataset.type = blob.type;
+      const old = urls;
+      urls = [];
+      current = answer;
+      await showAnswer();
+      for (const u of old) if (!pictureA || u !== pictureA.url) URL.revokeObjectURL(u);
       clearError($('error'));
-      const ms = performance.now() - t0;
-      $('fps-value').textContent = res.headers.get('X-Sylva-FPS') ?? '–';
-      $('frame-ms').textContent = res.headers.get('X-Sylva-Frame-Ms') ?? '–';
-      $('device').textContent = res.headers.get('X-Sylva-Device') ?? '–';
-      const triangles = Number(res.headers.get('X-Sylva-Triangles'));
-      $('triangles').textContent = res.headers.has('X-Sylva-Triangles') && Number.isFinite(triangles) ? triangles.toLocaleString('en') : '–';
-      $('draw-calls').textContent = res.headers.get('X-Sylva-Draw-Calls') ?? '–';
-      showTiming(parseServerTiming(res.headers.get('Server-Timing')));
-      $('frame-info').textContent =
-        `${img.naturalWidth}×${img.naturalHeight} ${blob.type}, ${(blob.size / 1024).toFixed(1)} KiB, ${ms.toFixed(0)} ms round trip`;
       incr('renders');
-      setStatus('rendered in ' + ms.toFixed(0) + ' ms', 'done');
+      setStatus(answer.picture ? 'rendered' : `answered ${type}: no picture to show, download it below`, 'done');
     } catch (e) {
       if (e.name === 'AbortError') return;
       showError($('error'), { code: answered ? 'page_error' : 'network', message: String(e.message || e), field: null });
@@ -461,10 +756,257 @@
     }
   }
 
-  function onControl() {
-    syncControls();
-    writeRequest();
-    if ($('auto-render').checked) schedule();
+  // The shown answer: the picture of the chosen view, its figures, boxes, downloads.
+  async function showAnswer() {
+    const a = current;
+    const h = a.headers;
+    // The views the answer holds: colour and each mask of the bundle.
+    const available = ['colour', ...MASKS.filter((m) => a.members?.['000000.' + m + '.png'])];
+    if (!available.includes(view)) view = 'colour';
+    const views = $('views');
+    views.replaceChildren(...available.map((v) => el('button', { type: 'button', 'data-view': v, 'aria-pressed': String(v === view), text: v })));
+    await showView();
+    $('fps-value').textContent = h.get('X-Sylva-FPS') ?? '–';
+    $('frame-ms').textContent = h.get('X-Sylva-Frame-Ms') ?? '–';
+    $('device').textContent = h.get('X-Sylva-Device') ?? '–';
+    const triangles = Number(h.get('X-Sylva-Triangles'));
+    $('triangles').textContent = h.has('X-Sylva-Triangles') && Number.isFinite(triangles) ? triangles.toLocaleString('en') : '–';
+    $('draw-calls').textContent = h.get('X-Sylva-Draw-Calls') ?? '–';
+    lastServerTiming = h.get('Server-Timing') || '';
+    showTiming(parseServerTiming(lastServerTiming));
+    showMetadata();
+    showDownloads();
+    updateDiff();
+  }
+
+  async function showView() {
+    const a = current;
+    if (!a) return;
+    for (const b of document.querySelectorAll('#views button')) b.setAttribute('aria-pressed', String(b.dataset.view === view));
+    const img = $('frame');
+    let blob = a.picture;
+    if (view !== 'colour' && a.members?.['000000.' + view + '.png']) blob = await maskPicture(a.members['000000.' + view + '.png'], view);
+    if (!blob) {
+      img.classList.add('stale');
+      $('frame-info').textContent = `answered ${a.type}, ${(a.blob.size / 1048576).toFixed(2)} MiB: no picture (see the downloads)`;
+      drawBoxes();
+      return;
+    }
+    const url = objectUrl(blob);
+    await new Promise((resolve) => {
+      img.onload = resolve;
+      img.onerror = resolve;
+      img.src = url;
+    });
+    img.classList.remove('stale');
+    img.dataset.type = blob.type;
+    img.dataset.view = view;
+    $('frame-info').textContent = `${img.naturalWidth}×${img.naturalHeight} ${view === 'colour' ? blob.type : view + ' mask'}, ` +
+      `${(blob.size / 1024).toFixed(1)} KiB` + (a.type === 'application/x-tar' ? ' (from the tar bundle)' : '');
+    drawBoxes();
+  }
+
+  // The trees' 2D boxes from the bundle's metadata, over the picture.
+  function drawBoxes() {
+    const canvas = $('boxes');
+    const img = $('frame');
+    const trees = current?.metadata?.trees || [];
+    const on = $('show-boxes').checked && trees.length && img.naturalWidth;
+    canvas.hidden = !on;
+    if (!on) return;
+    canvas.width = img.naturalWidth;
+    canvas.height = img.naturalHeight;
+    const ctx = canvas.getContext('2d');
+    ctx.lineWidth = Math.max(1, img.naturalWidth / 640);
+    ctx.font = `${Math.max(10, img.naturalWidth / 70)}px sans-serif`;
+    let drawn = 0;
+    for (const t of trees) {
+      if (!t.box2d) continue;
+      const [x0, y0, x1, y1] = t.box2d;
+      const [r, g, b] = hashed(t.id);
+      ctx.strokeStyle = ctx.fillStyle = `rgb(${r},${g},${b})`;
+      ctx.strokeRect(x0 + 0.5, y0 + 0.5, x1 - x0, y1 - y0);
+      ctx.fillText(String(t.id), x0 + 2, y0 + 12);
+      ++drawn;
+    }
+    canvas.dataset.boxes = String(drawn);
+  }
+
+  function table(head, rows) {
+    const t = el('table');
+    t.append(el('tr', {}, ...head.map((x) => el('th', { text: x }))));
+    for (const r of rows) t.append(el('tr', {}, ...r.map((x) => el('td', { text: String(x) }))));
+    return t;
+  }
+
+  function showMetadata() {
+    const a = current;
+    const standBox = $('stand');
+    standBox.replaceChildren();
+    let stand = null;
+    try {
+      stand = JSON.parse(a.headers.get('X-Sylva-Stand') || 'null');
+    } catch {
+      stand = null;
+    }
+    if (stand) {
+      standBox.dataset.stemsPerHa = String(stand.stems_per_ha);
+      standBox.append(el('div', { text: `${stand.area_ha.toFixed(2)} ha, ${stand.stems_per_ha.toFixed(0)} stems/ha, ` +
+        `leaf area ${stand.leaf_area_m2.toFixed(0)} m² (leaf area index ${stand.leaf_area_index.toFixed(1)})` }));
+      standBox.append(table(['species', 'trees', 'suppressed', 'height m', 'leaf area m²'],
+        stand.species.map((s) => [s.name, s.trees, s.suppressed, s.height_m.map((x) => x.toFixed(1)).join('–'), s.leaf_area_m2.toFixed(0)])));
+    }
+    const treesBox = $('trees-in-view');
+    treesBox.replaceChildren();
+    const m = a.metadata;
+    $('metadata-json').textContent = m ? JSON.stringify(m, null, 1) : '';
+    if (!m) {
+      treesBox.append(el('div', { class: 'hint', text: a.truth === false && $('with-truth').checked
+        ? 'No per-tree metadata: ' + outgoing().why.join('; ') + '.'
+        : 'No per-tree metadata: it comes with the ground truth (tick "ground truth").' }));
+      return;
+    }
+    const seen = (m.trees || []).filter((t) => t.pixels > 0).sort((x, y) => y.pixels - x.pixels);
+    treesBox.dataset.inView = String(seen.length);
+    treesBox.append(el('div', { text: `${seen.length} of ${(m.trees || []).length} trees in view (largest first)` }));
+    treesBox.append(table(['id', 'species', 'height m', 'dbh cm', 'crown width m', 'box x0 y0 x1 y1', 'pixels', 'hidden %'],
+      seen.slice(0, 100).map((t) => [t.id, t.species, t.height_m?.toFixed(1) ?? '–', t.dbh_m !== undefined ? (100 * t.dbh_m).toFixed(0) : '–',
+        t.crown_width_m?.toFixed(1) ?? '–', (t.box2d || []).join(' '), t.pixels,
+        typeof t.occluded_fraction === 'number' ? (100 * t.occluded_fraction).toFixed(0) : '–'])));
+  }
+
+  // Downloads: the answer (and the bundle's members), the scene, and the scene as a job file.
+  function showDownloads() {
+    const a = current;
+    const box = $('downloads');
+    box.replaceChildren();
+    const link = (text, blob, name, id) => box.append(el('a', { href: objectUrl(blob), download: name, id, text }));
+    if (a.members) {
+      const m = a.members;
+      if (m['000000.png']) link('PNG', new Blob([m['000000.png']], { type: 'image/png' }), 'forest.png', 'dl-png');
+      if (m['000000.exr']) link('EXR', new Blob([m['000000.exr']], { type: 'image/x-exr' }), 'forest.exr', 'dl-exr');
+      link('tar bundle', a.blob, 'forest.tar', 'dl-tar');
+      if (m['000000.json']) link('metadata JSON', new Blob([m['000000.json']], { type: 'application/json' }), 'forest.json', 'dl-json');
+    } else {
+      const ext = EXTENSION[a.type] ?? 'bin';
+      link(ext.toUpperCase(), a.blob, 'forest.' + ext, 'dl-answer');
+    }
+    link('scene', new Blob([JSON.stringify(a.scene, null, 2) + '\n'], { type: 'application/json' }), 'scene.json', 'dl-scene');
+    link('job file', new Blob([JSON.stringify({ scene: a.scene }, null, 2) + '\n'], { type: 'application/json' }), 'job.json', 'dl-job');
+    box.append(el('span', { class: 'hint', text: 'job file: POST /v1/jobs, or sylva batch job.json' }));
+  }
+
+  // ---- A/B --------------------------------------------------------------------------------
+  function keepA() {
+    if (!current) return;
+    const img = $('frame');
+    pictureA = { url: img.src, scene: clone(current.scene), total: $('timing-total').textContent, info: $('frame-info').textContent, view };
+    $('frame-a').src = pictureA.url;
+    $('frame-a-info').textContent = `A: ${pictureA.info}${pictureA.total ? ', ' + pictureA.total : ''}`;
+    $('figure-a').hidden = false;
+    $('clear-a').hidden = false;
+    updateDiff();
+  }
+  function clearA() {
+    if (pictureA) URL.revokeObjectURL(pictureA.url);
+    pictureA = null;
+    $('figure-a').hidden = true;
+    $('clear-a').hidden = true;
+    updateDiff();
+  }
+  function updateDiff() {
+    const box = $('ab-diff');
+    if (!pictureA) {
+      box.hidden = true;
+      return;
+    }
+    const a = leaves(pictureA.scene), b = leaves(scene);
+    const changed = [...new Set([...a.keys(), ...b.keys()])].filter((k) => a.get(k) !== b.get(k)).sort();
+    box.replaceChildren(el('strong', { text: 'A → B: ' }));
+    box.dataset.changed = changed.join(' ');
+    if (!changed.length) box.append('the same scene');
+    changed.forEach((k, i) => box.append(i ? ', ' : '', el('code', { text: k }), ` ${a.get(k) ?? 'unset'} → ${b.get(k) ?? 'unset'}`));
+    box.hidden = false;
+  }
+
+  // ---- looking around: drag to orbit, wheel to dolly ----------------------------------------
+  // The camera's eye and target: the scene's, else where the service framed it (the view's
+  // metadata), else a view of the planting square from the south-west.
+  function cameraNow() {
+    const cam = scene.camera || {};
+    if (Array.isArray(cam.position) && Array.isArray(cam.target)) return { position: [...cam.position], target: [...cam.target] };
+    const m = current?.metadata?.camera;
+    if (m?.position && m.opengl?.view) {
+      const v = m.opengl.view;
+      const f = [-v[2][0], -v[2][1], -v[2][2]];
+      const d = Math.max(5, Math.hypot(m.position[0], m.position[2]));
+      return { position: [...m.position], target: m.position.map((p, i) => p + f[i] * d) };
+    }
+    const trees = scene.forest?.trees ?? 12, spacing = scene.forest?.spacing ?? 5;
+    const side = scene.forest?.density ? 100 * Math.sqrt(trees / scene.forest.density) : 1.6 * spacing * Math.sqrt(trees);
+    return { position: [-side, side * 0.35, -side], target: [0, 5, 0] };
+  }
+  function orbit(cam, yawDeg, pitchDeg, scale) {
+    const o = cam.position.map((p, i) => p - cam.target[i]);
+    const r = Math.max(1, Math.hypot(...o) * scale);
+    let az = Math.atan2(o[2], o[0]) + (yawDeg * Math.PI) / 180;
+    let elv = Math.asin(Math.max(-1, Math.min(1, o[1] / Math.max(1e-6, Math.hypot(...o))))) + (pitchDeg * Math.PI) / 180;
+    elv = Math.max((-10 * Math.PI) / 180, Math.min((85 * Math.PI) / 180, elv));
+    return {
+      position: [cam.target[0] + r * Math.cos(elv) * Math.cos(az), cam.target[1] + r * Math.sin(elv), cam.target[2] + r * Math.cos(elv) * Math.sin(az)].map((x) => round(x, 2)),
+      target: cam.target.map((x) => round(x, 2)),
+    };
+  }
+  function applyCamera(cam) {
+    setAt(scene, '/camera/position', cam.position);
+    setAt(scene, '/camera/target', cam.target);
+    sceneChanged();
+  }
+  let drag = null;
+  let wheel = { scale: 1, timer: 0 };
+  function gesture(text) {
+    const g = $('gesture');
+    g.hidden = !text;
+    g.textContent = text || '';
+  }
+  function startLooking() {
+    const wrap = $('frame-wrap');
+    wrap.addEventListener('pointerdown', (e) => {
+      if (e.button !== 0) return;
+      drag = { x: e.clientX, y: e.clientY, cam: cameraNow(), moved: false };
+      wrap.setPointerCapture(e.pointerId);
+      wrap.classList.add('dragging');
+    });
+    wrap.addEventListener('pointermove', (e) => {
+      if (!drag) return;
+      const dx = e.clientX - drag.x, dy = e.clientY - drag.y;
+      drag.moved = drag.moved || Math.hypot(dx, dy) > 3;
+      drag.yaw = -dx * 0.4;
+      drag.pitch = dy * 0.3;
+      if (drag.moved) gesture(`orbit ${drag.yaw.toFixed(0)}°, ${drag.pitch.toFixed(0)}° — release for a new picture`);
+    });
+    const end = () => {
+      if (!drag) return;
+      const d = drag;
+      drag = null;
+      wrap.classList.remove('dragging');
+      gesture('');
+      if (d.moved) applyCamera(orbit(d.cam, d.yaw, d.pitch, 1));
+    };
+    wrap.addEventListener('pointerup', end);
+    wrap.addEventListener('pointercancel', end);
+    wrap.addEventListener('wheel', (e) => {
+      e.preventDefault();
+      wheel.scale *= Math.exp(Math.max(-200, Math.min(200, e.deltaY)) * 0.0015);
+      gesture(`dolly ×${wheel.scale.toFixed(2)}`);
+      clearTimeout(wheel.timer);
+      wheel.timer = setTimeout(() => {
+        const scale = wheel.scale;
+        wheel.scale = 1;
+        gesture('');
+        applyCamera(orbit(cameraNow(), 0, 0, scale));
+      }, WHEEL_SETTLE_MS);
+    }, { passive: false });
   }
 
   // ---- benchmark ------------------------------------------------------------------------
@@ -523,21 +1065,17 @@
 
   const SVG = 'http://www.w3.org/2000/svg';
   function svgEl(name, attrs, text) {
-    const el = document.createElementNS(SVG, name);
-    for (const [k, v] of Object.entries(attrs || {})) el.setAttribute(k, String(v));
-    if (text !== undefined) el.textContent = text;
-    return el;
+    const e = document.createElementNS(SVG, name);
+    for (const [k, v] of Object.entries(attrs || {})) e.setAttribute(k, String(v));
+    if (text !== undefined) e.textContent = text;
+    return e;
   }
 
   function drawBenchmark(report) {
     const paper = report.paper && report.paper.counts ? report.paper : PAPER;
     const rows = (report.variants?.[0]?.rows ?? []).filter((r) => r.reached && r.fps > 0);
     const series = [
-      {
-        name: 'Sylva: ' + (report.device ?? 'this device'),
-        cls: 'sylva',
-        points: rows.map((r) => [r.trees, r.fps]),
-      },
+      { name: 'Sylva: ' + (report.device ?? 'this device'), cls: 'sylva', points: rows.map((r) => [r.trees, r.fps]) },
       { name: 'paper: GTX 980 Ti', cls: 'gtx980', points: paper.counts.map((c, i) => [c, paper.gtx_980_ti[i]]) },
       { name: 'paper: GTX 950M', cls: 'gtx950', points: paper.counts.map((c, i) => [c, paper.gtx_950m[i]]) },
     ];
@@ -587,15 +1125,15 @@
     $('bench-chart').replaceChildren(svg);
 
     // The table: the measured rows beside the paper's numbers for the same counts.
-    const table = $('bench-table');
-    table.replaceChildren();
-    const head = table.createTHead().insertRow();
+    const tableEl = $('bench-table');
+    tableEl.replaceChildren();
+    const head = tableEl.createTHead().insertRow();
     for (const h of ['trees', 'reached', 'FPS', 'frame ms (mean)', 'frame ms (p95)', 'device ms', 'draw calls', 'GTX 980 Ti', 'GTX 950M']) {
       const th = document.createElement('th');
       th.textContent = h;
       head.append(th);
     }
-    const tbody = table.createTBody();
+    const tbody = tableEl.createTBody();
     for (const r of report.variants?.[0]?.rows ?? []) {
       const i = paper.counts.indexOf(r.trees);
       const fixed = (v, digits) => (typeof v === 'number' ? v.toFixed(digits) : '–');
@@ -617,42 +1155,112 @@
   }
 
   // ---- start ----------------------------------------------------------------------------
-  function start() {
+  async function start() {
     $('token').value = localStorage.getItem(TOKEN_KEY) || '';
+    let speciesTimer = 0;
     $('token').addEventListener('input', () => {
       if (token()) localStorage.setItem(TOKEN_KEY, token());
       else localStorage.removeItem(TOKEN_KEY);
       writeCurl();
+      clearTimeout(speciesTimer);
+      // The species list, once the token is typed (it needs one when the service has one).
+      speciesTimer = setTimeout(async () => {
+        if (catalogue) return;
+        await loadSpecies();
+        if (catalogue) {
+          buildSpecies();
+          buildForm();
+        }
+      }, DEBOUNCE_MS);
       if ($('auto-render').checked) schedule();
     });
-    $('controls').addEventListener('input', (e) => {
-      if (e.target.id !== 'auto-render') onControl();
+    const form = $('controls');
+    const onControl = (e) => {
+      const t = e.target;
+      if (t.id === 'auto-render') return;
+      if (t.id === 'with-truth') {
+        writeNote();
+        if ($('auto-render').checked) schedule();
+        return;
+      }
+      if (t.dataset.species || t.dataset.weight) return speciesChanged(t);
+      const c = t.closest('[data-pointer]');
+      if (!c || c.dataset.kind === 'object' || c.dataset.kind === 'list') return;
+      const v = readControl(c);
+      if (v === undefined) deleteAt(scene, c.dataset.pointer);
+      else setAt(scene, c.dataset.pointer, v);
+      sceneChanged();
+    };
+    form.addEventListener('input', onControl);
+    form.addEventListener('change', (e) => {
+      if (e.target.tagName === 'SELECT' || e.target.type === 'checkbox') onControl(e);
     });
-    $('controls').addEventListener('change', (e) => {
-      if (e.target.tagName === 'SELECT') onControl();
+    form.addEventListener('click', (e) => {
+      const b = e.target.closest('button[data-action]');
+      if (b) listAction(b);
     });
     $('render').addEventListener('click', render);
+    $('reset-scene').addEventListener('click', () => {
+      scene = clone(FIRST_SCENE);
+      sceneChanged({ rebuild: true });
+    });
     $('request').addEventListener('input', () => {
-      requestEdited = true;
-      writeCurl();
-      if ($('auto-render').checked) schedule();
+      try {
+        const parsed = JSON.parse($('request').value);
+        if (!parsed || typeof parsed !== 'object' || Array.isArray(parsed)) throw new Error('not an object');
+        scene = parsed;
+        requestInvalid = false;
+      } catch {
+        requestInvalid = true;
+      }
+      sceneChanged({ rebuild: true, fromRequest: true });
     });
-    $('reset-request').addEventListener('click', () => {
-      writeRequest();
-      schedule();
+    $('views').addEventListener('click', (e) => {
+      const b = e.target.closest('button[data-view]');
+      if (!b) return;
+      view = b.dataset.view;
+      showView();
     });
+    $('show-boxes').addEventListener('change', drawBoxes);
+    $('keep-a').addEventListener('click', keepA);
+    $('clear-a').addEventListener('click', clearA);
     $('copy-curl').addEventListener('click', copyCurl);
     $('tab-render').addEventListener('click', () => showTab('render'));
     $('tab-bench').addEventListener('click', () => showTab('bench'));
     $('bench-run').addEventListener('click', runBenchmark);
     $('bench-cancel').addEventListener('click', () => benchController && benchController.abort());
-    syncControls();
+    startLooking();
+
+    try {
+      const res = await fetch('/openapi.json');
+      openapi = await res.json();
+      sceneSchema = openapi.components.schemas.Scene;
+    } catch (e) {
+      showError($('error'), { code: 'page_error', message: 'the scene schema (GET /openapi.json) could not be loaded: ' + (e.message || e) });
+    }
+    await loadSpecies();
+    buildSpecies();
+    buildForm();
     writeRequest();
+    document.body.dataset.form = sceneSchema ? 'ready' : 'failed';
     render();
   }
 
-  // Exposed for scripting the page (and for tests).
-  window.sylvaPlayground = { buildScene, render, curlLine, isRequestEdited: () => requestEdited };
+  // Exposed for scripting the page (and for its tests).
+  window.sylvaPlayground = {
+    scene: () => clone(scene),
+    setScene: (s) => {
+      scene = clone(s);
+      sceneChanged({ rebuild: true });
+    },
+    outgoing: () => outgoing(),
+    schemaTemplates,
+    formTemplates: () => [...new Set([...document.querySelectorAll('#schema-fields [data-schema]')].map((c) => c.dataset.schema))],
+    render,
+    curlLine,
+    cameraNow,
+    serverTiming: () => lastServerTiming,
+  };
 
   if (document.readyState === 'loading') document.addEventListener('DOMContentLoaded', start);
   else start();
