@@ -229,11 +229,15 @@ json openapi_document(const scene::JsonSchema& scene_schema, std::string_view ve
               {"responses",
                {{"200",
                  {{"description",
-                   "The frame. Server-Timing holds parse, queue, grow (desc: tree cache hit, miss or shared), pose, upload, "
-                   "render, readback, encode; X-Sylva-Frame-Ms and X-Sylva-FPS the frame time. A scene with lidar: its scan "
+                   "The frame. Server-Timing holds parse, plan, queue, grow (desc: tree cache hit, miss or shared), pose, upload, "
+                   "render, readback, other (the worker's time beyond those: with several views, every view but the last drawn), "
+                   "encode and total (from the request's arrival to the answer ready; the phases before it add up to it); "
+                   "X-Sylva-Frame-Ms and X-Sylva-FPS the frame time; X-Sylva-Stand the stand as planted (JSON: area_ha, "
+                   "stems_per_ha, leaf_area_m2, leaf_area_index, and per species trees, suppressed, height_m, leaf_area_m2). "
+                   "A scene with lidar: its scan "
                    "(LAS 1.4, PLY or the tar of 000000.las, 000000.json with every tree's truth and the canopy rasters 000000.chm.tif, "
-                   ".dsm.tif, .dtm.tif), Server-Timing parse, queue, grow, "
-                   "pose, scan, encode, and X-Sylva-Points, X-Sylva-Pulses and X-Sylva-Rays."},
+                   ".dsm.tif, .dtm.tif), Server-Timing parse, plan, queue, grow, "
+                   "pose, scan, other, encode, total, and X-Sylva-Points, X-Sylva-Pulses and X-Sylva-Rays."},
                   {"content", render_content()}}},
                 {"304", {{"description", "Not modified (If-None-Match matched the ETag)"}}}}}}}}},
           {"/healthz", {{"get", {{"summary", "Liveness"}, {"operationId", "healthz"}, {"responses", {{"200", text_ok}}}}}}},
@@ -295,7 +299,8 @@ json openapi_document(const scene::JsonSchema& scene_schema, std::string_view ve
         {"responses",
          {{"200",
            {{"description",
-             "The forest. Server-Timing holds parse, queue, grow, pose, build, encode; X-Sylva-Trees, X-Sylva-Nodes and "
+             "The forest. Server-Timing holds parse, plan, queue, grow, pose, build, other, encode, total; X-Sylva-Trees, X-Sylva-Nodes "
+             "and "
              "X-Sylva-Animated-Trees what it holds."},
             {"content", {{"model/gltf-binary", {{"schema", {{"type", "string"}, {"format", "binary"}}}}}}}}},
           {"304", {{"description", "Not modified (If-None-Match matched the ETag)"}}}}}};
