@@ -24,7 +24,8 @@ from PIL import Image, ImageDraw
 work, out = sys.argv[1], sys.argv[2]
 key = "000001"  # the second frame: its motion is the wind's over 1/3 s
 colour = Image.open(f"{work}/{key}.png").convert("RGB")
-palette = np.array([[120, 170, 230], [96, 120, 64], [120, 72, 40], [230, 160, 60], [60, 190, 70]], np.uint8)
+# sky, ground, trunk, branch, foliage, undergrowth (frame::SemanticClass)
+palette = np.array([[120, 170, 230], [96, 120, 64], [120, 72, 40], [230, 160, 60], [60, 190, 70], [200, 220, 90]], np.uint8)
 cls = Image.fromarray(palette[np.array(Image.open(f"{work}/{key}.class.png"))])
 ids = np.array(Image.open(f"{work}/{key}.id.png")).astype(np.uint32)
 hashed = np.stack([(ids * 97) % 200 + 55, (ids * 57) % 200 + 55, (ids * 151) % 200 + 55], -1).astype(np.uint8)

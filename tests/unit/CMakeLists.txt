@@ -104,3 +104,6 @@ add_test(NAME benchmark_docs_are_current
 add_test(NAME benchmark_docs_self_test
   COMMAND ${SYLVA_DOCS_PYTHON} ${PROJECT_SOURCE_DIR}/tools/bench/benchmark_docs.py --self-test)
 set_tests_properties(benchmark_docs_are_current benchmark_docs_self_test PROPERTIES LABELS fast)
+add_test(NAME docs_images_are_current COMMAND ${SYLVA_DOCS_PYTHON} ${PROJECT_SOURCE_DIR}/tools/pictures/make.py --check)
+add_test(NAME docs_images_self_test COMMAND ${SYLVA_DOCS_PYTHON} ${PROJECT_SOURCE_DIR}/tools/pictures/make.py --self-test)
+set_tests_properties(docs_images_are_current docs_images_self_test PROPERTIES LABELS fast)

@@ -15,12 +15,11 @@ work lands, a tree hash is the same wherever the same files are.
 """
 import json
 import os
-import shutil
-import subprocess
 import sys
-import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "tools", "check"))
+import source_trees  # noqa: E402 - the shared tree-hash code, found through the path above
 MAIN = os.path.join(ROOT, "docs", "benchmark", "lavapipe.json")
 ABLATIONS = os.path.join(ROOT, "docs", "benchmark", "lavapipe-ablations.json")
 STILL = os.path.join(ROOT, "docs", "benchmark", "lavapipe-still.json")
@@ -152,34 +151,10 @@ def split_readme(text):
     return text[: a + len(BEGIN)] + "\n", text[a + len(BEGIN) + 1 : b], text[b:]
 
 
-def git(*args, env=None):
-    return subprocess.run(["git", "-C", ROOT, *args], capture_output=True, text=True, env=env)
-
-
 def checkout_trees():
     """The git tree hash of each described folder as it is in the working tree now, uncommitted
-    changes included: the index copied, the folders added to the copy, each folder's tree written."""
-    top = git("rev-parse", "--show-toplevel")
-    if top.returncode != 0:
-        sys.exit("benchmark_docs: not a git checkout: the reports' source trees cannot be checked")
-    index = git("rev-parse", "--git-path", "index").stdout.strip()
-    with tempfile.TemporaryDirectory() as tmp:
-        env = dict(os.environ, GIT_INDEX_FILE=os.path.join(tmp, "index"))
-        src = index if os.path.isabs(index) else os.path.join(ROOT, index)
-        if os.path.exists(src):
-            shutil.copyfile(src, env["GIT_INDEX_FILE"])
-        else:
-            git("read-tree", "HEAD", env=env)
-        added = git("add", "-A", "--", *DESCRIBED, env=env)
-        if added.returncode != 0:
-            sys.exit(f"benchmark_docs: git add failed: {added.stderr.strip()}")
-        out = {}
-        for d in DESCRIBED:
-            w = git("write-tree", f"--prefix={d}/", env=env)
-            if w.returncode != 0:
-                sys.exit(f"benchmark_docs: git write-tree --prefix={d}/ failed: {w.stderr.strip()}")
-            out[d] = w.stdout.strip()
-        return out
+    changes included (tools/check/source_trees.py)."""
+    return source_trees.checkout_trees(ROOT, DESCRIBED, "benchmark_docs")
 
 
 def stale(here, reports):
