@@ -19,17 +19,15 @@ Exit 0 passed, 1 failed, 77 skipped (chromium, chromedriver or selenium missing)
 import argparse
 import json
 import os
-import queue
 import re
 import shutil
-import signal
 import subprocess
 import sys
-import tempfile
-import threading
 import time
 import urllib.error
 import urllib.request
+
+from browser_session import Server, ServerError, chromium_driver, find
 
 SKIP = 77
 TOKEN = "e2e-secret-token"
@@ -40,14 +38,6 @@ def skip(why):
     sys.exit(SKIP)
 
 
-def find(names):
-    for n in names:
-        p = shutil.which(n) or (f"/usr/bin/{n}" if os.access(f"/usr/bin/{n}", os.X_OK) else None)
-        if p:
-            return p
-    return None
-
-
 class Failure(Exception):
     pass
 
@@ -56,64 +46,6 @@ def check(cond, what):
     if not cond:
         raise Failure(what)
     print(f"ok: {what}")
-
-
-class Server:
-    """`sylva serve --port 0`: the port from its log line, its output kept."""
-
-    def __init__(self, sylva, assets):
-        env = {k: v for k, v in os.environ.items() if not k.startswith("SYLVA_")}
-        env["SYLVA_API_TOKEN"] = TOKEN
-        self.proc = subprocess.Popen([sylva, "--assets", assets, "serve", "--host", "127.0.0.1", "--port", "0"],
-                                     stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
-        self.log = []
-        self.lines = queue.Queue()
-        threading.Thread(target=self._read, daemon=True).start()
-        self.port = None
-        deadline = time.monotonic() + 30
-        while self.port is None:
-            left = deadline - time.monotonic()
-            if left <= 0:
-                raise Failure("the server printed no 'listening on' line in 30 s")
-            try:
-                line = self.lines.get(timeout=left)
-            except queue.Empty:
-                continue
-            if line is None:
-                raise Failure("the server exited before listening")
-            m = re.search(r"listening on http://127\.0\.0\.1:(\d+)", line)
-            if m:
-                self.port = int(m.group(1))
-        self.base = f"http://127.0.0.1:{self.port}"
-
-    def _read(self):
-        for line in self.proc.stdout:
-            self.log.append(line)
-            self.lines.put(line)
-        self.lines.put(None)
-
-    def wait_ready(self, timeout):
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline:
-            if self.proc.poll() is not None:
-                raise Failure(f"the server exited ({self.proc.returncode}) before /readyz")
-            try:
-                with urllib.request.urlopen(self.base + "/readyz", timeout=2) as r:
-                    if r.status == 200:
-                        return
-            except (urllib.error.URLError, ConnectionError, TimeoutError):
-                pass
-            time.sleep(0.25)
-        raise Failure(f"/readyz not 200 within {timeout} s")
-
-    def stop(self):
-        if self.proc.poll() is None:
-            self.proc.send_signal(signal.SIGTERM)
-            try:
-                self.proc.wait(timeout=20)
-            except subprocess.TimeoutExpired:
-                self.proc.kill()
-                self.proc.wait()
 
 
 def http(method, url, headers=None, body=None):
@@ -176,26 +108,14 @@ def schema_templates(schema):
 
 
 def run_browser(server, chromium, chromedriver, shots, schema):
-    from selenium import webdriver
-    from selenium.webdriver.chrome.options import Options
-    from selenium.webdriver.chrome.service import Service
     from selenium.webdriver.common.action_chains import ActionChains
     from selenium.webdriver.common.by import By
     from selenium.webdriver.common.keys import Keys
 
-    profile = tempfile.mkdtemp(prefix="sylva-e2e-chromium-")
-    opts = Options()
-    opts.binary_location = chromium
-    for a in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage", "--window-size=1400,1250",
-              "--no-first-run", "--disable-extensions", f"--user-data-dir={profile}"):
-        opts.add_argument(a)
-    opts.set_capability("goog:loggingPrefs", {"browser": "ALL"})
     try:
-        driver = webdriver.Chrome(service=Service(executable_path=chromedriver), options=opts)
+        driver, profile = chromium_driver(chromium, chromedriver, console=True)
     except Exception as e:  # noqa: BLE001 - a browser that cannot start is a failure, with its reason
-        shutil.rmtree(profile, ignore_errors=True)
         raise Failure(f"chromium did not start through chromedriver: {e}")
-    driver.set_page_load_timeout(30)
 
     js = driver.execute_script
     counter = lambda name: int(js(f"return Number(document.body.dataset.{name} || 0)"))  # noqa: E731
@@ -542,14 +462,14 @@ def main():
     t0 = time.monotonic()
     server = None
     try:
-        server = Server(args.sylva, args.assets)
+        server = Server(args.sylva, args.assets, TOKEN)
         server.wait_ready(60)
         print(f"ok: the server is ready on {server.base} after {time.monotonic() - t0:.1f} s")
         check_static_files(server.base)
         with open(args.schema, encoding="utf-8") as f:
             schema = json.load(f)
         run_browser(server, chromium, chromedriver, args.screenshots, schema)
-    except Failure as e:
+    except (Failure, ServerError) as e:
         print(f"FAIL: {e}")
         if server:
             print("server log (last 40 lines):")

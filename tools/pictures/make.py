@@ -68,15 +68,17 @@ class Picture:
         """The recipe as shell lines, as recorded (paths relative to the repository root)."""
         subst = {"{out}": f"docs/images/{self.name}", "{work}": "$WORK", "{sylva}": "build/release/server/sylva",
                  "{barkgen}": "build/release/tools/barkgen/sylva-barkgen", "{python}": PY}
-        lines = []
-        for step in self.steps:
-            words = []
-            for w in step:
-                for k, v in subst.items():
-                    w = w.replace(k, v)
-                words.append(w)
-            lines.append(" ".join(w if w.startswith("$WORK") else shlex.quote(w) for w in words))
-        return lines
+        return [" ".join(w if w.startswith("$WORK") else shlex.quote(w) for w in substitute(step, subst)) for step in self.steps]
+
+
+def substitute(step, subst):
+    """A recipe step's words with the placeholders of `subst` replaced."""
+    words = []
+    for w in step:
+        for k, v in subst.items():
+            w = w.replace(k, v)
+        words.append(w)
+    return words
 
 
 def render(scene, out):
@@ -109,7 +111,7 @@ PICTURES = [
             "tessellated to level 4, no leaves; 640×480",
             [render("bark-closeup.json", "{out}")], [f"{SCENES}/bark-closeup.json"]),
     Picture("playground.png", "the playground page (GET /) after its first render, headless Chromium at 1400×1000",
-            [["{python}", "tools/pictures/playground_picture.py", "{out}"]], ["tools/pictures/playground_picture.py"],
+            [["{python}", "tools/pictures/playground_picture.py", "{out}"]], ["tools/pictures/playground_picture.py", "tests/e2e/browser_session.py"],
             sources=RENDERED + ["server/http/playground"]),
 ] + [
     Picture(name, SEASON_SHOWS[season] + " (seed 3, 62 m away, 240×400 each)", [["tools/gallery.sh", "{out}", season]],
@@ -422,12 +424,7 @@ def make_one(p, binaries):
         subst = {"{out}": out, "{work}": work, "{python}": PY, **binaries}
         env = dict(os.environ, SYLVA=binaries["{sylva}"], SYLVA_BARKGEN=binaries["{barkgen}"])
         for step in p.steps:
-            argv = []
-            for w in step:
-                for k, v in subst.items():
-                    w = w.replace(k, v)
-                argv.append(w)
-            r = subprocess.run(argv, cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+            r = subprocess.run(substitute(step, subst), cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
             if r.returncode != 0:
                 tail = "\n".join(r.stdout.rstrip().splitlines()[-25:])
                 raise RuntimeError(f"{shlex.join(argv)} exited {r.returncode}:\n{tail}")
