@@ -50,8 +50,8 @@ public:
         }
         add("other", other_ms, desc);
     }
-    std::string finish(Clock::time_point start) {
-        add("total", ms(start, Clock::now()));
+    std::string finish(double total_ms) {
+        add("total", total_ms);
         return text_;
     }
 
@@ -170,7 +170,7 @@ void answer_scene(const RouteContext& ctx, const Request& req, Response& res, bo
         timing.add("build", st.build_ms);
         timing.other(beyond(out.work_ms + in_plan, r.timings.grow_ms + r.timings.pose_ms + st.build_ms + st.write_ms), 1);
         timing.add("encode", st.write_ms + encode_ms);
-        res.set_header("Server-Timing", timing.finish(request_start()));
+        res.set_header("Server-Timing", timing.finish(ms(request_start(), Clock::now())));
         res.set_header("X-Sylva-Trees", std::to_string(st.trees));
         res.set_header("X-Sylva-Nodes", std::to_string(st.nodes));
         res.set_header("X-Sylva-Animated-Trees", std::to_string(st.animated_trees));
@@ -185,7 +185,7 @@ void answer_scene(const RouteContext& ctx, const Request& req, Response& res, bo
         timing.add("scan", r.scan_ms);
         timing.other(beyond(out.work_ms + in_plan, r.timings.grow_ms + r.timings.pose_ms + r.scan_ms), 1);
         timing.add("encode", encode_ms);
-        res.set_header("Server-Timing", timing.finish(request_start()));
+        res.set_header("Server-Timing", timing.finish(ms(request_start(), Clock::now())));
         res.set_header("X-Sylva-Points", std::to_string(st.points));
         res.set_header("X-Sylva-Pulses", std::to_string(st.pulses));
         res.set_header("X-Sylva-Rays", std::to_string(st.rays));
@@ -204,7 +204,7 @@ void answer_scene(const RouteContext& ctx, const Request& req, Response& res, bo
     timing.other(other_ms, r.frames.size());
     timing.add("encode", encode_ms);
     const double total_ms = ms(request_start(), Clock::now());
-    res.set_header("Server-Timing", timing.finish(request_start()));
+    res.set_header("Server-Timing", timing.finish(total_ms));
     res.set_header("X-Sylva-Frame-Ms", fmt_ms(frame_ms));
     res.set_header("X-Sylva-FPS", fmt_ms(frame_ms > 0 ? 1000.0 / frame_ms : 0.0));
     res.set_header("X-Sylva-Device", r.stats.device);
