@@ -128,8 +128,6 @@ std::string range(const model::Range& r, int digits) {
     return o.str();
 }
 
-const char* crown_name(model::CrownClass c) { return c == model::CrownClass::Conical ? "conical" : "broad"; }
-
 }  // namespace
 
 int cmd_species(const Assets& assets, const SpeciesOptions& opt, std::ostream& out) {
@@ -179,7 +177,7 @@ int cmd_species(const Assets& assets, const SpeciesOptions& opt, std::ostream& o
                "| name | species | crown | height m | crown width m | crown base m | dbh m | leaf | bark |\n"
                "|---|---|---|---|---|---|---|---|---|\n";
         for (const auto& s : all)
-            out << "| `" << s.name << "` | " << s.common_name << " (*" << s.latin << "*) | " << crown_name(s.crown_class) << " | "
+            out << "| `" << s.name << "` | " << s.common_name << " (*" << s.latin << "*) | " << api::crown_name(s.crown_class) << " | "
                 << range(s.reference.height_m, 0) << " | " << range(s.reference.crown_width_m, 0) << " | "
                 << range(s.reference.crown_base_m, 0) << " | " << range(s.reference.dbh_m, 2) << " | " << s.leaf << " | " << s.bark_exemplar
                 << " |\n";
@@ -207,7 +205,7 @@ int cmd_species(const Assets& assets, const SpeciesOptions& opt, std::ostream& o
         << (measured.empty() ? "" : "measured (of n in range)") << "\n";
     for (std::size_t i = 0; i < all.size(); ++i) {
         const auto& s = all[i];
-        out << std::setw(10) << s.name << std::setw(22) << s.common_name << std::setw(9) << crown_name(s.crown_class) << std::setw(11)
+        out << std::setw(10) << s.name << std::setw(22) << s.common_name << std::setw(9) << api::crown_name(s.crown_class) << std::setw(11)
             << range(s.reference.height_m, 0) << std::setw(11) << range(s.reference.crown_width_m, 0) << std::setw(11)
             << range(s.reference.crown_base_m, 0) << std::setw(12) << range(s.reference.dbh_m, 2);
         if (!measured.empty()) {

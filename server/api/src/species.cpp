@@ -3,7 +3,6 @@
 
 #include <cmath>
 
-#include "sylva/model/rule_set.h"
 #include "sylva/scene/forest_builder.h"
 
 namespace sylva::api {
@@ -20,6 +19,8 @@ nlohmann::json age_json(const model::GrowthCurve& g, float height_m) {
 
 }  // namespace
 
+const char* crown_name(model::CrownClass c) { return c == model::CrownClass::Conical ? "conical" : "broad"; }
+
 nlohmann::json species_entry(const model::RuleSet& s) {
     const model::Range heights = scene::default_height_range(s);
     nlohmann::json reference = {{"height_m", range_json(s.reference.height_m)},
@@ -31,7 +32,7 @@ nlohmann::json species_entry(const model::RuleSet& s) {
     return {{"name", s.name},
             {"common_name", s.common_name},
             {"latin", s.latin},
-            {"crown", s.crown_class == model::CrownClass::Conical ? "conical" : "broad"},
+            {"crown", crown_name(s.crown_class)},
             {"description", s.description},
             {"leaf", s.leaf},
             {"bark", s.bark_exemplar},

@@ -4,13 +4,12 @@
 // heights a scene draws by default and the ages that grow them).
 #include <nlohmann/json.hpp>
 
-namespace sylva::model {
-class SpeciesLibrary;
-struct RuleSet;
-}  // namespace sylva::model
+#include "sylva/model/rule_set.h"
 
 namespace sylva::api {
 
+// "broad" or "conical".
+const char* crown_name(model::CrownClass c);
 // One species: name, common_name, latin, crown ("broad" or "conical"), description, leaf,
 // bark, deciduous, reference {height_m, crown_width_m, crown_base_m, dbh_m, leaf_area_index,
 // source}, default_height_m (the range a scene draws without `height` or `age`) and
