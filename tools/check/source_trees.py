@@ -35,7 +35,10 @@ def checkout_trees(root, folders, who="source_trees", what="the reports' source 
         env = dict(os.environ, GIT_INDEX_FILE=os.path.join(tmp, "index"))
         src = index if os.path.isabs(index) else os.path.join(root, index)
         if os.path.exists(src):
-            shutil.copyfile(src, env["GIT_INDEX_FILE"])
+            # copy2 keeps the index's mtime: git then re-reads a file changed in the same second
+            # as the index was written (a "racily clean" entry) instead of trusting its stat
+            # data, which a fresh copy's newer mtime would make it do.
+            shutil.copy2(src, env["GIT_INDEX_FILE"])
         else:
             git(root, "read-tree", "HEAD", env=env)
         added = git(root, "add", "-A", "--", *folders, env=env)
