@@ -207,8 +207,7 @@ def run_browser(server, chromium, chromedriver, shots, schema):
         check((f["w"], f["h"]) == (req["image"]["width"], req["image"]["height"]) == (800, 450), f"the frame is 800x450 ({f['w']}x{f['h']})")
         check(f["type"] == "image/png", f"the frame is a PNG ({f['type']})")
         sent = js("return window.sylvaPlayground.outgoing()")
-        check(sent["truth"] and sent["scene"]["output"] == {"format": "tar", "masks": ["id", "class", "species", "normal", "Z"]},
-              f"the page asks for the tar bundle for the ground truth ({sent['scene'].get('output')})")
+        check(not sent["truth"] and "output" not in sent["scene"], "the first picture is asked for as written (no bundle)")
         status, _, body = http("GET", server.base + "/v1/species", {"Authorization": f"Bearer {TOKEN}"})
         species = json.loads(body)["species"]
         rows = js("return [...document.querySelectorAll('#species-table tr[data-species]')].map(r => [r.dataset.species, r.cells[1].textContent, r.cells[2].textContent])")
@@ -229,6 +228,37 @@ def run_browser(server, chromium, chromedriver, shots, schema):
         check("rendered in" not in driver.find_element(By.ID, "status").text, "the status carries no second timing")
         stems = float(js("return document.getElementById('stand').dataset.stemsPerHa"))
         check(abs(stems - 450) < 1, f"the stand figures show 450 stems/ha ({stems})")
+        views = js("return [...document.querySelectorAll('#views button')].map(b => b.dataset.view)")
+        check(views == ["colour", "id", "class", "species", "normal", "Z"], f"every channel is offered ({views})")
+        driver.find_element(By.ID, "load-truth")
+        check(True, "the trees in view offer to render with the ground truth")
+        for dl in ("dl-answer", "dl-job", "dl-scene"):
+            driver.find_element(By.ID, dl)
+        check(True, "the downloads offer the PNG, the scene and the job file")
+        shot("02-first-picture.png")
+
+        # 3. A channel the plain answer lacks: the same scene again as the tar bundle (a tree
+        # cache hit); then each channel, the boxes and the trees in view from it, no request more.
+        renders, src, requests = counter("renders"), frame()["src"], counter("requests")
+        driver.find_element(By.CSS_SELECTOR, "#views button[data-view='class']").click()
+        f = wait(lambda: rendered_after(renders, src)() and frame()["view"] == "class" and frame(), "the class channel")
+        check(counter("requests") == requests + 1, "the class channel took one request")
+        sent = js("return window.sylvaPlayground.outgoing()")
+        check(sent["truth"] and sent["scene"]["output"] == {"format": "tar", "masks": ["id", "class", "species", "normal", "Z"]},
+              f"it asked for the tar bundle with every mask ({sent['scene'].get('output')})")
+        check(js("return document.getElementById('with-truth').checked"), "ground truth is ticked from then on")
+        check("cache hit" in timing_total()[0], "the bundle's forest came from the tree cache")
+        colours = js("const f = document.getElementById('frame'); const c = document.createElement('canvas');"
+                     "c.width = f.naturalWidth; c.height = f.naturalHeight; const x = c.getContext('2d'); x.drawImage(f, 0, 0);"
+                     "const d = x.getImageData(0, 0, c.width, c.height).data; const s = new Set();"
+                     "for (let i = 0; i < d.length; i += 4) s.add(d[i] + ',' + d[i + 1] + ',' + d[i + 2]); return [...s];")
+        check(len(colours) >= 3 and all(c in ["120,170,230", "96,120,64", "120,72,40", "230,160,60", "60,190,70", "200,230,90"]
+                                        for c in colours), f"the class picture holds the classes' colours only ({colours[:8]})")
+        shot("03-class.png")
+        requests = counter("requests")
+        for view in ("id", "species", "normal", "Z", "colour"):
+            driver.find_element(By.CSS_SELECTOR, f"#views button[data-view='{view}']").click()
+            wait(lambda: frame()["view"] == view and frame()["complete"], f"the {view} channel")
         in_view = int(js("return Number(document.getElementById('trees-in-view').dataset.inView)"))
         check(20 < in_view <= 200, f"the metadata lists the trees in view ({in_view})")
         driver.find_element(By.ID, "show-boxes").click()
@@ -237,24 +267,9 @@ def run_browser(server, chromium, chromedriver, shots, schema):
         for dl in ("dl-png", "dl-exr", "dl-tar", "dl-json", "dl-job", "dl-scene"):
             driver.find_element(By.ID, dl)
         check(True, "the downloads offer PNG, EXR, the tar bundle, the metadata, the scene and the job file")
-        shot("02-first-picture.png")
+        check(counter("requests") == requests, "the other channels, the boxes and the trees in view sent no request")
+        shot("03-boxes.png")
         driver.find_element(By.ID, "show-boxes").click()
-
-        # 3. Each ground-truth channel from the same bundle, without a new request.
-        requests = counter("requests")
-        for view in ("class", "id", "species", "normal", "Z"):
-            driver.find_element(By.CSS_SELECTOR, f"#views button[data-view='{view}']").click()
-            wait(lambda: frame()["view"] == view and frame()["complete"], f"the {view} channel")
-            if view == "class":
-                colours = js("const f = document.getElementById('frame'); const c = document.createElement('canvas');"
-                             "c.width = f.naturalWidth; c.height = f.naturalHeight; const x = c.getContext('2d'); x.drawImage(f, 0, 0);"
-                             "const d = x.getImageData(0, 0, c.width, c.height).data; const s = new Set();"
-                             "for (let i = 0; i < d.length; i += 4) s.add(d[i] + ',' + d[i + 1] + ',' + d[i + 2]); return [...s];")
-                check(len(colours) >= 3 and all(c in ["120,170,230", "96,120,64", "120,72,40", "230,160,60", "60,190,70", "200,230,90"]
-                                                for c in colours), f"the class picture holds the classes' colours only ({colours[:8]})")
-                shot("03-class.png")
-        check(counter("requests") == requests, "switching channels sends no request")
-        driver.find_element(By.CSS_SELECTOR, "#views button[data-view='colour']").click()
 
         # 4. Every schema field is reachable under "All fields", with its type, range, enum,
         # default and description (each list given an item first, auto-render off meanwhile).

@@ -2,7 +2,7 @@
 // components.schemas.Scene): a short curated section, the service's species (GET /v1/species)
 // and every field of the schema under "All fields", so a new scene field appears here without
 // page code. The form holds one scene; the page renders it with POST /v1/render on change and
-// shows the frame (or a ground-truth channel of its tar bundle), the Server-Timing phases and
+// shows the frame (or, on asking, a ground-truth channel of its tar bundle), the Server-Timing phases and
 // their total, the stand and the trees in view, downloads, and an A/B comparison; dragging the
 // picture orbits the camera, the wheel dollies it. A second tab runs POST /v1/benchmark.
 'use strict';
@@ -459,10 +459,12 @@
   }
 
   // ---- the request --------------------------------------------------------------------------
-  // What the page sends for the scene: with "ground truth" on, and where the bundle can hold
-  // the scene (one picture, one sample a pixel, output.format png or unset, no LiDAR), the tar
-  // bundle with every mask, so each channel, the boxes and the metadata can be shown.
-  function outgoing() {
+  // What the page sends for the scene: with "ground truth" on (ticked by asking for a channel,
+  // the boxes or the trees in view), and where the bundle can hold the scene (one picture, one
+  // sample a pixel, output.format png or unset, no LiDAR), the tar bundle with every mask, so
+  // each channel, the boxes and the metadata can be shown; else the scene as written. The
+  // bundle's aux targets and five masks cost the frame about 2.5 times a plain picture's.
+  function outgoing(withTruth = $('with-truth').checked) {
     const s = clone(scene);
     const out = s.output || {};
     const views = (Array.isArray(s.cameras) ? s.cameras.length : 1) * (out.frames ?? 1);
@@ -471,7 +473,7 @@
     if (views !== 1) why.push('more than one picture');
     if ((s.image?.msaa ?? 1) !== 1) why.push('image.msaa is not 1');
     if (s.lidar) why.push('the scene is a LiDAR scan');
-    const truth = $('with-truth').checked && !why.length;
+    const truth = withTruth && !why.length;
     if (truth) s.output = { ...out, format: 'tar', masks: MASKS };
     return { scene: s, truth, why };
   }
@@ -541,6 +543,7 @@
   let current = null;  // the shown answer: {type, blob, members, picture, metadata, headers, truth}
   let urls = [];  // object URLs of the shown answer (revoked when the next replaces it)
   let view = 'colour';
+  let pendingView = null;  // the view asked for while the answer that holds it is on its way
   let pictureA = null;  // {url, scene, total, info}
   let lastServerTiming = '';  // the shown answer's Server-Timing header
 
@@ -760,11 +763,17 @@
   async function showAnswer() {
     const a = current;
     const h = a.headers;
-    // The views the answer holds: colour and each mask of the bundle.
-    const available = ['colour', ...MASKS.filter((m) => a.members?.['000000.' + m + '.png'])];
-    if (!available.includes(view)) view = 'colour';
+    // The views: colour and each mask, those of a bundle at hand, the others (when the scene
+    // can have a bundle) a new request with the ground truth.
+    const held = ['colour', ...MASKS.filter((m) => a.members?.['000000.' + m + '.png'])];
+    const offered = held.length > 1 || outgoing(true).why.length ? held : ['colour', ...MASKS];
+    if (pendingView && held.includes(pendingView)) view = pendingView;
+    pendingView = null;
+    if (!held.includes(view)) view = 'colour';
     const views = $('views');
-    views.replaceChildren(...available.map((v) => el('button', { type: 'button', 'data-view': v, 'aria-pressed': String(v === view), text: v })));
+    views.replaceChildren(...offered.map((v) => el('button', {
+      type: 'button', 'data-view': v, 'aria-pressed': String(v === view), text: v,
+      'data-held': held.includes(v) ? '1' : null, title: held.includes(v) ? null : 'renders again with the ground truth' })));
     await showView();
     $('fps-value').textContent = h.get('X-Sylva-FPS') ?? '–';
     $('frame-ms').textContent = h.get('X-Sylva-Frame-Ms') ?? '–';
@@ -861,9 +870,11 @@
     const m = a.metadata;
     $('metadata-json').textContent = m ? JSON.stringify(m, null, 1) : '';
     if (!m) {
-      treesBox.append(el('div', { class: 'hint', text: a.truth === false && $('with-truth').checked
-        ? 'No per-tree metadata: ' + outgoing().why.join('; ') + '.'
-        : 'No per-tree metadata: it comes with the ground truth (tick "ground truth").' }));
+      const why = outgoing(true).why;
+      treesBox.append(el('div', { class: 'hint', text: why.length
+        ? 'No per-tree metadata: the ground truth cannot be had for this scene (' + why.join('; ') + ').'
+        : 'The trees in view and their boxes come with the ground truth: ' }));
+      if (!why.length) treesBox.lastChild.append(el('button', { type: 'button', id: 'load-truth', class: 'small', text: 'render with it' }));
       return;
     }
     const seen = (m.trees || []).filter((t) => t.pixels > 0).sort((x, y) => y.pixels - x.pixels);
@@ -1215,13 +1226,28 @@
       }
       sceneChanged({ rebuild: true, fromRequest: true });
     });
+    // A channel, the boxes or the trees in view that the shown answer lacks: the same scene
+    // again with the ground truth (ticked from then on; the tree cache makes it a cache hit).
+    const withTruth = (v) => {
+      pendingView = v;
+      $('with-truth').checked = true;
+      writeNote();
+      render();
+    };
     $('views').addEventListener('click', (e) => {
       const b = e.target.closest('button[data-view]');
       if (!b) return;
+      if (!b.dataset.held) return withTruth(b.dataset.view);
       view = b.dataset.view;
       showView();
     });
-    $('show-boxes').addEventListener('change', drawBoxes);
+    $('show-boxes').addEventListener('change', () => {
+      if ($('show-boxes').checked && current && !current.metadata && !outgoing(true).why.length) return withTruth(view);
+      drawBoxes();
+    });
+    $('metadata-box').addEventListener('click', (e) => {
+      if (e.target.id === 'load-truth') withTruth(view);
+    });
     $('keep-a').addEventListener('click', keepA);
     $('clear-a').addEventListener('click', clearA);
     $('copy-curl').addEventListener('click', copyCurl);
