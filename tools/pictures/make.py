@@ -9,7 +9,7 @@ source folders it shows, and a record of what each file was made from (docs/imag
                           source trees (ctest docs_images_are_current)
   make.py --self-test     the check on temporary copies (ctest docs_images_self_test)
 
-A picture is made into a work folder, checked (a PNG, not one flat colour), re-saved smaller
+A picture is made into a work folder, checked (a PNG, not flat, milky or black: the self-test proves each refused), re-saved smaller
 when it can be (optimize=True, an opaque alpha channel dropped) and moved into docs/images/;
 then its entry in sources.json records the file's sha256, the git tree hash of each source
 folder as it was in the working tree (tools/check/source_trees.py: a folder with uncommitted
@@ -341,6 +341,26 @@ def self_test():
         expect("a picture made from the same files committed", problems(alone, entry(now), p, now, {}), False)
         expect("a picture made from uncommitted changes, the same files since committed",
                problems(alone, entry(made), p, now, {}), True)
+    # The make-time check refuses a flat, milky or black picture and takes a real one.
+    try:
+        from PIL import Image
+    except ImportError:
+        Image = None
+    if Image is None:
+        print("FAIL: self-test: no PIL for the picture cases (apt-get install python3-pil)")
+        bad += 1
+    else:
+        import random
+        rng = random.Random(1)
+        noise = lambda lo, hi: Image.frombytes("RGB", (64, 64), bytes(rng.randint(lo, hi) for _ in range(64 * 64 * 3)))  # noqa: E731
+        for what, im, refused in (("a flat grey picture", Image.new("RGB", (64, 64), (128, 128, 128)), True),
+                                  ("a milky picture", noise(215, 235), True),
+                                  ("a black picture", noise(0, 16), True),
+                                  ("grove.png", Image.open(os.path.join(IMAGES, "grove.png")).convert("RGB"), False)):
+            cases += 1
+            if bool(unfit(im)) != refused:
+                print(f"FAIL: self-test: {what} is {'refused' if unfit(im) else 'taken'}, expected the other")
+                bad += 1
     print(f"pictures: self-test {'passed' if not bad else 'FAILED'} ({cases} cases)")
     return 1 if bad else 0
 
@@ -378,18 +398,36 @@ def refuse(msg):
     sys.exit(1)
 
 
+# Every picture of docs/images/ has a channel spread of 33 or more and a mean well above black.
+MIN_SPREAD = 12.0  # below it a picture is one flat colour or milky (fog, an unlit or washed-out frame)
+MIN_MEAN = 12.0  # below it a picture is black
+
+
+def unfit(rgb):
+    """Why an RGB picture must not be published (None: it may): flat, milky or black."""
+    from PIL import ImageStat
+
+    stat = ImageStat.Stat(rgb)
+    spread, mean = max(stat.stddev), sum(stat.mean) / 3
+    if spread < MIN_SPREAD:
+        return f"flat or milky: the channels' standard deviation is at most {spread:.1f} (under {MIN_SPREAD:.0f})"
+    if mean < MIN_MEAN:
+        return f"black: the mean level is {mean:.1f} of 255 (under {MIN_MEAN:.0f})"
+    return None
+
+
 def settle(path):
-    """Checks the picture (a PNG that is not one flat colour) and re-saves it smaller where it can."""
-    from PIL import Image, ImageStat
+    """Checks the picture (a PNG, not flat, milky or black) and re-saves it smaller where it can."""
+    from PIL import Image
 
     with Image.open(path) as im:
         im.load()
     if im.format != "PNG":
         raise RuntimeError(f"not a PNG ({im.format})")
     rgb = im.convert("RGB")
-    spread = max(ImageStat.Stat(rgb).stddev)
-    if spread < 2.0:
-        raise RuntimeError(f"one flat colour (standard deviation {spread:.2f})")
+    refused = unfit(rgb)
+    if refused:
+        raise RuntimeError(refused)
     if im.mode == "RGBA" and im.getchannel("A").getextrema() == (255, 255):
         im = rgb  # opaque: the alpha channel says nothing
     elif im.mode not in ("RGB", "RGBA", "L", "P"):
@@ -424,7 +462,8 @@ def make_one(p, binaries):
         subst = {"{out}": out, "{work}": work, "{python}": PY, **binaries}
         env = dict(os.environ, SYLVA=binaries["{sylva}"], SYLVA_BARKGEN=binaries["{barkgen}"])
         for step in p.steps:
-            r = subprocess.run(substitute(step, subst), cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+            argv = substitute(step, subst)
+            r = subprocess.run(argv, cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
             if r.returncode != 0:
                 tail = "\n".join(r.stdout.rstrip().splitlines()[-25:])
                 raise RuntimeError(f"{shlex.join(argv)} exited {r.returncode}:\n{tail}")
@@ -531,6 +570,8 @@ def main():
     if args in (["--check"],):
         return check()
     if args == ["--self-test"]:
+        if importlib.util.find_spec("PIL") is None and os.path.realpath(sys.executable) != os.path.realpath(PY):
+            os.execv(PY, [PY, os.path.abspath(__file__), *args])  # the picture cases need PIL (Debian's python3-pil)
         return self_test()
     if args == ["--list"]:
         return list_pictures()
