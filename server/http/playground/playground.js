@@ -184,22 +184,15 @@
     const unit = UNITS.find(([re]) => re.test(key));
     return el('span', { class: 'name' }, key, unit ? el('span', { class: 'unit', text: ' ' + unit[1] }) : null);
   }
-  function numberInput(s, ptr, index) {
-    return el('input', {
-      type: 'number', min: s.minimum, max: s.maximum, step: s.type === 'integer' ? 1 : 'any',
-      placeholder: index === undefined ? fmtDefault(s.default) : '', 'aria-label': ptr + (index === undefined ? '' : '/' + index),
-      'data-index': index,
-    });
-  }
+  // A number input with the schema's range and step (integers step by 1).
+  const numberInput = (s, attrs) =>
+    el('input', { type: 'number', min: s.minimum, max: s.maximum, step: s.type === 'integer' ? 1 : 'any', ...attrs });
 
   // One field's control: the element that carries data-pointer (its JSON pointer in the
   // scene), data-schema (its template) and data-kind.
   function control(ptr, s, kind) {
     const common = { 'data-pointer': ptr, 'data-schema': templateOf(ptr), 'data-kind': kind, title: fieldTitle(ptr, s) };
-    if (kind === 'number') {
-      return el('input', { ...common, type: 'number', min: s.minimum, max: s.maximum, step: s.type === 'integer' ? 1 : 'any',
-        placeholder: fmtDefault(s.default) });
-    }
+    if (kind === 'number') return numberInput(s, { ...common, placeholder: fmtDefault(s.default) });
     if (kind === 'enum' || kind === 'boolean' || (kind === 'string' && templateOf(ptr) === '/forest/species/[]/name' && catalogue)) {
       const sel = el('select', common);
       sel.append(el('option', { value: '', text: s.default !== undefined ? `default (${fmtDefault(s.default)})` : '—' }));
@@ -213,11 +206,9 @@
     if (kind === 'tuple') {
       const items = resolve(s.items);
       const span = el('span', { class: 'tuple', ...common });
-      for (let i = 0; i < s.maxItems; ++i) {
-        const input = numberInput(items, ptr, i);
-        if (Array.isArray(s.default)) input.placeholder = String(s.default[i]);
-        span.append(input);
-      }
+      for (let i = 0; i < s.maxItems; ++i)
+        span.append(numberInput(items, { 'aria-label': ptr + '/' + i, 'data-index': i,
+          placeholder: Array.isArray(s.default) ? String(s.default[i]) : '' }));
       return span;
     }
     if (kind === 'enumset') {
@@ -230,17 +221,17 @@
   }
 
   // A field of the form: a row for a value, a group for an object, a list for an array.
-  function field(ptr, key, s, depth) {
+  function field(ptr, key, s) {
     s = resolve(s);
     const kind = kindOf(s);
     if (kind === 'object') {
       const group = el('details', { class: 'group', 'data-pointer': ptr, 'data-schema': templateOf(ptr), 'data-kind': 'object',
         title: fieldTitle(ptr, s) });
       group.append(el('summary', {}, key, s.description ? el('span', { class: 'hint', text: ' ' + firstSentence(s.description) }) : null));
-      for (const [k, p] of Object.entries(s.properties || {})) group.append(field(ptr + '/' + k, k, p, depth + 1));
+      for (const [k, p] of Object.entries(s.properties || {})) group.append(field(ptr + '/' + k, k, p));
       return group;
     }
-    if (kind === 'list') return list(ptr, key, s, depth);
+    if (kind === 'list') return list(ptr, key, s);
     const row = el('label', { class: 'field' + (kind === 'text' || kind === 'json' ? ' text' : '') });
     row.append(fieldLabel(key, s), control(ptr, s, kind));
     row.title = fieldTitle(ptr, s);
@@ -252,7 +243,7 @@
   };
 
   // An array of objects or of tuples: its items (each a sub-form), add and remove.
-  function list(ptr, key, s, depth) {
+  function list(ptr, key, s) {
     const items = resolve(s.items);
     const value = getAt(scene, ptr);
     const box = el('div', { class: 'list', 'data-pointer': ptr, 'data-schema': templateOf(ptr), 'data-kind': 'list',
@@ -271,8 +262,8 @@
       const item = el('div', { class: 'item' },
         el('div', { class: 'item-head' }, `${key} #${i + 1}`,
           el('button', { type: 'button', class: 'small', 'data-action': 'remove', 'data-list': ptr, 'data-index': i, text: 'remove' })));
-      if (kindOf(items) === 'object') for (const [k, p] of Object.entries(items.properties || {})) item.append(field(itemPtr + '/' + k, k, p, depth + 1));
-      else item.append(field(itemPtr, `#${i + 1}`, items, depth + 1));
+      if (kindOf(items) === 'object') for (const [k, p] of Object.entries(items.properties || {})) item.append(field(itemPtr + '/' + k, k, p));
+      else item.append(field(itemPtr, `#${i + 1}`, items));
       box.append(item);
     });
     return box;
@@ -376,13 +367,13 @@
     const all = $('schema-fields');
     all.replaceChildren();
     const root = resolve(sceneSchema);
-    for (const [k, p] of Object.entries(root.properties || {})) all.append(field('/' + k, k, p, 0));
+    for (const [k, p] of Object.entries(root.properties || {})) all.append(field('/' + k, k, p));
     const curated = $('curated-fields');
     curated.replaceChildren();
     for (const ptr of CURATED) {
       const s = schemaAt(ptr);
       if (!s.type && !s.enum) continue;  // a field the schema no longer has
-      const row = field(ptr, ptr.slice(1).replace(/\//g, '.'), s, 0);
+      const row = field(ptr, ptr.slice(1).replace(/\//g, '.'), s);
       row.querySelectorAll('[data-pointer]').forEach((c) => (c.dataset.curated = '1'));
       curated.append(row);
     }
