@@ -42,11 +42,11 @@ class Server:
         self.lines = queue.Queue()
         threading.Thread(target=self._read, daemon=True).start()
         self.port = None
-        deadline = time.monotonic() + 30
+        deadline = time.monotonic() + 120  # a cold first start on a loaded machine is slow
         while self.port is None:
             left = deadline - time.monotonic()
             if left <= 0:
-                raise ServerError("the server printed no 'listening on' line in 30 s")
+                raise ServerError("the server printed no 'listening on' line in 120 s")
             try:
                 line = self.lines.get(timeout=left)
             except queue.Empty:

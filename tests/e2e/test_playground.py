@@ -170,10 +170,15 @@ def run_browser(server, chromium, chromedriver, shots, schema):
         return json.loads(driver.find_element(By.ID, "request").get_attribute("value"))
 
     def rendered_after(renders_before, src_before):
+        """A new frame is shown and it is the scene as the form holds it now: a render of a
+        keystroke before the last one ("4" of "40") or of a click before the edit does not
+        count, however it races the next."""
         def cond():
             renders = counter("renders")  # first: the frame read after it is the one that render showed
             f = frame()
-            return renders > renders_before and f["src"] != src_before and f["complete"] and f["w"] > 0 and f
+            settled = js("const p = window.sylvaPlayground;"
+                         "return JSON.stringify(p.shown()) === JSON.stringify(p.scene())")
+            return renders > renders_before and f["src"] != src_before and f["complete"] and f["w"] > 0 and settled and f
         return cond
 
     def timing_total():

@@ -1277,6 +1277,7 @@
     curlLine,
     cameraNow,
     serverTiming: () => lastServerTiming,
+    shown: () => (current ? clone(current.scene) : null),  // the scene the shown answer was rendered from
   };
 
   if (document.readyState === 'loading') document.addEventListener('DOMContentLoaded', start);
