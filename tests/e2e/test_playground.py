@@ -378,8 +378,10 @@ def run_browser(server, chromium, chromedriver, shots, schema):
         check(abs(dist(moved) - dist(cam)) < 0.05 * dist(cam), "the orbit keeps the distance to the target")
         renders, src = counter("renders"), frame()["src"]
         requests = counter("requests")
-        for _ in range(3):
-            js("arguments[0].dispatchEvent(new WheelEvent('wheel', {deltaY: 100, bubbles: true, cancelable: true}))", wrap)
+        # Three steps in one burst, as a wheel turns: three calls through the driver could lie
+        # further apart than the page's 250 ms debounce on a loaded machine.
+        js("for (let i = 0; i < 3; i++)"
+           " arguments[0].dispatchEvent(new WheelEvent('wheel', {deltaY: 100, bubbles: true, cancelable: true}))", wrap)
         wait(rendered_after(renders, src), "a frame after the wheel")
         dollied = scene()["camera"]
         check(dist(dollied) > 1.3 * dist(moved), f"the wheel dollied out ({dist(moved):.1f} -> {dist(dollied):.1f} m)")
