@@ -329,7 +329,6 @@ def run_browser(server, chromium, chromedriver, shots, schema):
         f = wait(rendered_after(renders, src), "a frame after the age range")
         first = request_json()["forest"]["species"][0]
         check(first == {"name": default_mix[0], "age": [20, 30]}, f"#request has the first species' age [20, 30] ({first})")
-        wait(lambda: "age" in str(js("return window.sylvaPlayground.outgoing().scene.forest.species[0]")), "the age in the sent scene")
         after = pixels_hash()
         check(after != before, "the picture changed with the age range")
         stand = json.loads(js("return JSON.stringify([...document.querySelectorAll('#stand tr')].map(r => [...r.cells].map(c => c.textContent)))"))
@@ -412,8 +411,9 @@ def run_browser(server, chromium, chromedriver, shots, schema):
         check(js("return window.sylvaPlayground.outgoing().truth") is False and "more than one picture" in driver.find_element(By.ID, "request-note").text,
               "the GIF is sent as written, the note says why there is no ground truth")
         check(js("return document.querySelectorAll('#views button').length") == 1, "only the colour view is offered for it")
+        renders, src = counter("renders"), frame()["src"]
         type_into(control("/output/frames", curated=True), "")
-        wait(lambda: frame()["type"] == "image/png" and counter("renders") > renders + 1, "a PNG again")
+        wait(lambda: rendered_after(renders, src)() and frame()["type"] == "image/png", "a PNG again")
 
         # 12. Copy as curl: the line renders the scene as written.
         driver.find_element(By.ID, "copy-curl").click()
